@@ -1,0 +1,2 @@
+//! Spectral benchmarks (filled in by the foundation issue).
+fn main() {}

@@ -1,0 +1,44 @@
+//! # gearscope — gearbox fault diagnosis
+//!
+//! Simulate gearbox vibration from dynamic models, process measured or simulated
+//! accelerations, and label each recording healthy, cracked or worn with the evidence behind
+//! the label.
+//!
+//! ## Architecture (table of contents)
+//!
+//! | module | concept | status |
+//! |---|---|---|
+//! | [`error`] | the one error type, [`Error`], and [`Result`] | foundation |
+//! | [`units`] | physical [`Unit`]s and accelerometer [`Sensitivity`] | foundation |
+//! | [`signal`] | [`Signal`]: samples + `fs` + unit, validated | foundation |
+//! | [`io`] | readers (WAV, CSV/TSV, MATLAB v5) into a multi-channel [`io::Recording`]; atomic writers | foundation |
+//! | [`gearbox`] | gearbox descriptions (TOML), presets, kinematics, bearing frequencies | foundation |
+//! | [`spectral`] | windows, FFT planner, amplitude spectrum, PSD, `welch`, zoom spectrum, peaks | foundation |
+//! | `sim` | lumped-parameter simulator: mesh stiffness, bearings, planetary dynamics | planned (issue 3) |
+//! | `order`, `tsa`, `indicators` | tach, order tracking, time-synchronous averaging, FM4/NA4… | planned (issue 4) |
+//! | `sideband`, `envelope` | sideband families, planetary line model, SER, envelope, kurtogram | planned (issue 5) |
+//! | `sysid` | MISO ARX, order selection, Tustin d2c/c2d, path responses | planned (issue 6) |
+//! | `diagnose` | healthy / cracked / worn labels with evidence, validation harness | planned (issue 7) |
+//!
+//! The binary `gearscope` (feature `cli`, on by default) is a thin shell over this library;
+//! the library never depends on clap or anyhow.
+//!
+//! ## Conventions
+//! * Frequencies in Hz, speeds in r/min at the CLI and Hz (rev/s) in the library unless a
+//!   name says otherwise (`rpm`), angles in radians unless suffixed `_deg`.
+//! * FFTs are unnormalised (as RustFFT/realfft); every spectrum function documents its scaling.
+//! * scipy.signal names and keywords where scipy has the concept (`welch`, `fs`, `nperseg`,
+//!   `noverlap`, `nfft`, `detrend`, `scaling`, `average`).
+#![deny(missing_docs)]
+#![doc(test(attr(deny(warnings))))]
+
+pub mod error;
+pub mod gearbox;
+pub mod io;
+pub mod signal;
+pub mod spectral;
+pub mod units;
+
+pub use error::{Error, Result};
+pub use signal::Signal;
+pub use units::{Sensitivity, Unit};

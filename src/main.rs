@@ -1,0 +1,2 @@
+//! The `gearscope` command-line tool: a thin shell over the library.
+fn main() {}
