@@ -1,0 +1,557 @@
+//! Gearbox descriptions: the TOML format, its Rust types and their validation.
+//!
+//! A gearbox is a chain of stages in power-flow order from the input shaft, plus optional
+//! rolling bearings. Shaft 0 is the input shaft; every stage adds one shaft, its output.
+//!
+//! ```toml
+//! name = "dds"
+//! source = "free text: where the numbers come from"       # optional
+//! [[stage]]
+//! kind = "parallel"        # a fixed-axis spur pair
+//! driver = 29              # teeth on the input side
+//! driven = 100
+//! module_mm = 2.0          # optional geometry (simulator)
+//! pressure_angle_deg = 20.0
+//! face_width_mm = 20.0
+//! [[stage]]
+//! kind = "planetary"       # sun, N planets, ring, carrier
+//! sun = 28
+//! planet = 36
+//! ring = 100
+//! planets = 4
+//! fixed = "ring"           # ring | carrier | sun            (default ring)
+//! input = "sun"            # the member driven by the previous shaft (default sun)
+//! planet_angles_deg = [0, 90, 180, 270]   # optional; default equal spacing
+//! [[stage]]
+//! kind = "double-planetary" # sun -> inner planet -> outer planet -> ring (two planet rows)
+//! sun = 30
+//! planet_inner = 17
+//! planet_outer = 19
+//! ring = 90
+//! planets = 3              # planet pairs
+//! fixed = "carrier"
+//! [[bearing]]              # optional rolling bearings
+//! shaft = 0                # shaft index (0 = input shaft)
+//! balls = 9
+//! ball_diameter_mm = 12.0
+//! pitch_diameter_mm = 60.0
+//! contact_angle_deg = 0.0  # default 0
+//! name = "input DE"        # optional
+//! ```
+//!
+//! Unknown keys are rejected (a typo must not silently become a default).
+//!
+//! Validation ([`Gearbox::validate`], run by every constructor) rejects what cannot be built:
+//! tooth counts < 3, no planets, a fixed member that is also the input, a ring smaller than
+//! the sun, equal planet spacing that the tooth counts do not allow (oracles.md B1:
+//! (Zs + Zr)/N integer; (Zr − Zs)/N for a double-planet set), bearings whose ball is not
+//! smaller than the pitch diameter or whose shaft does not exist. Conditions that only hold
+//! for unshifted gears (Zr = Zs + 2·Zp) are reported by [`Gearbox::warnings`] instead, since
+//! profile-shifted sets (like xiao2020's) are legitimate.
+
+use crate::{Error, Result};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// A planetary member.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Member {
+    /// The sun gear.
+    Sun,
+    /// The planet carrier.
+    Carrier,
+    /// The ring (annulus) gear.
+    Ring,
+}
+
+impl Member {
+    /// Lower-case name, as in the TOML.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Member::Sun => "sun",
+            Member::Carrier => "carrier",
+            Member::Ring => "ring",
+        }
+    }
+}
+
+fn default_ring() -> Member {
+    Member::Ring
+}
+
+fn default_sun() -> Member {
+    Member::Sun
+}
+
+/// A fixed-axis spur pair.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParallelStage {
+    /// Teeth of the gear on the input side of the stage.
+    pub driver: u32,
+    /// Teeth of the gear on the output side.
+    pub driven: u32,
+    /// Module, mm (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub module_mm: Option<f64>,
+    /// Pressure angle, degrees (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pressure_angle_deg: Option<f64>,
+    /// Face width, mm (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub face_width_mm: Option<f64>,
+}
+
+/// A simple planetary stage: sun, `planets` identical planets on a carrier, ring.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlanetaryStage {
+    /// Sun teeth Zs.
+    pub sun: u32,
+    /// Planet teeth Zp.
+    pub planet: u32,
+    /// Ring teeth Zr.
+    pub ring: u32,
+    /// Number of planets N.
+    pub planets: u32,
+    /// The member held stationary.
+    #[serde(default = "default_ring")]
+    pub fixed: Member,
+    /// The member driven by the previous shaft.
+    #[serde(default = "default_sun")]
+    pub input: Member,
+    /// Planet position angles ψn, degrees, in the carrier; default equal spacing 360°·n/N.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub planet_angles_deg: Option<Vec<f64>>,
+    /// Module, mm (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub module_mm: Option<f64>,
+    /// Pressure angle, degrees (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pressure_angle_deg: Option<f64>,
+    /// Face width, mm (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub face_width_mm: Option<f64>,
+}
+
+/// A double-planet stage: sun → inner planet → outer planet → ring, `planets` pairs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DoublePlanetaryStage {
+    /// Sun teeth.
+    pub sun: u32,
+    /// Teeth of the planets meshing with the sun.
+    pub planet_inner: u32,
+    /// Teeth of the planets meshing with the ring.
+    pub planet_outer: u32,
+    /// Ring teeth.
+    pub ring: u32,
+    /// Number of planet pairs.
+    pub planets: u32,
+    /// The member held stationary.
+    #[serde(default = "default_ring")]
+    pub fixed: Member,
+    /// The member driven by the previous shaft.
+    #[serde(default = "default_sun")]
+    pub input: Member,
+    /// Planet-pair position angles, degrees; default equal spacing.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub planet_angles_deg: Option<Vec<f64>>,
+    /// Module, mm (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub module_mm: Option<f64>,
+    /// Pressure angle, degrees (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pressure_angle_deg: Option<f64>,
+}
+
+/// One stage of a gearbox.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum Stage {
+    /// A fixed-axis spur pair.
+    Parallel(ParallelStage),
+    /// A simple planetary set.
+    Planetary(PlanetaryStage),
+    /// A double-planet set.
+    DoublePlanetary(DoublePlanetaryStage),
+}
+
+/// A rolling-element bearing on one shaft.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BearingSpec {
+    /// Shaft index (0 = input shaft; stage k's output is shaft k+1).
+    pub shaft: usize,
+    /// Number of rolling elements n.
+    pub balls: u32,
+    /// Rolling-element diameter d, mm.
+    pub ball_diameter_mm: f64,
+    /// Pitch diameter D, mm.
+    pub pitch_diameter_mm: f64,
+    /// Contact angle φ, degrees.
+    #[serde(default)]
+    pub contact_angle_deg: f64,
+    /// Optional label (e.g. "drive end").
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+}
+
+/// A validated gearbox description.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Gearbox {
+    /// Name.
+    pub name: String,
+    /// Where the numbers come from.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source: Option<String>,
+    /// Stages in power-flow order.
+    #[serde(default, rename = "stage")]
+    pub stages: Vec<Stage>,
+    /// Rolling bearings.
+    #[serde(default, rename = "bearing")]
+    pub bearings: Vec<BearingSpec>,
+}
+
+fn need(cond: bool, name: String, reason: impl Into<String>) -> Result<()> {
+    if cond {
+        Ok(())
+    } else {
+        Err(Error::invalid(name, reason))
+    }
+}
+
+fn check_teeth(stage: usize, what: &str, z: u32) -> Result<()> {
+    need(
+        z >= 3,
+        format!("stage {stage} `{what}`"),
+        format!("a gear needs at least 3 teeth, got {z}"),
+    )
+}
+
+fn check_members(stage: usize, fixed: Member, input: Member) -> Result<()> {
+    need(
+        fixed != input,
+        format!("stage {stage} `fixed`"),
+        format!(
+            "the fixed member cannot also be the input ({})",
+            input.as_str()
+        ),
+    )
+}
+
+fn check_angles(stage: usize, planets: u32, angles: &Option<Vec<f64>>) -> Result<()> {
+    if let Some(a) = angles {
+        need(
+            a.len() == planets as usize,
+            format!("stage {stage} `planet_angles_deg`"),
+            format!("{} angles given for {planets} planets", a.len()),
+        )?;
+        for &v in a {
+            need(
+                v.is_finite() && (0.0..360.0).contains(&v),
+                format!("stage {stage} `planet_angles_deg`"),
+                format!("angle {v} outside [0, 360)"),
+            )?;
+        }
+    }
+    Ok(())
+}
+
+fn check_positive(stage: usize, what: &str, v: Option<f64>) -> Result<()> {
+    match v {
+        Some(x) if !(x.is_finite() && x > 0.0) => Err(Error::invalid(
+            format!("stage {stage} `{what}`"),
+            format!("must be finite and > 0, got {x}"),
+        )),
+        _ => Ok(()),
+    }
+}
+
+fn check_pressure_angle(stage: usize, v: Option<f64>) -> Result<()> {
+    match v {
+        Some(x) if !(x.is_finite() && x > 0.0 && x < 45.0) => Err(Error::invalid(
+            format!("stage {stage} `pressure_angle_deg`"),
+            format!("must be in (0, 45) degrees, got {x}"),
+        )),
+        _ => Ok(()),
+    }
+}
+
+impl Gearbox {
+    /// Parses and validates a TOML description.
+    ///
+    /// # Errors
+    /// [`Error::Format`] (with `origin` as the path) for TOML syntax or unknown keys;
+    /// [`Error::InvalidParameter`] naming the stage and key for an impossible gearbox.
+    ///
+    /// ```
+    /// let g = gearscope::gearbox::Gearbox::from_toml_str(
+    ///     "name = \"pair\"\n[[stage]]\nkind = \"parallel\"\ndriver = 20\ndriven = 40\n",
+    ///     "inline",
+    /// ).unwrap();
+    /// assert_eq!(g.shaft_count(), 2);
+    /// ```
+    pub fn from_toml_str(text: &str, origin: &str) -> Result<Self> {
+        let g: Gearbox = toml::from_str(text)
+            .map_err(|e| Error::format(origin, format!("gearbox description: {}", e.message())))?;
+        g.validate()?;
+        Ok(g)
+    }
+
+    /// Reads and validates a TOML file.
+    ///
+    /// # Errors
+    /// [`Error::Io`] if the file cannot be read; otherwise as [`Gearbox::from_toml_str`].
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        Self::from_toml_str(&text, &path.display().to_string())
+    }
+
+    /// Serialises to TOML (the format [`Gearbox::from_toml_str`] reads).
+    ///
+    /// # Errors
+    /// [`Error::Internal`] if serialisation fails (it should not).
+    pub fn to_toml(&self) -> Result<String> {
+        toml::to_string(self).map_err(|e| Error::Internal(format!("gearbox to TOML: {e}")))
+    }
+
+    /// Number of shafts: the input shaft plus one output shaft per stage.
+    pub fn shaft_count(&self) -> usize {
+        self.stages.len() + 1
+    }
+
+    /// Checks every rule listed in the module docs.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the first offending key.
+    pub fn validate(&self) -> Result<()> {
+        need(
+            !self.name.trim().is_empty(),
+            "name".into(),
+            "must not be empty",
+        )?;
+        for (i, st) in self.stages.iter().enumerate() {
+            let s = i + 1;
+            match st {
+                Stage::Parallel(p) => {
+                    check_teeth(s, "driver", p.driver)?;
+                    check_teeth(s, "driven", p.driven)?;
+                    check_positive(s, "module_mm", p.module_mm)?;
+                    check_positive(s, "face_width_mm", p.face_width_mm)?;
+                    check_pressure_angle(s, p.pressure_angle_deg)?;
+                }
+                Stage::Planetary(p) => {
+                    check_teeth(s, "sun", p.sun)?;
+                    check_teeth(s, "planet", p.planet)?;
+                    check_teeth(s, "ring", p.ring)?;
+                    need(
+                        p.planets >= 1,
+                        format!("stage {s} `planets`"),
+                        "needs at least 1 planet",
+                    )?;
+                    need(
+                        p.ring > p.sun,
+                        format!("stage {s} `ring`"),
+                        format!(
+                            "ring ({}) must have more teeth than the sun ({})",
+                            p.ring, p.sun
+                        ),
+                    )?;
+                    check_members(s, p.fixed, p.input)?;
+                    check_angles(s, p.planets, &p.planet_angles_deg)?;
+                    if p.planet_angles_deg.is_none() {
+                        need(
+                            (p.sun + p.ring) % p.planets == 0,
+                            format!("stage {s} `planets`"),
+                            format!(
+                                "{} planets cannot be equally spaced: (sun + ring)/N = {}/{} is not an integer \
+                                 (oracles.md B1); give planet_angles_deg for unequal spacing",
+                                p.planets,
+                                p.sun + p.ring,
+                                p.planets
+                            ),
+                        )?;
+                    }
+                    check_positive(s, "module_mm", p.module_mm)?;
+                    check_positive(s, "face_width_mm", p.face_width_mm)?;
+                    check_pressure_angle(s, p.pressure_angle_deg)?;
+                }
+                Stage::DoublePlanetary(p) => {
+                    check_teeth(s, "sun", p.sun)?;
+                    check_teeth(s, "planet_inner", p.planet_inner)?;
+                    check_teeth(s, "planet_outer", p.planet_outer)?;
+                    check_teeth(s, "ring", p.ring)?;
+                    need(
+                        p.planets >= 1,
+                        format!("stage {s} `planets`"),
+                        "needs at least 1 planet pair",
+                    )?;
+                    need(
+                        p.ring > p.sun,
+                        format!("stage {s} `ring`"),
+                        format!(
+                            "ring ({}) must have more teeth than the sun ({})",
+                            p.ring, p.sun
+                        ),
+                    )?;
+                    check_members(s, p.fixed, p.input)?;
+                    check_angles(s, p.planets, &p.planet_angles_deg)?;
+                    if p.planet_angles_deg.is_none() {
+                        need(
+                            (p.ring - p.sun) % p.planets == 0,
+                            format!("stage {s} `planets`"),
+                            format!(
+                                "{} planet pairs cannot be equally spaced: (ring - sun)/N = {}/{} is not an integer",
+                                p.planets,
+                                p.ring - p.sun,
+                                p.planets
+                            ),
+                        )?;
+                    }
+                    check_positive(s, "module_mm", p.module_mm)?;
+                    check_pressure_angle(s, p.pressure_angle_deg)?;
+                }
+            }
+        }
+        for (j, b) in self.bearings.iter().enumerate() {
+            let name = |k: &str| format!("bearing {} `{k}`", j + 1);
+            need(
+                b.shaft < self.shaft_count(),
+                name("shaft"),
+                format!(
+                    "shaft {} does not exist (this gearbox has shafts 0..{})",
+                    b.shaft,
+                    self.shaft_count() - 1
+                ),
+            )?;
+            need(
+                b.balls >= 3,
+                name("balls"),
+                format!("needs at least 3 rolling elements, got {}", b.balls),
+            )?;
+            need(
+                b.ball_diameter_mm.is_finite() && b.ball_diameter_mm > 0.0,
+                name("ball_diameter_mm"),
+                format!("must be > 0, got {}", b.ball_diameter_mm),
+            )?;
+            need(
+                b.pitch_diameter_mm.is_finite() && b.pitch_diameter_mm > b.ball_diameter_mm,
+                name("pitch_diameter_mm"),
+                format!(
+                    "must exceed the ball diameter ({} mm), got {}",
+                    b.ball_diameter_mm, b.pitch_diameter_mm
+                ),
+            )?;
+            need(
+                b.contact_angle_deg.is_finite() && (0.0..90.0).contains(&b.contact_angle_deg),
+                name("contact_angle_deg"),
+                format!("must be in [0, 90) degrees, got {}", b.contact_angle_deg),
+            )?;
+        }
+        Ok(())
+    }
+
+    /// Non-fatal remarks: conditions that hold for standard (unshifted) gears but not here.
+    pub fn warnings(&self) -> Vec<String> {
+        let mut w = Vec::new();
+        for (i, st) in self.stages.iter().enumerate() {
+            if let Stage::Planetary(p) = st {
+                if p.ring != p.sun + 2 * p.planet {
+                    w.push(format!(
+                        "stage {}: ring {} != sun {} + 2 x planet {}: the set must be profile-shifted \
+                         (kinematics need only the tooth counts)",
+                        i + 1,
+                        p.ring,
+                        p.sun,
+                        p.planet
+                    ));
+                }
+            }
+        }
+        w
+    }
+
+    /// The same gearbox with the planet count of every planetary stage set to `n` (equal
+    /// spacing), as `gearscope modes --planets N` needs.
+    ///
+    /// # Errors
+    /// As [`Gearbox::validate`] (e.g. when `n` planets cannot be equally spaced).
+    pub fn with_planets(&self, n: u32) -> Result<Gearbox> {
+        let mut g = self.clone();
+        for st in &mut g.stages {
+            match st {
+                Stage::Planetary(p) => {
+                    p.planets = n;
+                    p.planet_angles_deg = None;
+                }
+                Stage::DoublePlanetary(p) => {
+                    p.planets = n;
+                    p.planet_angles_deg = None;
+                }
+                Stage::Parallel(_) => {}
+            }
+        }
+        g.validate()?;
+        Ok(g)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(s: &str) -> Result<Gearbox> {
+        Gearbox::from_toml_str(s, "test")
+    }
+
+    #[test]
+    fn rejects_impossible_gearboxes_naming_the_key() {
+        let cases = [
+            ("name = \"x\"\n[[stage]]\nkind = \"parallel\"\ndriver = 2\ndriven = 40\n", "driver"),
+            (
+                "name = \"x\"\n[[stage]]\nkind = \"planetary\"\nsun = 28\nplanet = 20\nring = 71\nplanets = 4\n",
+                "planets",
+            ),
+            (
+                "name = \"x\"\n[[stage]]\nkind = \"planetary\"\nsun = 28\nplanet = 36\nring = 100\nplanets = 4\nfixed = \"sun\"\n",
+                "fixed",
+            ),
+            ("name = \"x\"\n[[bearing]]\nshaft = 1\nballs = 9\nball_diameter_mm = 7\npitch_diameter_mm = 39\n", "shaft"),
+            ("name = \"x\"\n[[bearing]]\nshaft = 0\nballs = 9\nball_diameter_mm = 40\npitch_diameter_mm = 39\n", "pitch"),
+        ];
+        for (text, key) in cases {
+            let e = parse(text).unwrap_err().to_string();
+            assert!(e.contains(key), "`{e}` should name {key}");
+        }
+    }
+
+    #[test]
+    fn unknown_keys_are_format_errors() {
+        let e = parse("name = \"x\"\n[[stage]]\nkind = \"parallel\"\ndriver = 20\ndriven = 40\nmodul_mm = 2\n")
+            .unwrap_err();
+        assert!(matches!(e, Error::Format { .. }), "{e}");
+        assert!(e.to_string().contains("modul_mm"), "{e}");
+        assert!(parse("name = \"x\"\n[[stage]]\nkind = \"helical\"\n").is_err());
+    }
+
+    #[test]
+    fn toml_round_trip() {
+        let text = "name = \"x\"\n[[stage]]\nkind = \"planetary\"\nsun = 28\nplanet = 36\nring = 100\nplanets = 4\n\
+                    [[bearing]]\nshaft = 1\nballs = 9\nball_diameter_mm = 7.94\npitch_diameter_mm = 39.04\n";
+        let g = parse(text).unwrap();
+        let again = parse(&g.to_toml().unwrap()).unwrap();
+        assert_eq!(g, again);
+    }
+
+    #[test]
+    fn unequal_spacing_is_allowed_when_angles_are_given() {
+        let g = parse(
+            "name = \"x\"\n[[stage]]\nkind = \"planetary\"\nsun = 28\nplanet = 20\nring = 71\nplanets = 4\n\
+             planet_angles_deg = [0, 85, 180, 275]\n",
+        );
+        assert!(g.is_ok(), "{g:?}");
+    }
+}
