@@ -1,0 +1,406 @@
+//! Delimited-text (CSV, TSV, whitespace-separated) reading and CSV writing.
+//!
+//! Single-byte delimiters go through the `csv` crate (quoting, CRLF) with [`::csv::ByteRecord`]
+//! so no cell allocates; "runs of whitespace" (delimiter `b' '`) is split by hand, since the
+//! `csv` crate would turn repeated blanks into empty fields. Cells are trimmed and parsed with
+//! `str::parse::<f64>`, which accepts `nan`, `inf` and `infinity` in any case — those cells
+//! are reported as [`Error::NonFinite`], not as parse errors.
+
+use super::atomic::write_atomic;
+use super::recording::{
+    known_list, Channel, ChannelSelector, FileFormat, HeaderMode, ReadOptions, Recording,
+};
+use crate::units::Unit;
+use crate::{Error, Result};
+use std::path::Path;
+
+/// Largest relative deviation of one time step from the median step.
+const TIME_STEP_RTOL: f64 = 1e-3;
+
+/// The delimiter meaning "one or more ASCII blanks/tabs".
+const WHITESPACE: u8 = b' ';
+
+/// Picks the delimiter from the first non-empty line: the first of tab, `;`, `,` present in
+/// it, else whitespace when the (trimmed) line has inner blanks, else `,` (a single column).
+fn sniff_delimiter(line: &[u8]) -> u8 {
+    let line = line.trim_ascii();
+    for d in [b'\t', b';', b','] {
+        if line.contains(&d) {
+            return d;
+        }
+    }
+    if line.contains(&b' ') {
+        WHITESPACE
+    } else {
+        b','
+    }
+}
+
+/// Parses a trimmed cell as `f64`; `None` if it is not a number.
+fn parse_cell(cell: &[u8]) -> Option<f64> {
+    std::str::from_utf8(cell.trim_ascii()).ok()?.parse().ok()
+}
+
+/// Calls `f(line, n_fields, fields)` for each non-blank row, with 1-based line numbers.
+fn for_each_row(
+    path: &Path,
+    bytes: &[u8],
+    delimiter: u8,
+    mut f: impl FnMut(u64, usize, &mut dyn Iterator<Item = &[u8]>) -> Result<()>,
+) -> Result<()> {
+    if delimiter == WHITESPACE {
+        for (i, line) in bytes.split(|&b| b == b'\n').enumerate() {
+            let fields = || {
+                line.split(|b| b.is_ascii_whitespace())
+                    .filter(|c| !c.is_empty())
+            };
+            let n = fields().count();
+            if n > 0 {
+                f(i as u64 + 1, n, &mut fields())?;
+            }
+        }
+        return Ok(());
+    }
+    let mut reader = ::csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .delimiter(delimiter)
+        .from_reader(bytes);
+    let mut rec = ::csv::ByteRecord::new();
+    loop {
+        match reader.read_byte_record(&mut rec) {
+            Ok(false) => return Ok(()),
+            Ok(true) => {
+                if rec.len() == 1 && rec[0].trim_ascii().is_empty() {
+                    continue; // a line of blanks
+                }
+                let line = rec.position().map_or(0, |p| p.line());
+                f(line, rec.len(), &mut rec.iter())?;
+            }
+            Err(e) => return Err(Error::format(path, format!("invalid CSV: {e}"))),
+        }
+    }
+}
+
+/// Parses the bytes of a delimited-text file (see [`super::read`]).
+pub(crate) fn parse_csv(path: &Path, bytes: &[u8], opts: &ReadOptions) -> Result<Recording> {
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    let Some(first_line) = bytes
+        .split(|&b| b == b'\n')
+        .find(|l| !l.trim_ascii().is_empty())
+    else {
+        return Err(Error::format(path, "empty file: no rows"));
+    };
+    let delimiter = opts
+        .delimiter
+        .unwrap_or_else(|| sniff_delimiter(first_line));
+
+    let mut names: Vec<String> = Vec::new();
+    let mut columns: Vec<Vec<f64>> = Vec::new();
+    let mut header_line = None;
+    let mut first_data_line = 0u64;
+    let mut data_lines: Vec<u64> = Vec::new();
+    let keep_lines = opts.time_column.is_some();
+    let mut rows = 0usize;
+    let capacity = bytes.len() / first_line.len().max(1) + 1;
+
+    for_each_row(path, bytes, delimiter, |line, n, fields| {
+        if names.is_empty() {
+            // First row: header or data?
+            let cells: Vec<&[u8]> = fields.collect();
+            let is_header = match opts.header {
+                HeaderMode::Present => true,
+                HeaderMode::Absent => false,
+                HeaderMode::Auto => cells.iter().any(|c| parse_cell(c).is_none()),
+            };
+            columns = (0..n).map(|_| Vec::with_capacity(capacity)).collect();
+            if is_header {
+                names = cells
+                    .iter()
+                    .map(|c| String::from_utf8_lossy(c.trim_ascii()).into_owned())
+                    .collect();
+                header_line = Some(line);
+                return Ok(());
+            }
+            names = (0..n).map(|j| format!("col{j}")).collect();
+            return push_row(
+                path,
+                line,
+                rows,
+                &names,
+                &mut columns,
+                &mut cells.into_iter(),
+            )
+            .map(|()| {
+                first_data_line = line;
+                if keep_lines {
+                    data_lines.push(line);
+                }
+                rows += 1;
+            });
+        }
+        if n != names.len() {
+            let first = header_line.unwrap_or(first_data_line);
+            return Err(Error::format(
+                path,
+                format!(
+                    "line {line}: {n} fields, expected {} (as on line {first})",
+                    names.len()
+                ),
+            ));
+        }
+        push_row(path, line, rows, &names, &mut columns, fields)?;
+        if keep_lines {
+            data_lines.push(line);
+        }
+        rows += 1;
+        Ok(())
+    })?;
+
+    if rows == 0 {
+        return Err(Error::format(
+            path,
+            format!(
+                "header only (line {}): no data rows",
+                header_line.unwrap_or(1)
+            ),
+        ));
+    }
+
+    let mut fs = None;
+    if let Some(sel) = &opts.time_column {
+        let t = match sel {
+            ChannelSelector::Index(i) if *i < names.len() => Some(*i),
+            ChannelSelector::Index(_) => None,
+            ChannelSelector::Name(n) => names.iter().position(|c| c == n),
+        }
+        .ok_or_else(|| Error::Unknown {
+            kind: "time column".into(),
+            name: sel.to_string(),
+            known: known_list(names.iter().map(String::as_str)),
+        })?;
+        let time = columns.remove(t);
+        let tname = names.remove(t);
+        fs = Some(fs_from_time(&time).map_err(|(row, reason)| {
+            let at = row
+                .map(|r| format!("line {}: ", data_lines[r]))
+                .unwrap_or_default();
+            Error::format(path, format!("{at}time column `{tname}`: {reason}"))
+        })?);
+        if columns.is_empty() {
+            return Err(Error::format(
+                path,
+                "no data columns besides the time column",
+            ));
+        }
+    }
+
+    let channels = names
+        .into_iter()
+        .zip(columns)
+        .map(|(name, samples)| Channel {
+            name,
+            samples,
+            unit: Unit::Unknown,
+        })
+        .collect();
+    Ok(Recording {
+        path: path.to_path_buf(),
+        format: FileFormat::Csv,
+        channels,
+        fs,
+        metadata: Vec::new(),
+    })
+}
+
+/// Parses one data row into the columns.
+fn push_row(
+    path: &Path,
+    line: u64,
+    row: usize,
+    names: &[String],
+    columns: &mut [Vec<f64>],
+    fields: &mut dyn Iterator<Item = &[u8]>,
+) -> Result<()> {
+    for (j, cell) in fields.enumerate() {
+        let Some(v) = parse_cell(cell) else {
+            return Err(Error::format(
+                path,
+                format!(
+                    "line {line}, column {} (`{}`): `{}` is not a number",
+                    j + 1,
+                    names[j],
+                    String::from_utf8_lossy(cell.trim_ascii())
+                ),
+            ));
+        };
+        if !v.is_finite() {
+            return Err(Error::NonFinite {
+                channel: names[j].clone(),
+                index: row,
+                value: v,
+            });
+        }
+        columns[j].push(v);
+    }
+    Ok(())
+}
+
+/// Sample rate from a time column in seconds: `1 / median(Δt)`.
+///
+/// # Errors
+/// `(row, reason)` — the data row whose step is off (if any) and why: fewer than two rows, a
+/// non-increasing median step, or a step deviating from the median by a relative more than
+/// [`TIME_STEP_RTOL`].
+fn fs_from_time(t: &[f64]) -> std::result::Result<f64, (Option<usize>, String)> {
+    if t.len() < 2 {
+        return Err((
+            None,
+            format!(
+                "needs at least 2 rows to give a sample rate, has {}",
+                t.len()
+            ),
+        ));
+    }
+    let dt: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+    let mut sorted = dt.clone();
+    let mid = sorted.len() / 2;
+    sorted.select_nth_unstable_by(mid, f64::total_cmp);
+    let median = if sorted.len() % 2 == 1 {
+        sorted[mid]
+    } else {
+        let lower = sorted[..mid]
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
+        0.5 * (lower + sorted[mid])
+    };
+    if !(median > 0.0 && median.is_finite()) {
+        return Err((
+            None,
+            format!("times do not increase (median step {median} s)"),
+        ));
+    }
+    for (i, d) in dt.iter().enumerate() {
+        let rel = (d - median).abs() / median;
+        if rel > TIME_STEP_RTOL {
+            return Err((
+                Some(i + 1),
+                format!(
+                    "not uniformly sampled: step {d} s deviates from the median step {median} s \
+                     by a relative {rel:.3e} (limit {TIME_STEP_RTOL:e})"
+                ),
+            ));
+        }
+    }
+    Ok(1.0 / median)
+}
+
+/// Writes columns of equal length as a comma-separated file with one header line,
+/// atomically (see [`write_atomic`](super::write_atomic)).
+///
+/// Values are written with Rust's shortest round-trip `f64` formatting (`{}`), so reading
+/// the file back gives bit-identical numbers. Header names are written as given (quoted by
+/// the `csv` crate when they contain a comma, quote or newline).
+///
+/// # Errors
+/// * [`Error::LengthMismatch`]: `header.len() != columns.len()` or columns of different
+///   lengths;
+/// * [`Error::NonFinite`]: a NaN or infinite value (named by its header);
+/// * [`Error::InvalidParameter`]: no columns;
+/// * [`Error::Io`]: writing failed.
+///
+/// # Example
+/// ```
+/// use gearscope::io::{read, write_csv, ReadOptions};
+/// let path = std::env::temp_dir().join(format!("gearscope-doc-csv-{}.csv", std::process::id()));
+/// let x = [0.1, 1.0 / 3.0, -2.5e-300];
+/// write_csv(&path, &["f", "x"], &[&[0.0, 1.0, 2.0], &x]).unwrap();
+/// let rec = read(&path, &ReadOptions::default()).unwrap();
+/// assert_eq!(rec.channels[1].samples, x); // bit-exact
+/// std::fs::remove_file(&path).unwrap();
+/// ```
+pub fn write_csv(path: &Path, header: &[&str], columns: &[&[f64]]) -> Result<()> {
+    if columns.is_empty() {
+        return Err(Error::invalid("columns", "no columns to write"));
+    }
+    if header.len() != columns.len() {
+        return Err(Error::LengthMismatch {
+            what: "CSV header and columns".into(),
+            expected: columns.len(),
+            got: header.len(),
+        });
+    }
+    let len = columns[0].len();
+    for (name, c) in header.iter().zip(columns) {
+        if c.len() != len {
+            return Err(Error::LengthMismatch {
+                what: format!("CSV column `{name}`"),
+                expected: len,
+                got: c.len(),
+            });
+        }
+        crate::signal::check_finite(name, c)?;
+    }
+    write_atomic(path, |w| {
+        let mut hw = ::csv::Writer::from_writer(&mut *w);
+        hw.write_record(header).map_err(std::io::Error::other)?;
+        hw.flush()?;
+        drop(hw);
+        let mut line = String::with_capacity(24 * columns.len());
+        for k in 0..len {
+            line.clear();
+            for (j, c) in columns.iter().enumerate() {
+                if j > 0 {
+                    line.push(',');
+                }
+                use std::fmt::Write as _;
+                let _ = write!(line, "{}", c[k]);
+            }
+            line.push('\n');
+            w.write_all(line.as_bytes())?;
+        }
+        Ok(())
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    #[test]
+    fn sniffing() {
+        assert_eq!(sniff_delimiter(b"a1,a2"), b',');
+        assert_eq!(sniff_delimiter(b"1\t2"), b'\t');
+        assert_eq!(sniff_delimiter(b"1,5;2,5"), b';');
+        assert_eq!(sniff_delimiter(b"  1   2 \r"), WHITESPACE);
+        assert_eq!(sniff_delimiter(b"x"), b',');
+    }
+
+    #[test]
+    fn median_and_uniformity() {
+        assert!((fs_from_time(&[0.0, 0.5, 1.0, 1.5]).unwrap() - 2.0).abs() < 1e-12);
+        let (row, _) = fs_from_time(&[0.0, 1.0, 2.0, 3.1, 4.1]).unwrap_err();
+        assert_eq!(row, Some(3));
+        assert!(fs_from_time(&[3.0, 2.0, 1.0]).is_err());
+        assert!(fs_from_time(&[0.0]).is_err());
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(2000))]
+        #[test]
+        fn random_bytes_never_panic(b in proptest::collection::vec(any::<u8>(), 0..200)) {
+            let _ = parse_csv(Path::new("r.csv"), &b, &ReadOptions::default());
+            let opts = ReadOptions { time_column: Some(ChannelSelector::Index(0)), ..Default::default() };
+            let _ = parse_csv(Path::new("r.csv"), &b, &opts);
+        }
+
+        #[test]
+        fn random_text_never_panics(s in "[0-9a-z,;\t .\n\"-]{0,80}") {
+            let opts = ReadOptions { time_column: Some(ChannelSelector::Index(0)), ..Default::default() };
+            let _ = parse_csv(Path::new("r.csv"), s.as_bytes(), &opts);
+            let _ = parse_csv(Path::new("r.csv"), s.as_bytes(), &ReadOptions::default());
+        }
+    }
+}
