@@ -223,7 +223,10 @@ fn wav_truncated_and_corrupt_are_format_errors_with_the_path() {
     match read(&p, &ReadOptions::default()) {
         Err(Error::Format { path, reason }) => {
             assert_eq!(path, p);
-            assert!(reason.contains("truncated"), "{reason}");
+            assert_eq!(
+                reason,
+                "truncated: the data chunk declares 200 bytes but only 80 follow"
+            );
         }
         other => panic!("{other:?}"),
     }
@@ -461,13 +464,13 @@ fn csv_bad_files() {
         match (f, r) {
             ("empty.csv", Err(Error::Format { path, reason })) => {
                 assert_eq!(path, p);
-                assert!(reason.contains("empty"), "{reason}");
+                assert_eq!(reason, "empty file: no rows");
             }
             ("header_only.csv", Err(Error::Format { reason, .. })) => {
-                assert!(reason.contains("no data rows"), "{reason}")
+                assert_eq!(reason, "header only (line 1): no data rows")
             }
             ("ragged.csv", Err(Error::Format { reason, .. })) => {
-                assert!(reason.contains("line 4: 2 fields, expected 3"), "{reason}")
+                assert_eq!(reason, "line 4: 2 fields, expected 3 (as on line 1)")
             }
             (
                 "nan_cell.csv",
@@ -581,8 +584,8 @@ fn fixture_small_mat() {
     assert_eq!(rec.format, FileFormat::Mat);
     assert_eq!(rec.fs(), None);
     let names = rec.channel_names();
-    assert_eq!(names.len(), 4, "{names:?}");
-    for n in ["sig", "cols[0]", "cols[1]", "cols[2]"] {
+    assert_eq!(names.len(), 6, "{names:?}");
+    for n in ["sig", "cols[0]", "cols[1]", "cols[2]", "z.re", "z.im"] {
         assert!(names.contains(&n), "{names:?}");
     }
     // sig = sin(2 pi k / 20), 1x100 double.

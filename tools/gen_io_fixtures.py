@@ -53,11 +53,13 @@ def fixtures():
     out["no_header.tsv"] = ("\n".join(rows) + "\n").encode()
 
     # small.mat (MATLAB v5, uncompressed): sig 1x100 double = sin(2 pi k/20);
-    # cols 10x3 int16 with cols[r, c] = 10 r + c; rpm 1x1 uint16 = 1797.
+    # cols 10x3 int16 with cols[r, c] = 10 r + c; rpm 1x1 uint16 = 1797;
+    # z 1x4 complex128 = [1+2j, 3-4j, 0, -1j].
     sig = np.sin(2 * np.pi * np.arange(100) / 20).reshape(1, 100)
     cols = (10 * np.arange(10)[:, None] + np.arange(3)[None, :]).astype(np.int16)
     buf = io.BytesIO()
-    scipy.io.savemat(buf, {"sig": sig, "cols": cols, "rpm": np.array([[1797]], dtype=np.uint16)},
+    scipy.io.savemat(buf, {"sig": sig, "cols": cols, "rpm": np.array([[1797]], dtype=np.uint16),
+                          "z": np.array([[1 + 2j, 3 - 4j, 0, -1j]])},
                      format="5", do_compression=False, oned_as="row")
     b = bytearray(buf.getvalue())
     text = b"MATLAB 5.0 MAT-file, written by tools/gen_io_fixtures.py (scipy.io.savemat)"
