@@ -153,10 +153,23 @@ mod tests {
     }
 
     proptest! {
-        #![proptest_config(ProptestConfig::with_cases(1000))]
+        #![proptest_config(ProptestConfig::with_cases(3000))]
         #[test]
         fn random_bytes_never_panic(b in proptest::collection::vec(any::<u8>(), 0..400)) {
             let _ = parse_mat(Path::new("r.mat"), &b);
+        }
+
+        #[test]
+        fn mutated_fixture_never_panics(edits in proptest::collection::vec((any::<usize>(), any::<u8>()), 1..4), cut in any::<Option<usize>>()) {
+            let mut b = include_bytes!("../../fixtures/io/small.mat").to_vec();
+            for (pos, val) in edits {
+                let p = 128 + pos % (b.len() - 128);
+                b[p] = val;
+            }
+            if let Some(c) = cut {
+                b.truncate(c % b.len());
+            }
+            let _ = parse_mat(Path::new("m.mat"), &b);
         }
 
         #[test]
