@@ -36,7 +36,10 @@ pub fn check_fs(fs: f64) -> Result<()> {
     if fs.is_finite() && fs > 0.0 {
         Ok(())
     } else {
-        Err(Error::invalid("fs", format!("sample rate must be finite and > 0 Hz, got {fs}")))
+        Err(Error::invalid(
+            "fs",
+            format!("sample rate must be finite and > 0 Hz, got {fs}"),
+        ))
     }
 }
 
@@ -167,7 +170,11 @@ impl Signal {
             }
         };
         Ok(Signal {
-            samples: self.samples.iter().map(|v| s.volts_to_si(v * to_volts)).collect(),
+            samples: self
+                .samples
+                .iter()
+                .map(|v| s.volts_to_si(v * to_volts))
+                .collect(),
             fs: self.fs,
             unit: s.output_unit(),
             name: self.name.clone(),
@@ -218,6 +225,9 @@ mod tests {
         let s = Signal::new(vec![0.0; 10], 1.0, Unit::G).unwrap();
         assert!(s.require_len(10, "welch").is_ok());
         let e = s.require_len(11, "welch").unwrap_err().to_string();
-        assert!(e.contains("welch") && e.contains("11") && e.contains("10"), "{e}");
+        assert!(
+            e.contains("welch") && e.contains("11") && e.contains("10"),
+            "{e}"
+        );
     }
 }

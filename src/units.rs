@@ -201,8 +201,11 @@ impl Sensitivity {
 impl FromStr for Sensitivity {
     type Err = Error;
     fn from_str(s: &str) -> Result<Self> {
-        let bad = |why: &str| Error::invalid("sensitivity", format!("`{s}`: {why} (e.g. 100.2mV/g)"));
-        let (num, den) = s.split_once('/').ok_or_else(|| bad("expected VALUE[mV|V]/UNIT"))?;
+        let bad =
+            |why: &str| Error::invalid("sensitivity", format!("`{s}`: {why} (e.g. 100.2mV/g)"));
+        let (num, den) = s
+            .split_once('/')
+            .ok_or_else(|| bad("expected VALUE[mV|V]/UNIT"))?;
         let num = num.trim();
         let (value, scale) = if let Some(v) = num.strip_suffix("mV") {
             (v, 1e-3)
@@ -224,8 +227,16 @@ mod tests {
 
     #[test]
     fn g_to_si_is_standard_gravity() {
-        assert_eq!(Unit::G.factor_to(Unit::MetrePerSecondSquared).unwrap(), 9.80665);
-        assert_eq!(Unit::MillimetrePerSecond.factor_to(Unit::MetrePerSecond).unwrap(), 1e-3);
+        assert_eq!(
+            Unit::G.factor_to(Unit::MetrePerSecondSquared).unwrap(),
+            9.80665
+        );
+        assert_eq!(
+            Unit::MillimetrePerSecond
+                .factor_to(Unit::MetrePerSecond)
+                .unwrap(),
+            1e-3
+        );
         assert!(Unit::G.factor_to(Unit::Volt).is_err());
     }
 
@@ -238,7 +249,15 @@ mod tests {
         let c: Sensitivity = "10.2mV/(m/s^2)".parse().unwrap();
         assert!((c.volts_to_si(1.0) - 1.0 / 0.0102).abs() < 1e-9);
         assert_eq!(c.output_unit(), Unit::MetrePerSecondSquared);
-        for bad in ["", "100", "100mV", "abcmV/g", "-1mV/g", "1mV/V", "1mV/furlong"] {
+        for bad in [
+            "",
+            "100",
+            "100mV",
+            "abcmV/g",
+            "-1mV/g",
+            "1mV/V",
+            "1mV/furlong",
+        ] {
             assert!(bad.parse::<Sensitivity>().is_err(), "{bad}");
         }
     }

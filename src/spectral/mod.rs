@@ -1,1 +1,66 @@
-//! placeholder
+//! Spectral analysis: windows, FFT planner, amplitude spectrum, periodogram, Welch PSD / CSD /
+//! coherence, zoom spectrum (chirp-z) and peak finding.
+//!
+//! ## Conventions
+//! * Input is real; every spectrum is **one-sided**, bins `k = 0 … nfft/2` at `k · fs / nfft`
+//!   Hz. Power spectra double every bin except DC and (even `nfft`) Nyquist, as scipy.
+//! * FFTs are unnormalised (realfft / RustFFT); each function documents its scaling.
+//! * Windows are periodic (DFT-even), like `scipy.signal.get_window(…, fftbins=True)`.
+//! * scipy names and keywords: [`welch`], [`csd`], [`coherence`], [`periodogram`],
+//!   [`detrend`]; `fs`, `nperseg`, `noverlap`, `nfft`, [`Detrend`], [`Scaling`], [`Average`].
+//!   Unlike scipy, `nperseg > len(x)` is an error rather than a warning, and `csd` refuses
+//!   inputs of different lengths.
+//! * Every FFT-using function has a `*_with(&mut Planner, …)` form that reuses plans, windows
+//!   and buffers; the plain form makes a temporary [`Planner`].
+//!
+//! ## For scipy users
+//!
+//! | scipy | gearscope | difference |
+//! |---|---|---|
+//! | `get_window(w, n)` | [`Window::coefficients`] | five cosine-sum windows only |
+//! | `welch(x, fs, window, nperseg, …)` | [`welch`]`(x, fs, &WelchParams)` | one-sided only |
+//! | `csd(x, y, …)` | [`csd`] | `conj(X)·Y`, same as scipy; equal lengths required |
+//! | `coherence(x, y, …)` | [`coherence`] | — |
+//! | `periodogram(x, fs, …)` | [`periodogram`] | one-sided only |
+//! | `detrend(x, type)` | [`detrend`] | no breakpoints |
+//! | `zoom_fft` / `czt` | [`zoom_spectrum`] | windowed, amplitude-scaled |
+//! | `find_peaks` | [`find_peaks`] | spectral lines: n strongest, interpolated, scallop-corrected |
+//!
+//! ## Contents
+//!
+//! | file | concept |
+//! |---|---|
+//! | `window.rs` | [`Window`]: coefficients, coherent gain, ENBW, DTFT kernel |
+//! | `plan.rs` | [`Planner`]: cached FFT plans and windows |
+//! | `spectrum.rs` | [`Spectrum`], [`SpectrumKind`], [`CrossSpectrum`] |
+//! | `detrend.rs` | [`Detrend`], [`detrend`] |
+//! | `segments.rs` | segment layout and allocation-free segment averaging (internal) |
+//! | `amplitude.rs` | [`amplitude_spectrum`], [`periodogram`] |
+//! | `welch.rs` | [`WelchParams`], [`welch`], [`csd`], [`coherence`] |
+//! | `zoom.rs` | [`zoom_spectrum`], [`ZoomSpectrum`] |
+//! | `peaks.rs` | [`find_peaks`], [`Peak`] |
+
+mod amplitude;
+mod detrend;
+mod peaks;
+mod plan;
+mod segments;
+mod spectrum;
+mod welch;
+mod window;
+mod zoom;
+
+pub use amplitude::{
+    amplitude_spectrum, amplitude_spectrum_with, periodogram, periodogram_with, AmplitudeScaling,
+    PeriodogramParams,
+};
+pub use detrend::{detrend, detrend_in_place, Detrend};
+pub use peaks::{find_peaks, Peak};
+pub use plan::Planner;
+pub use realfft::num_complex::Complex;
+pub use spectrum::{CrossSpectrum, Spectrum, SpectrumKind};
+pub use welch::{
+    coherence, coherence_with, csd, csd_with, welch, welch_with, Average, Scaling, WelchParams,
+};
+pub use window::Window;
+pub use zoom::{zoom_spectrum, zoom_spectrum_with, ZoomSpectrum};

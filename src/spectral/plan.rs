@@ -1,0 +1,84 @@
+//! [`Planner`]: one place that makes and caches FFT plans and window coefficients.
+
+use std::collections::HashMap;
+use std::fmt;
+use std::sync::Arc;
+
+use realfft::{RealFftPlanner, RealToComplex};
+use rustfft::{Fft, FftPlanner};
+
+use super::window::Window;
+
+/// Caches real FFT plans (realfft), complex FFT plans (rustfft) and periodic window
+/// coefficients, so that repeated analyses of the same length plan once.
+///
+/// Every spectrum function that needs an FFT has a `*_with(&mut Planner, …)` form; the plain
+/// form makes a temporary planner. Plans are `Arc<dyn …>` and `Send + Sync`: plan once, then
+/// share them across threads.
+///
+/// ```
+/// use gearscope::spectral::{Planner, Window};
+/// use std::sync::Arc;
+/// let mut p = Planner::new();
+/// let a = p.forward(1024);
+/// let b = p.forward(1024);
+/// assert!(Arc::ptr_eq(&a, &b)); // reused
+/// assert_eq!(a.len(), 1024);
+/// let w = p.window(Window::Hann, 1024);
+/// assert!(Arc::ptr_eq(&w, &p.window(Window::Hann, 1024)));
+/// assert!((w.iter().sum::<f64>() - 512.0).abs() < 1e-9);
+/// ```
+pub struct Planner {
+    real: RealFftPlanner<f64>,
+    complex: FftPlanner<f64>,
+    windows: HashMap<(Window, usize), Arc<[f64]>>,
+}
+
+impl Default for Planner {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl fmt::Debug for Planner {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Planner")
+            .field("cached_windows", &self.windows.len())
+            .finish_non_exhaustive()
+    }
+}
+
+impl Planner {
+    /// An empty planner.
+    pub fn new() -> Self {
+        Planner {
+            real: RealFftPlanner::new(),
+            complex: FftPlanner::new(),
+            windows: HashMap::new(),
+        }
+    }
+
+    /// The forward real-to-complex FFT of length `n` (unnormalised, `n/2 + 1` outputs).
+    pub fn forward(&mut self, n: usize) -> Arc<dyn RealToComplex<f64>> {
+        self.real.plan_fft_forward(n)
+    }
+
+    /// The forward complex FFT of length `n` (unnormalised, `e^{−j2πkn/N}`).
+    pub fn complex_forward(&mut self, n: usize) -> Arc<dyn Fft<f64>> {
+        self.complex.plan_fft_forward(n)
+    }
+
+    /// The inverse complex FFT of length `n` (unnormalised, `e^{+j2πkn/N}`).
+    pub fn complex_inverse(&mut self, n: usize) -> Arc<dyn Fft<f64>> {
+        self.complex.plan_fft_inverse(n)
+    }
+
+    /// The periodic coefficients of `window` with length `n` ([`Window::coefficients`]),
+    /// computed once per `(window, n)`.
+    pub fn window(&mut self, window: Window, n: usize) -> Arc<[f64]> {
+        self.windows
+            .entry((window, n))
+            .or_insert_with(|| window.coefficients(n).into())
+            .clone()
+    }
+}

@@ -1,0 +1,345 @@
+//! Spectral windows: [`Window`], its coefficients, coherent gain, ENBW and DTFT kernel.
+
+use std::f64::consts::PI;
+use std::fmt;
+use std::str::FromStr;
+
+use serde::{Deserialize, Serialize};
+
+use crate::Error;
+
+/// A spectral window of the generalised-cosine family.
+///
+/// Every window here is a sum of cosines with coefficients `a_k` (scipy's `general_cosine`):
+///
+/// ```text
+/// periodic  (DFT-even, default):  w[n] = Σ_k (−1)^k a_k cos(2π k n / N),      n = 0 … N−1
+/// symmetric:                      w[n] = Σ_k (−1)^k a_k cos(2π k n / (N−1)),  n = 0 … N−1
+///
+/// Rectangular     a = [1]
+/// Hann            a = [0.5, 0.5]
+/// Hamming         a = [0.54, 0.46]
+/// FlatTop         a = [0.21557895, 0.41663158, 0.277263158, 0.083578947, 0.006947368]
+/// BlackmanHarris  a = [0.35875, 0.48829, 0.14128, 0.01168]          (4-term, −92 dB)
+/// ```
+///
+/// The periodic form equals `scipy.signal.get_window(name, N, fftbins=True)` and is what every
+/// spectrum function in this module uses. A window of length 1 is `[1.0]` (as scipy).
+///
+/// Names ([`FromStr`], [`fmt::Display`], serde): `rectangular` (alias `boxcar`), `hann`,
+/// `hamming`, `flattop` (alias `flat-top`), `blackmanharris` (alias `blackman-harris`).
+///
+/// Reference: scipy.signal.windows (`boxcar`, `hann`, `hamming`, `flattop`, `blackmanharris`);
+/// F. J. Harris, "On the use of windows for harmonic analysis with the DFT", Proc. IEEE 66 (1978).
+///
+/// ```
+/// use gearscope::spectral::Window;
+/// let w: Window = "flat-top".parse().unwrap();
+/// assert_eq!(w, Window::FlatTop);
+/// assert_eq!(w.to_string(), "flattop");
+/// let hann = Window::Hann.coefficients(4);
+/// let want = [0.0, 0.5, 1.0, 0.5];
+/// assert!(hann.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-15));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Window {
+    /// All ones (scipy `boxcar`). CG 1, ENBW 1 bin, worst-case scallop loss 3.92 dB.
+    #[serde(alias = "boxcar")]
+    Rectangular,
+    /// Hann. CG 0.5, ENBW 1.5 bins, worst-case scallop loss 1.42 dB (15.1 %).
+    #[default]
+    Hann,
+    /// Hamming. CG 0.54, ENBW 1.363 bins, worst-case scallop loss 1.75 dB.
+    Hamming,
+    /// scipy's 5-term flat-top. CG 0.2156, ENBW 3.770 bins, scallop loss < 0.02 dB.
+    #[serde(alias = "flat-top")]
+    FlatTop,
+    /// 4-term Blackman–Harris (−92 dB). CG 0.35875, ENBW 2.004 bins, scallop loss 0.83 dB.
+    #[serde(alias = "blackman-harris")]
+    BlackmanHarris,
+}
+
+const RECT: [f64; 1] = [1.0];
+const HANN: [f64; 2] = [0.5, 0.5];
+const HAMMING: [f64; 2] = [0.54, 0.46];
+const FLATTOP: [f64; 5] = [
+    0.21557895,
+    0.41663158,
+    0.277263158,
+    0.083578947,
+    0.006947368,
+];
+const BLACKMAN_HARRIS: [f64; 4] = [0.35875, 0.48829, 0.14128, 0.01168];
+
+impl Window {
+    /// Every window, in declaration order.
+    pub const ALL: [Window; 5] = [
+        Window::Rectangular,
+        Window::Hann,
+        Window::Hamming,
+        Window::FlatTop,
+        Window::BlackmanHarris,
+    ];
+
+    /// The generalised-cosine coefficients `a_k` (all positive; the signs alternate in the
+    /// window formula).
+    pub fn cosine_terms(&self) -> &'static [f64] {
+        match self {
+            Window::Rectangular => &RECT,
+            Window::Hann => &HANN,
+            Window::Hamming => &HAMMING,
+            Window::FlatTop => &FLATTOP,
+            Window::BlackmanHarris => &BLACKMAN_HARRIS,
+        }
+    }
+
+    /// The canonical name (`hann`, `flattop`, …), as accepted by [`FromStr`].
+    pub fn name(&self) -> &'static str {
+        match self {
+            Window::Rectangular => "rectangular",
+            Window::Hann => "hann",
+            Window::Hamming => "hamming",
+            Window::FlatTop => "flattop",
+            Window::BlackmanHarris => "blackmanharris",
+        }
+    }
+
+    /// Periodic (DFT-even) coefficients of length `n`, as
+    /// `scipy.signal.get_window(name, n, fftbins=True)`.
+    ///
+    /// ```text
+    /// w[n] = Σ_k (−1)^k a_k cos(2π k n / N)
+    /// ```
+    ///
+    /// ```
+    /// use gearscope::spectral::Window;
+    /// let w = Window::Hamming.coefficients(8);
+    /// assert!((w[0] - 0.08).abs() < 1e-15 && (w[4] - 1.0).abs() < 1e-15);
+    /// ```
+    pub fn coefficients(&self, n: usize) -> Vec<f64> {
+        if n <= 1 {
+            return vec![1.0; n];
+        }
+        self.cosine_sum(n, n as f64)
+    }
+
+    /// Symmetric coefficients of length `n` (filter design), as
+    /// `scipy.signal.get_window(name, n, fftbins=False)`.
+    ///
+    /// ```text
+    /// w[n] = Σ_k (−1)^k a_k cos(2π k n / (N − 1))
+    /// ```
+    ///
+    /// ```
+    /// use gearscope::spectral::Window;
+    /// let w = Window::Hann.coefficients_symmetric(5);
+    /// let want = [0.0, 0.5, 1.0, 0.5, 0.0];
+    /// assert!(w.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-15));
+    /// ```
+    pub fn coefficients_symmetric(&self, n: usize) -> Vec<f64> {
+        if n <= 1 {
+            return vec![1.0; n];
+        }
+        self.cosine_sum(n, (n - 1) as f64)
+    }
+
+    fn cosine_sum(&self, n: usize, period: f64) -> Vec<f64> {
+        let a = self.cosine_terms();
+        (0..n)
+            .map(|i| {
+                let theta = 2.0 * PI * i as f64 / period;
+                a.iter()
+                    .enumerate()
+                    .map(|(k, ak)| {
+                        let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+                        sign * ak * (k as f64 * theta).cos()
+                    })
+                    .sum()
+            })
+            .collect()
+    }
+
+    /// Coherent gain of the periodic window of length `n` (dimensionless): the factor by which
+    /// the window scales a tone's DFT peak.
+    ///
+    /// ```text
+    /// CG = Σ w[n] / N          (= a_0 exactly for periodic windows with N > 2·(terms − 1))
+    /// ```
+    ///
+    /// Values: rectangular 1, Hann 0.5, Hamming 0.54, flat-top 0.21557895,
+    /// Blackman–Harris 0.35875. Returns 0 for `n == 0`.
+    ///
+    /// ```
+    /// use gearscope::spectral::Window;
+    /// assert!((Window::Hann.coherent_gain(1024) - 0.5).abs() < 1e-12);
+    /// ```
+    pub fn coherent_gain(&self, n: usize) -> f64 {
+        if n == 0 {
+            return 0.0;
+        }
+        self.coefficients(n).iter().sum::<f64>() / n as f64
+    }
+
+    /// Equivalent noise bandwidth of the periodic window of length `n`, in bins (multiply by
+    /// `fs / n` for Hz).
+    ///
+    /// ```text
+    /// ENBW = N · Σ w[n]² / (Σ w[n])²      (= (a_0² + ½ Σ_{k≥1} a_k²) / a_0² for periodic windows)
+    /// ```
+    ///
+    /// Values: rectangular 1, Hann 1.5, Hamming 1.3628, flat-top 3.7702, Blackman–Harris
+    /// 2.0044 (Harris 1978, Table 1). Returns NaN for `n == 0`.
+    ///
+    /// ```
+    /// use gearscope::spectral::Window;
+    /// assert!((Window::Hann.enbw_bins(1024) - 1.5).abs() < 1e-12);
+    /// assert!((Window::FlatTop.enbw_bins(1024) - 3.7702).abs() < 1e-4);
+    /// ```
+    pub fn enbw_bins(&self, n: usize) -> f64 {
+        let w = self.coefficients(n);
+        let s1: f64 = w.iter().sum();
+        let s2: f64 = w.iter().map(|v| v * v).sum();
+        n as f64 * s2 / (s1 * s1)
+    }
+
+    /// Half-width of the main lobe in bins (first null of the DTFT kernel): 1 rectangular,
+    /// 2 Hann/Hamming, 4 Blackman–Harris, 5 flat-top.
+    pub fn main_lobe_half_width(&self) -> usize {
+        self.cosine_terms().len()
+    }
+
+    /// The window's normalised amplitude kernel: the DTFT of the window at `nu` bins from a
+    /// tone, divided by its value at 0, in the large-N limit.
+    ///
+    /// ```text
+    /// K(ν) = [a_0 sinc ν + Σ_{k≥1} a_k (sinc(ν−k) + sinc(ν+k)) / 2] / a_0,   sinc x = sin(πx)/(πx)
+    /// ```
+    ///
+    /// A tone of amplitude A at bin `k0 + δ` gives a corrected amplitude spectrum
+    /// `A·|K(j − δ)|` at bin `k0 + j`. The finite-N (Dirichlet) kernel differs by a relative
+    /// `O((πν/N)²)`, below 1e-5 for N ≥ 4096 inside the main lobe. Signed (sidelobes may be
+    /// negative).
+    ///
+    /// ```
+    /// use gearscope::spectral::Window;
+    /// // Hann scallop loss at half a bin: 8/(3π) ≈ 0.8488 (−1.42 dB)
+    /// assert!((Window::Hann.kernel(0.5) - 8.0 / (3.0 * std::f64::consts::PI)).abs() < 1e-12);
+    /// ```
+    pub fn kernel(&self, nu: f64) -> f64 {
+        let a = self.cosine_terms();
+        let mut s = a[0] * sinc(nu);
+        for (k, ak) in a.iter().enumerate().skip(1) {
+            let k = k as f64;
+            s += ak * 0.5 * (sinc(nu - k) + sinc(nu + k));
+        }
+        s / a[0]
+    }
+}
+
+/// Normalised sinc, `sin(πx)/(πx)`, with `sinc(0) = 1`.
+pub(crate) fn sinc(x: f64) -> f64 {
+    if x.abs() < 1e-8 {
+        1.0 - (PI * x).powi(2) / 6.0
+    } else {
+        (PI * x).sin() / (PI * x)
+    }
+}
+
+impl fmt::Display for Window {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Window {
+    type Err = Error;
+
+    /// Parses a window name, case-insensitively.
+    ///
+    /// # Errors
+    /// [`Error::Unknown`] listing the known names.
+    fn from_str(s: &str) -> Result<Self, Error> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "rectangular" | "boxcar" | "rect" => Ok(Window::Rectangular),
+            "hann" | "hanning" => Ok(Window::Hann),
+            "hamming" => Ok(Window::Hamming),
+            "flattop" | "flat-top" => Ok(Window::FlatTop),
+            "blackmanharris" | "blackman-harris" => Ok(Window::BlackmanHarris),
+            _ => Err(Error::Unknown {
+                kind: "window".into(),
+                name: s.to_string(),
+                known: "rectangular, hann, hamming, flattop, blackmanharris".into(),
+            }),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Closed forms for periodic cosine-sum windows (sums of cos over a full period vanish).
+    fn closed_form(w: Window) -> (f64, f64) {
+        let a = w.cosine_terms();
+        let p = a[0] * a[0] + 0.5 * a[1..].iter().map(|v| v * v).sum::<f64>();
+        (a[0], p / (a[0] * a[0]))
+    }
+
+    #[test]
+    fn gains_match_closed_forms_and_harris_table() {
+        // Harris (1978) Table 1 ENBW values, to the printed precision.
+        let harris = [1.00, 1.50, 1.36, 3.77, 2.00];
+        for (w, h) in Window::ALL.iter().zip(harris) {
+            let (cg, enbw) = closed_form(*w);
+            for n in [64, 1000, 4097] {
+                assert!((w.coherent_gain(n) - cg).abs() < 1e-12, "{w} CG");
+                assert!((w.enbw_bins(n) - enbw).abs() < 1e-12, "{w} ENBW");
+            }
+            assert!((enbw - h).abs() < 0.006, "{w}: {enbw} vs Harris {h}");
+        }
+    }
+
+    #[test]
+    fn periodic_is_symmetric_of_n_plus_one_truncated() {
+        for w in Window::ALL {
+            let p = w.coefficients(9);
+            let s = w.coefficients_symmetric(10);
+            for (a, b) in p.iter().zip(&s) {
+                assert!((a - b).abs() < 1e-15);
+            }
+        }
+        assert_eq!(Window::Hann.coefficients(1), vec![1.0]);
+        assert!(Window::Hann.coefficients(0).is_empty());
+    }
+
+    #[test]
+    fn kernel_is_one_at_zero_and_zero_at_integer_bins_outside_lobe() {
+        for w in Window::ALL {
+            assert!((w.kernel(0.0) - 1.0).abs() < 1e-12);
+            let hw = w.main_lobe_half_width();
+            for j in hw..hw + 5 {
+                assert!(w.kernel(j as f64).abs() < 1e-12, "{w} at {j}");
+            }
+        }
+    }
+
+    #[test]
+    fn names_round_trip() {
+        for w in Window::ALL {
+            assert_eq!(w.to_string().parse::<Window>().unwrap(), w);
+            let json = serde_json::to_string(&w).unwrap();
+            assert_eq!(json, format!("\"{w}\""));
+            assert_eq!(serde_json::from_str::<Window>(&json).unwrap(), w);
+        }
+        assert_eq!("boxcar".parse::<Window>().unwrap(), Window::Rectangular);
+        assert_eq!(
+            serde_json::from_str::<Window>("\"blackman-harris\"").unwrap(),
+            Window::BlackmanHarris
+        );
+        assert!(matches!(
+            "kaiser".parse::<Window>(),
+            Err(Error::Unknown { .. })
+        ));
+    }
+}
