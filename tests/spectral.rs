@@ -525,6 +525,26 @@ fn zoom_on_fft_bins_equals_amplitude_spectrum() {
     assert_eq!(p.len(), 3);
 }
 
+#[test]
+fn threaded_averages_equal_single_threaded_bit_for_bit() {
+    // 300 000 samples × nperseg 4096 is above the parallel threshold (2^18 FFT samples).
+    let x = noise(300_000, 21);
+    let y = noise(300_000, 22);
+    for average in [Average::Mean, Average::Median] {
+        let p = WelchParams {
+            average,
+            detrend: Detrend::Linear,
+            ..WelchParams::new(4096)
+        };
+        let one = welch_with(&mut Planner::with_threads(1), &x, 1.0, &p).unwrap();
+        let many = welch_with(&mut Planner::with_threads(3), &x, 1.0, &p).unwrap();
+        assert_eq!(one.values, many.values, "{average:?}");
+        let one = csd_with(&mut Planner::with_threads(1), &x, &y, 1.0, &p).unwrap();
+        let many = csd_with(&mut Planner::with_threads(4), &x, &y, 1.0, &p).unwrap();
+        assert_eq!(one.values, many.values, "{average:?}");
+    }
+}
+
 // ---------------------------------------------------------------- errors
 
 fn param_name(e: Error) -> String {

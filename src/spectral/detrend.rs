@@ -27,16 +27,51 @@ pub(crate) fn trend(x: &[f64], kind: Detrend) -> (f64, f64) {
     if n == 0 || kind == Detrend::None {
         return (0.0, 0.0);
     }
-    let mean = x.iter().sum::<f64>() / n as f64;
+    let mean = sum(x) / n as f64;
     if kind == Detrend::Constant || n < 2 {
         return (mean, 0.0);
     }
     let c = (n - 1) as f64 / 2.0;
-    let num: f64 = x.iter().enumerate().map(|(i, v)| (i as f64 - c) * v).sum();
+    // Σ (i − c) x_i = Σ i·x_i − c·Σ x_i
+    let num = weighted_index_sum(x) - c * mean * n as f64;
     // Σ (i − c)² = n (n² − 1) / 12
     let nf = n as f64;
     let den = nf * (nf * nf - 1.0) / 12.0;
     (mean, num / den)
+}
+
+/// Σ x with eight independent accumulators (vectorisable; a single accumulator is bound by
+/// the latency of the floating-point add).
+pub(crate) fn sum(x: &[f64]) -> f64 {
+    let mut acc = [0.0; 8];
+    let chunks = x.chunks_exact(8);
+    let rest: f64 = chunks.remainder().iter().sum();
+    for c in chunks {
+        for (a, v) in acc.iter_mut().zip(c) {
+            *a += v;
+        }
+    }
+    acc.iter().sum::<f64>() + rest
+}
+
+/// Σ i·x_i, vectorisable like [`sum`].
+fn weighted_index_sum(x: &[f64]) -> f64 {
+    let mut acc = [0.0; 8];
+    let chunks = x.chunks_exact(8);
+    let base = x.len() - chunks.remainder().len();
+    let rest: f64 = chunks
+        .remainder()
+        .iter()
+        .enumerate()
+        .map(|(i, v)| (base + i) as f64 * v)
+        .sum();
+    for (j, c) in chunks.enumerate() {
+        let i0 = (8 * j) as f64;
+        for (l, (a, v)) in acc.iter_mut().zip(c).enumerate() {
+            *a += (i0 + l as f64) * v;
+        }
+    }
+    acc.iter().sum::<f64>() + rest
 }
 
 /// Removes the trend of `x` in place (see [`detrend`]).

@@ -32,6 +32,7 @@ pub struct Planner {
     real: RealFftPlanner<f64>,
     complex: FftPlanner<f64>,
     windows: HashMap<(Window, usize), Arc<[f64]>>,
+    threads: usize,
 }
 
 impl Default for Planner {
@@ -44,18 +45,36 @@ impl fmt::Debug for Planner {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.debug_struct("Planner")
             .field("cached_windows", &self.windows.len())
+            .field("threads", &self.threads)
             .finish_non_exhaustive()
     }
 }
 
 impl Planner {
-    /// An empty planner.
+    /// An empty planner that may use every available core
+    /// ([`std::thread::available_parallelism`]) for large segment averages.
     pub fn new() -> Self {
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+        Self::with_threads(threads)
+    }
+
+    /// An empty planner using at most `threads` threads (`0` is taken as 1).
+    ///
+    /// Welch-type averages over at least 2^18 FFT samples split their segments over up to this
+    /// many scoped threads. Results do not depend on the thread count: partial sums are formed
+    /// over fixed blocks of segments and added in order.
+    pub fn with_threads(threads: usize) -> Self {
         Planner {
             real: RealFftPlanner::new(),
             complex: FftPlanner::new(),
             windows: HashMap::new(),
+            threads: threads.max(1),
         }
+    }
+
+    /// The maximum number of threads this planner lets an analysis use.
+    pub fn threads(&self) -> usize {
+        self.threads
     }
 
     /// The forward real-to-complex FFT of length `n` (unnormalised, `n/2 + 1` outputs).

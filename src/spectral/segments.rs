@@ -100,6 +100,68 @@ pub(crate) enum Combine {
     Median,
 }
 
+/// Segments per partial sum for the mean. Partial sums are added in block order, so the
+/// result does not depend on the number of threads.
+const MEAN_BLOCK: usize = 16;
+
+/// Work (samples through the FFT) below which everything runs on the calling thread.
+const PARALLEL_MIN_WORK: usize = 1 << 18;
+
+/// Runs `f(engine, spectrum_buffer, segment, block_out)` for every segment, where blocks of
+/// `segs_per_block` consecutive segments share one `block_len` slice of `out`. Blocks are
+/// spread over up to `planner.threads()` scoped threads, each with its own buffers (allocated
+/// once per call and thread, never per segment).
+#[allow(clippy::too_many_arguments)]
+fn for_each_block<F>(
+    planner: &mut Planner,
+    layout: SegmentLayout,
+    window: Window,
+    detrend: Detrend,
+    out: &mut [f64],
+    block_len: usize,
+    segs_per_block: usize,
+    f: F,
+) where
+    F: Fn(&mut SegmentFft, &mut [Complex<f64>], usize, &mut [f64]) + Sync,
+{
+    let n = layout.n_segments;
+    let n_blocks = n.div_ceil(segs_per_block);
+    let work = layout.nfft * n;
+    let threads = if work < PARALLEL_MIN_WORK {
+        1
+    } else {
+        planner.threads().min(n_blocks).max(1)
+    };
+    let nb = layout.n_bins();
+    let run_blocks = |eng: &mut SegmentFft, first_block: usize, chunk: &mut [f64]| {
+        let mut spec = vec![Complex::new(0.0, 0.0); 2 * nb];
+        for (i, block) in chunk.chunks_mut(block_len).enumerate() {
+            let b = first_block + i;
+            for s in b * segs_per_block..((b + 1) * segs_per_block).min(n) {
+                f(eng, &mut spec, s, block);
+            }
+        }
+    };
+    let mut engines: Vec<SegmentFft> = (0..threads)
+        .map(|_| SegmentFft::new(planner, layout, window, detrend))
+        .collect();
+    if threads == 1 {
+        run_blocks(&mut engines[0], 0, out);
+        return;
+    }
+    let per_thread = n_blocks.div_ceil(threads);
+    std::thread::scope(|scope| {
+        for (t, (chunk, mut eng)) in out
+            .chunks_mut(per_thread * block_len)
+            .zip(engines.drain(..))
+            .enumerate()
+        {
+            let run_blocks = &run_blocks;
+            scope.spawn(move || run_blocks(&mut eng, t * per_thread, chunk));
+        }
+    });
+}
+
 /// Mean or median over segments of `|X_s[k]|²` (unscaled).
 pub(crate) fn power(
     planner: &mut Planner,
@@ -110,30 +172,43 @@ pub(crate) fn power(
     combine: Combine,
 ) -> Vec<f64> {
     let nb = layout.n_bins();
-    let mut eng = SegmentFft::new(planner, layout, window, detrend);
-    let mut spec = vec![Complex::new(0.0, 0.0); nb];
+    let n = layout.n_segments;
+    let accumulate =
+        |eng: &mut SegmentFft, spec: &mut [Complex<f64>], s: usize, out: &mut [f64]| {
+            let spec = &mut spec[..nb];
+            eng.run(x, s, spec);
+            for (a, z) in out.iter_mut().zip(spec.iter()) {
+                *a += z.norm_sqr();
+            }
+        };
     match combine {
         Combine::Mean => {
+            let blocks = n.div_ceil(MEAN_BLOCK);
+            let mut partial = vec![0.0; blocks * nb];
+            for_each_block(
+                planner,
+                layout,
+                window,
+                detrend,
+                &mut partial,
+                nb,
+                MEAN_BLOCK,
+                accumulate,
+            );
             let mut acc = vec![0.0; nb];
-            for s in 0..layout.n_segments {
-                eng.run(x, s, &mut spec);
-                for (a, z) in acc.iter_mut().zip(&spec) {
-                    *a += z.norm_sqr();
-                }
+            for block in partial.chunks(nb) {
+                acc.iter_mut().zip(block).for_each(|(a, b)| *a += b);
             }
-            let inv = 1.0 / layout.n_segments as f64;
+            let inv = 1.0 / n as f64;
             acc.iter_mut().for_each(|a| *a *= inv);
             acc
         }
         Combine::Median => {
-            let mut all = vec![0.0; nb * layout.n_segments];
-            for s in 0..layout.n_segments {
-                eng.run(x, s, &mut spec);
-                for (a, z) in all[s * nb..(s + 1) * nb].iter_mut().zip(&spec) {
-                    *a = z.norm_sqr();
-                }
-            }
-            column_medians(&all, nb, layout.n_segments)
+            let mut all = vec![0.0; nb * n];
+            for_each_block(
+                planner, layout, window, detrend, &mut all, nb, 1, accumulate,
+            );
+            column_medians(&all, nb, 0, nb, n)
         }
     }
 }
@@ -150,35 +225,57 @@ pub(crate) fn cross(
     combine: Combine,
 ) -> Vec<Complex<f64>> {
     let nb = layout.n_bins();
-    let mut eng = SegmentFft::new(planner, layout, window, detrend);
-    let mut sx = vec![Complex::new(0.0, 0.0); nb];
-    let mut sy = sx.clone();
     let n = layout.n_segments;
-    let (mut re, mut im) = match combine {
-        Combine::Mean => (vec![0.0; nb], vec![0.0; nb]),
-        Combine::Median => (vec![0.0; nb * n], vec![0.0; nb * n]),
-    };
-    for s in 0..n {
-        eng.run(x, s, &mut sx);
-        eng.run(y, s, &mut sy);
-        let off = if combine == Combine::Mean { 0 } else { s * nb };
-        for k in 0..nb {
-            let p = sx[k].conj() * sy[k];
-            re[off + k] += p.re;
-            im[off + k] += p.im;
-        }
-    }
+    // Each block holds nb real parts followed by nb imaginary parts.
+    let accumulate =
+        |eng: &mut SegmentFft, spec: &mut [Complex<f64>], s: usize, out: &mut [f64]| {
+            let (sx, sy) = spec.split_at_mut(nb);
+            eng.run(x, s, sx);
+            eng.run(y, s, sy);
+            let (re, im) = out.split_at_mut(nb);
+            for k in 0..nb {
+                let p = sx[k].conj() * sy[k];
+                re[k] += p.re;
+                im[k] += p.im;
+            }
+        };
     match combine {
         Combine::Mean => {
+            let blocks = n.div_ceil(MEAN_BLOCK);
+            let mut partial = vec![0.0; blocks * 2 * nb];
+            for_each_block(
+                planner,
+                layout,
+                window,
+                detrend,
+                &mut partial,
+                2 * nb,
+                MEAN_BLOCK,
+                accumulate,
+            );
+            let mut acc = vec![0.0; 2 * nb];
+            for block in partial.chunks(2 * nb) {
+                acc.iter_mut().zip(block).for_each(|(a, b)| *a += b);
+            }
             let inv = 1.0 / n as f64;
-            re.iter()
-                .zip(&im)
-                .map(|(r, i)| Complex::new(r * inv, i * inv))
+            (0..nb)
+                .map(|k| Complex::new(acc[k] * inv, acc[nb + k] * inv))
                 .collect()
         }
         Combine::Median => {
-            let mr = column_medians(&re, nb, n);
-            let mi = column_medians(&im, nb, n);
+            let mut all = vec![0.0; 2 * nb * n];
+            for_each_block(
+                planner,
+                layout,
+                window,
+                detrend,
+                &mut all,
+                2 * nb,
+                1,
+                accumulate,
+            );
+            let mr = column_medians(&all, 2 * nb, 0, nb, n);
+            let mi = column_medians(&all, 2 * nb, nb, nb, n);
             mr.into_iter()
                 .zip(mi)
                 .map(|(r, i)| Complex::new(r, i))
@@ -187,14 +284,14 @@ pub(crate) fn cross(
     }
 }
 
-/// Median of each column of a row-major `rows × nb` matrix (numpy: the mean of the two middle
-/// values for an even count).
-fn column_medians(all: &[f64], nb: usize, rows: usize) -> Vec<f64> {
+/// Median of columns `offset .. offset + nb` of a row-major matrix with `rows` rows of
+/// `stride` values (numpy: the mean of the two middle values for an even count).
+fn column_medians(all: &[f64], stride: usize, offset: usize, nb: usize, rows: usize) -> Vec<f64> {
     let mut col = vec![0.0; rows];
-    (0..nb)
+    (offset..offset + nb)
         .map(|k| {
             for (r, c) in col.iter_mut().enumerate() {
-                *c = all[r * nb + k];
+                *c = all[r * stride + k];
             }
             col.sort_unstable_by(f64::total_cmp);
             if rows % 2 == 1 {
@@ -253,7 +350,8 @@ mod tests {
     #[test]
     fn column_medians_even_and_odd() {
         let m = [3.0, 10.0, 1.0, 20.0, 2.0, 30.0, 4.0, 40.0];
-        assert_eq!(column_medians(&m, 2, 4), vec![2.5, 25.0]);
-        assert_eq!(column_medians(&m[..6], 2, 3), vec![2.0, 20.0]);
+        assert_eq!(column_medians(&m, 2, 0, 2, 4), vec![2.5, 25.0]);
+        assert_eq!(column_medians(&m, 2, 1, 1, 4), vec![25.0]);
+        assert_eq!(column_medians(&m[..6], 2, 0, 2, 3), vec![2.0, 20.0]);
     }
 }
