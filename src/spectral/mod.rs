@@ -11,7 +11,9 @@
 //!   Unlike scipy, `nperseg > len(x)` is an error rather than a warning, and `csd` refuses
 //!   inputs of different lengths.
 //! * Every FFT-using function has a `*_with(&mut Planner, …)` form that reuses plans, windows
-//!   and buffers; the plain form makes a temporary [`Planner`].
+//!   and buffers; the plain form makes a temporary [`Planner`]. Large Welch-type averages
+//!   spread segments over [`Planner::threads`] scoped threads (results independent of the
+//!   thread count); use [`Planner::with_threads`]`(1)` to stay on the calling thread.
 //!
 //! ## For scipy users
 //!
