@@ -364,7 +364,7 @@ impl Gearbox {
                     check_angles(s, p.planets, &p.planet_angles_deg)?;
                     if p.planet_angles_deg.is_none() {
                         need(
-                            (p.sun + p.ring) % p.planets == 0,
+                            (p.sun + p.ring).is_multiple_of(p.planets),
                             format!("stage {s} `planets`"),
                             format!(
                                 "{} planets cannot be equally spaced: (sun + ring)/N = {}/{} is not an integer \
@@ -401,7 +401,7 @@ impl Gearbox {
                     check_angles(s, p.planets, &p.planet_angles_deg)?;
                     if p.planet_angles_deg.is_none() {
                         need(
-                            (p.ring - p.sun) % p.planets == 0,
+                            (p.ring - p.sun).is_multiple_of(p.planets),
                             format!("stage {s} `planets`"),
                             format!(
                                 "{} planet pairs cannot be equally spaced: (ring - sun)/N = {}/{} is not an integer",

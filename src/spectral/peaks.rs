@@ -98,7 +98,7 @@ pub fn find_peaks(spectrum: &Spectrum, n: usize, band: Option<(f64, f64)>) -> Ve
         }
     }
 
-    accepted
+    let mut peaks: Vec<Peak> = accepted
         .into_iter()
         .map(|k| {
             let (delta, amp) = if spectrum.kind == SpectrumKind::Coherence || k == 0 || k + 1 == len
@@ -120,7 +120,10 @@ pub fn find_peaks(spectrum: &Spectrum, n: usize, band: Option<(f64, f64)>) -> Ve
                 raw: spectrum.values[k],
             }
         })
-        .collect()
+        .collect();
+    // Report strongest first by the corrected amplitude (selection above uses raw bins).
+    peaks.sort_by(|p, q| q.amplitude.total_cmp(&p.amplitude));
+    peaks
 }
 
 /// Spectrum bins per window bin (`nfft / nperseg` for a zero-padded FFT, 1 without padding).

@@ -1,0 +1,256 @@
+//! End-to-end tests of the `gearscope` binary: exit statuses, one-line causes, JSON output,
+//! and atomic `--out` files. Expected numbers come from oracles.md, never from the binary.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_gearscope"))
+}
+
+fn fixture(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("fixtures")
+        .join(rel)
+}
+
+fn run(args: &[&str]) -> Output {
+    bin().args(args).output().expect("binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// A bad-input case must exit 2 with a single-line cause that mentions `needle`.
+fn assert_bad_input(args: &[&str], needle: &str) {
+    let o = run(args);
+    let e = stderr(&o);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "args {args:?}: status {:?}, stderr: {e}",
+        o.status
+    );
+    assert!(
+        e.contains(needle),
+        "args {args:?}: stderr `{e}` should mention `{needle}`"
+    );
+    assert_eq!(
+        e.trim_end().lines().count(),
+        1,
+        "one-line cause expected, got: {e}"
+    );
+    assert!(!e.contains("panicked"), "{e}");
+}
+
+#[test]
+fn kinematics_json_reproduces_g2() {
+    let o = run(&[
+        "kinematics",
+        "--gearbox",
+        "dds",
+        "--rpm",
+        "2400",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let p = &v["stages"][2];
+    assert_eq!(p["kind"], "planetary");
+    let close = |x: &serde_json::Value, want: f64| (x.as_f64().unwrap() / want - 1.0).abs() < 1e-4;
+    assert!(close(&p["mesh_hz"], 101.5), "{p}");
+    assert!(close(&p["carrier_hz"], 1.015), "{p}");
+    assert!(close(&p["sun_fault_hz"], 14.5), "{p}");
+    assert!(close(&v["stages"][0]["mesh_hz"], 1160.0));
+}
+
+#[test]
+fn kinematics_text_lists_bearing_frequencies() {
+    let o = run(&["kinematics", "--gearbox", "6205", "--rpm", "1797"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = stdout(&o);
+    // oracles.md D1, to the printed precision.
+    for want in ["107.364", "162.186", "11.929", "70.58"] {
+        assert!(s.contains(want), "missing {want} in\n{s}");
+    }
+}
+
+#[test]
+fn gearbox_show_round_trips_through_a_file() {
+    let o = run(&["gearbox", "show", "xiao2020"]);
+    assert!(o.status.success());
+    let dir = std::env::temp_dir().join(format!("gearscope-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("xiao.toml");
+    std::fs::write(&f, &o.stdout).unwrap();
+    let o2 = run(&[
+        "kinematics",
+        "--gearbox",
+        f.to_str().unwrap(),
+        "--rpm",
+        "1000",
+        "--format",
+        "json",
+    ]);
+    assert!(o2.status.success(), "{}", stderr(&o2));
+    let v: serde_json::Value = serde_json::from_slice(&o2.stdout).unwrap();
+    assert!((v["stages"][0]["mesh_hz"].as_f64().unwrap() / 334.68 - 1.0).abs() < 1e-4);
+    let list = stdout(&run(&["gearbox", "list"]));
+    for p in [
+        "xiao2020",
+        "dds",
+        "helicopter",
+        "two-speed",
+        "lin-parker-1999",
+        "6205",
+    ] {
+        assert!(list.contains(p), "{list}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn unknown_preset_exits_2() {
+    assert_bad_input(
+        &["kinematics", "--gearbox", "nonesuch", "--rpm", "1000"],
+        "nonesuch",
+    );
+}
+
+#[test]
+fn bad_rpm_exits_2() {
+    assert_bad_input(&["kinematics", "--gearbox", "dds", "--rpm", "0"], "rpm");
+}
+
+#[test]
+fn usage_error_exits_2() {
+    let o = run(&["kinematics", "--rpm", "1000"]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = run(&["no-such-command"]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn empty_file_exits_2() {
+    assert_bad_input(
+        &["info", fixture("io/empty.csv").to_str().unwrap()],
+        "empty.csv",
+    );
+}
+
+#[test]
+fn header_only_csv_exits_2() {
+    assert_bad_input(
+        &["info", fixture("io/header_only.csv").to_str().unwrap()],
+        "header_only.csv",
+    );
+}
+
+#[test]
+fn truncated_wav_exits_2() {
+    assert_bad_input(
+        &["info", fixture("io/truncated.wav").to_str().unwrap()],
+        "truncated.wav",
+    );
+}
+
+#[test]
+fn nan_cell_exits_2_naming_the_sample() {
+    assert_bad_input(
+        &["info", fixture("io/nan_cell.csv").to_str().unwrap()],
+        "not finite",
+    );
+}
+
+#[test]
+fn ragged_rows_exit_2() {
+    assert_bad_input(
+        &["info", fixture("io/ragged.csv").to_str().unwrap()],
+        "ragged.csv",
+    );
+}
+
+#[test]
+fn missing_fs_exits_2() {
+    assert_bad_input(
+        &["spectrum", fixture("io/no_header.tsv").to_str().unwrap()],
+        "--fs",
+    );
+}
+
+#[test]
+fn channel_out_of_range_exits_2() {
+    assert_bad_input(
+        &[
+            "spectrum",
+            fixture("demo/xiao2020_healthy.wav").to_str().unwrap(),
+            "--channel",
+            "7",
+        ],
+        "channel",
+    );
+}
+
+#[test]
+fn missing_file_exits_2() {
+    assert_bad_input(&["info", "/nonexistent/recording.wav"], "recording.wav");
+}
+
+/// The demo fixture's lines (fixtures/README.md, from the McFadden–Smith model): the spectrum
+/// pipeline (WAV → Hann amplitude spectrum → kernel-fitted peaks) must find 339.394 Hz with
+/// amplitude 0.75 and no line at fm = 334.680 Hz.
+#[test]
+fn demo_spectrum_shows_the_planetary_line_pattern() {
+    let f = fixture("demo/xiao2020_healthy.wav");
+    let o = run(&[
+        "spectrum",
+        f.to_str().unwrap(),
+        "--gearbox",
+        "xiao2020",
+        "--rpm",
+        "1000",
+        "--cursors",
+        "--band",
+        "300:380",
+        "--peaks",
+        "2",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let p0 = &v["peaks"][0];
+    let p1 = &v["peaks"][1];
+    let fc = 1000.0 / 60.0 * 28.0 / 99.0;
+    assert!(
+        (p0["frequency"].as_f64().unwrap() - 72.0 * fc).abs() < 0.01,
+        "{p0}"
+    );
+    assert!(
+        (p0["amplitude"].as_f64().unwrap() / 0.75 - 1.0).abs() < 0.02,
+        "{p0}"
+    );
+    assert!(
+        (p1["frequency"].as_f64().unwrap() - 69.0 * fc).abs() < 0.01,
+        "{p1}"
+    );
+    assert!(
+        (p1["amplitude"].as_f64().unwrap() / 0.1875 - 1.0).abs() < 0.03,
+        "{p1}"
+    );
+    // The fm cursor finds no line of comparable size: fm is suppressed.
+    let fm = v["cursors"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["label"] == "fm1")
+        .expect("fm1 cursor");
+    let a = fm["amplitude"].as_f64().unwrap_or(0.0);
+    assert!(a < 0.02, "fm must be absent, found {fm}");
+}
