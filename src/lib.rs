@@ -14,7 +14,8 @@
 //! | [`io`] | readers (WAV, CSV/TSV, MATLAB v5) into a multi-channel [`io::Recording`]; atomic writers | foundation |
 //! | [`gearbox`] | gearbox descriptions (TOML), presets, kinematics, bearing frequencies | foundation |
 //! | [`spectral`] | windows, FFT planner, amplitude spectrum, PSD, `welch`, zoom spectrum, peaks | foundation |
-//! | `sim` | lumped-parameter simulator: mesh stiffness, bearings, planetary dynamics | planned (issue 3) |
+//! | [`linalg`] | dense linear algebra (generalized symmetric eigenproblem) over nalgebra | foundation |
+//! | [`sim`] | lumped-parameter simulator: planetary model and modes; mesh stiffness, bearings, dynamics | in progress (issue 3) |
 //! | `order`, `tsa`, `indicators` | tach, order tracking, time-synchronous averaging, FM4/NA4… | planned (issue 4) |
 //! | `sideband`, `envelope` | sideband families, planetary line model, SER, envelope, kurtogram | planned (issue 5) |
 //! | `sysid` | MISO ARX, order selection, Tustin d2c/c2d, path responses | planned (issue 6) |
@@ -35,7 +36,9 @@
 pub mod error;
 pub mod gearbox;
 pub mod io;
+pub mod linalg;
 pub mod signal;
+pub mod sim;
 pub mod spectral;
 pub mod units;
 

@@ -39,6 +39,35 @@
 //! name = "input DE"        # optional
 //! ```
 //!
+//! A planetary stage may carry an optional `[stage.lumped]` table with the lumped parameters
+//! of the dynamic model (`crate::sim::planetary::PlanetaryParams::from_gearbox`); every key is
+//! optional and a missing one gets a documented geometric default there. Rotations are in
+//! translational units u = r·θ (r = base radius; carrier: planet-centre radius a).
+//!
+//! | key | unit | meaning | range |
+//! |---|---|---|---|
+//! | `sun_mass_kg`, `planet_mass_kg`, `ring_mass_kg`, `carrier_mass_kg` | kg | mass (planet: each) | > 0 |
+//! | `sun_inertia_kg`, `planet_inertia_kg`, `ring_inertia_kg`, `carrier_inertia_kg` | kg | I/r² | > 0 |
+//! | `sun_base_diameter_mm`, `planet_base_diameter_mm`, `ring_base_diameter_mm` | mm | base-circle diameter | > 0 |
+//! | `carrier_diameter_mm` | mm | planet-centre circle diameter 2a | > 0 |
+//! | `sun_bearing_n_per_m`, `ring_bearing_n_per_m`, `carrier_bearing_n_per_m` | N/m | translational support, k_x = k_y | ≥ 0 |
+//! | `planet_bearing_n_per_m` | N/m | planet bearing k_p (radial = tangential) | ≥ 0 |
+//! | `sun_torsional_n_per_m`, `ring_torsional_n_per_m`, `carrier_torsional_n_per_m` | N/m | torsional k_u (u = rθ); 0 = free | ≥ 0 |
+//! | `sun_mesh_n_per_m`, `ring_mesh_n_per_m` | N/m | mean mesh stiffness k_sp, k_rp | > 0 |
+//!
+//! ```toml
+//! [[stage]]
+//! kind = "planetary"
+//! sun = 26
+//! planet = 34
+//! ring = 94
+//! planets = 3
+//! [stage.lumped]          # belongs to the [[stage]] above
+//! sun_mass_kg = 0.4
+//! sun_inertia_kg = 0.39
+//! sun_mesh_n_per_m = 5e8
+//! ```
+//!
 //! Unknown keys are rejected (a typo must not silently become a default).
 //!
 //! Validation ([`Gearbox::validate`], run by every constructor) rejects what cannot be built:
@@ -133,6 +162,127 @@ pub struct PlanetaryStage {
     /// Face width, mm (optional).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub face_width_mm: Option<f64>,
+    /// Lumped-parameter values for the dynamic model (`[stage.lumped]`, optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lumped: Option<Box<Lumped>>,
+}
+
+/// The optional `[stage.lumped]` table of a planetary stage: lumped-parameter values for the
+/// translational–torsional model (`crate::sim::planetary`). Every key is optional; a missing
+/// one gets the geometric default documented at `PlanetaryParams::from_gearbox`. Rotations
+/// are in translational units u = r·θ (r = base radius; carrier: planet-centre radius), so
+/// inertias are I/r² in kg and torsional stiffnesses are in N/m. See the module docs for the
+/// list of keys.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Lumped {
+    /// Sun mass, kg (> 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sun_mass_kg: Option<f64>,
+    /// Planet mass (each), kg (> 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub planet_mass_kg: Option<f64>,
+    /// Ring mass, kg (> 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ring_mass_kg: Option<f64>,
+    /// Carrier mass, kg (> 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub carrier_mass_kg: Option<f64>,
+    /// Sun I/r_b², kg (> 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sun_inertia_kg: Option<f64>,
+    /// Planet I/r_b², kg (> 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub planet_inertia_kg: Option<f64>,
+    /// Ring I/r_b², kg (> 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ring_inertia_kg: Option<f64>,
+    /// Carrier I/a², kg (> 0; a = planet-centre radius).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub carrier_inertia_kg: Option<f64>,
+    /// Sun base-circle diameter, mm (> 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sun_base_diameter_mm: Option<f64>,
+    /// Planet base-circle diameter, mm (> 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub planet_base_diameter_mm: Option<f64>,
+    /// Ring base-circle diameter, mm (> 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ring_base_diameter_mm: Option<f64>,
+    /// Carrier planet-centre circle diameter 2a, mm (> 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub carrier_diameter_mm: Option<f64>,
+    /// Sun bearing stiffness, x = y, N/m (≥ 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sun_bearing_n_per_m: Option<f64>,
+    /// Ring support stiffness, x = y, N/m (≥ 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ring_bearing_n_per_m: Option<f64>,
+    /// Carrier bearing stiffness, x = y, N/m (≥ 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub carrier_bearing_n_per_m: Option<f64>,
+    /// Planet bearing stiffness k_p, radial = tangential, N/m (≥ 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub planet_bearing_n_per_m: Option<f64>,
+    /// Sun torsional stiffness k_su (u = rθ), N/m (≥ 0; 0 = free).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sun_torsional_n_per_m: Option<f64>,
+    /// Ring torsional stiffness k_ru (u = rθ), N/m (≥ 0; 0 = free).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ring_torsional_n_per_m: Option<f64>,
+    /// Carrier torsional stiffness k_cu (u = aθ), N/m (≥ 0; 0 = free).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub carrier_torsional_n_per_m: Option<f64>,
+    /// Mean sun–planet mesh stiffness k_sp, N/m (> 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sun_mesh_n_per_m: Option<f64>,
+    /// Mean ring–planet mesh stiffness k_rp, N/m (> 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ring_mesh_n_per_m: Option<f64>,
+}
+
+impl Lumped {
+    /// `(key, value, zero allowed)` for every key that is set.
+    fn entries(&self) -> Vec<(&'static str, f64, bool)> {
+        let all = [
+            ("sun_mass_kg", self.sun_mass_kg, false),
+            ("planet_mass_kg", self.planet_mass_kg, false),
+            ("ring_mass_kg", self.ring_mass_kg, false),
+            ("carrier_mass_kg", self.carrier_mass_kg, false),
+            ("sun_inertia_kg", self.sun_inertia_kg, false),
+            ("planet_inertia_kg", self.planet_inertia_kg, false),
+            ("ring_inertia_kg", self.ring_inertia_kg, false),
+            ("carrier_inertia_kg", self.carrier_inertia_kg, false),
+            ("sun_base_diameter_mm", self.sun_base_diameter_mm, false),
+            (
+                "planet_base_diameter_mm",
+                self.planet_base_diameter_mm,
+                false,
+            ),
+            ("ring_base_diameter_mm", self.ring_base_diameter_mm, false),
+            ("carrier_diameter_mm", self.carrier_diameter_mm, false),
+            ("sun_bearing_n_per_m", self.sun_bearing_n_per_m, true),
+            ("ring_bearing_n_per_m", self.ring_bearing_n_per_m, true),
+            (
+                "carrier_bearing_n_per_m",
+                self.carrier_bearing_n_per_m,
+                true,
+            ),
+            ("planet_bearing_n_per_m", self.planet_bearing_n_per_m, true),
+            ("sun_torsional_n_per_m", self.sun_torsional_n_per_m, true),
+            ("ring_torsional_n_per_m", self.ring_torsional_n_per_m, true),
+            (
+                "carrier_torsional_n_per_m",
+                self.carrier_torsional_n_per_m,
+                true,
+            ),
+            ("sun_mesh_n_per_m", self.sun_mesh_n_per_m, false),
+            ("ring_mesh_n_per_m", self.ring_mesh_n_per_m, false),
+        ];
+        all.into_iter()
+            .filter_map(|(k, v, z)| v.map(|v| (k, v, z)))
+            .collect()
+    }
 }
 
 /// A double-planet stage: sun → inner planet → outer planet → ring, `planets` pairs.
@@ -378,6 +528,19 @@ impl Gearbox {
                     check_positive(s, "module_mm", p.module_mm)?;
                     check_positive(s, "face_width_mm", p.face_width_mm)?;
                     check_pressure_angle(s, p.pressure_angle_deg)?;
+                    if let Some(l) = &p.lumped {
+                        for (key, v, zero_ok) in l.entries() {
+                            let ok = v.is_finite() && (v > 0.0 || (zero_ok && v == 0.0));
+                            need(
+                                ok,
+                                format!("stage {s} lumped `{key}`"),
+                                format!(
+                                    "must be finite and {} 0, got {v}",
+                                    if zero_ok { ">=" } else { ">" }
+                                ),
+                            )?;
+                        }
+                    }
                 }
                 Stage::DoublePlanetary(p) => {
                     check_teeth(s, "sun", p.sun)?;

@@ -252,7 +252,7 @@ impl PlanetarySet {
             .collect();
         let phasing = if self.unequal {
             Phasing::Unequal
-        } else if self.ring % self.planets == 0 {
+        } else if self.ring.is_multiple_of(self.planets) {
             Phasing::InPhase
         } else {
             Phasing::Sequential

@@ -12,7 +12,8 @@ pub mod presets;
 
 pub use bearing::BearingFrequencies;
 pub use description::{
-    BearingSpec, DoublePlanetaryStage, Gearbox, Member, ParallelStage, PlanetaryStage, Stage,
+    BearingSpec, DoublePlanetaryStage, Gearbox, Lumped, Member, ParallelStage, PlanetaryStage,
+    Stage,
 };
 pub use kinematics::{
     BearingKinematics, Kinematics, Line, ParallelKinematics, Phasing, PlanetRow,

@@ -1,0 +1,7 @@
+//! Lumped-parameter gearbox simulator (table of contents).
+//!
+//! | module | concept |
+//! |---|---|
+//! | [`planetary`] | translational–torsional planetary model: parameters, matrices, modes |
+
+pub mod planetary;
