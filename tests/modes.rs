@@ -436,3 +436,27 @@ fn xiao2020_preset_builds() {
     assert_eq!(m.count(ModeKind::Rotational), 6);
     assert_eq!(m.count(ModeKind::Translational), 6);
 }
+
+/// `[stage.lumped]` values are validated with the key named; unknown keys are rejected.
+#[test]
+fn lumped_table_validation_names_the_key() {
+    use gearscope::gearbox::Gearbox;
+    let base = "name = \"x\"\n[[stage]]\nkind = \"planetary\"\nsun = 26\nplanet = 34\nring = 94\nplanets = 3\n\
+                module_mm = 2.0\n[stage.lumped]\n";
+    for (line, key) in [
+        ("sun_mass_kg = -1.0\n", "sun_mass_kg"),
+        ("ring_mesh_n_per_m = 0.0\n", "ring_mesh_n_per_m"),
+        ("carrier_bearing_n_per_m = nan\n", "carrier_bearing_n_per_m"),
+    ] {
+        let e = Gearbox::from_toml_str(&format!("{base}{line}"), "t")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(key), "`{e}` should name {key}");
+    }
+    let e = Gearbox::from_toml_str(&format!("{base}sun_mas_kg = 1.0\n"), "t").unwrap_err();
+    assert!(e.to_string().contains("sun_mas_kg"), "{e}");
+    // Zero torsional stiffness is allowed (free member).
+    let g = Gearbox::from_toml_str(&format!("{base}sun_torsional_n_per_m = 0.0\n"), "t").unwrap();
+    let p = PlanetaryParams::from_gearbox(&g, 0).unwrap();
+    assert_eq!(p.sun.k_u, 0.0);
+}
