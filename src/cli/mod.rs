@@ -8,6 +8,7 @@ mod common;
 mod gearbox;
 mod info;
 mod kinematics;
+mod modes;
 mod spectrum;
 
 use clap::{Parser, Subcommand};
@@ -44,6 +45,8 @@ enum Command {
     Gearbox(gearbox::GearboxArgs),
     /// Shaft, mesh, planetary and bearing frequencies at a given input speed.
     Kinematics(kinematics::KinematicsArgs),
+    /// Natural frequencies and mode types of a planetary stage (Lin & Parker model).
+    Modes(modes::ModesArgs),
     /// Amplitude spectrum, PSD, Welch or zoom spectrum of one channel, with peaks and cursors.
     Spectrum(Box<spectrum::SpectrumArgs>),
 }
@@ -54,6 +57,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Command::Info(a) => info::run(a, cli.format, out),
         Command::Gearbox(a) => gearbox::run(a, cli.format, out),
         Command::Kinematics(a) => kinematics::run(a, cli.format, out),
+        Command::Modes(a) => modes::run(a, cli.format, out),
         Command::Spectrum(a) => spectrum::run(*a, cli.format, out),
     }
 }
