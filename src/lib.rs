@@ -14,7 +14,7 @@
 //! | [`io`] | readers (WAV, CSV/TSV, MATLAB v5) into a multi-channel [`io::Recording`]; atomic writers | foundation |
 //! | [`gearbox`] | gearbox descriptions (TOML), presets, kinematics, bearing frequencies | foundation |
 //! | [`spectral`] | windows, FFT planner, amplitude spectrum, PSD, `welch`, zoom spectrum, peaks | foundation |
-//! | `sim` | lumped-parameter simulator: mesh stiffness, bearings, planetary dynamics | planned (issue 3) |
+//! | [`sim`] | lumped-parameter simulator: mesh stiffness ([`sim::stiffness`]), bearings, planetary dynamics | mesh stiffness done (issue 3) |
 //! | `order`, `tsa`, `indicators` | tach, order tracking, time-synchronous averaging, FM4/NA4… | planned (issue 4) |
 //! | `sideband`, `envelope` | sideband families, planetary line model, SER, envelope, kurtogram | planned (issue 5) |
 //! | `sysid` | MISO ARX, order selection, Tustin d2c/c2d, path responses | planned (issue 6) |
@@ -36,6 +36,7 @@ pub mod error;
 pub mod gearbox;
 pub mod io;
 pub mod signal;
+pub mod sim;
 pub mod spectral;
 pub mod units;
 
