@@ -181,7 +181,8 @@ fn side_of(pair: &GearPair, member: &str) -> Result<Side> {
 /// ).unwrap();
 /// let k = mesh_stiffness(&pair, &[], 100).unwrap();
 /// assert!((k.contact_ratio - 1.6456).abs() < 1e-3);
-/// assert!(k.mean > 5e8 && k.mean < 1.1e9);
+/// // Fillet foundation on by default: ≈ 3.0e8 N/m (8.87e8 without it, oracle C1 [H]).
+/// assert!(k.mean > 2e8 && k.mean < 4e8);
 /// ```
 pub fn mesh_stiffness(
     pair: &GearPair,
