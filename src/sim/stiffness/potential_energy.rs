@@ -134,6 +134,22 @@ pub fn fillet_compliance(gear: &Gear, material: &Material, face_width_m: f64, t_
         * (l * r * r + m * r + p * (1.0 + q * a1.tan().powi(2)))
 }
 
+/// Validates the faults and drops zero-size ones, so that q = 0 and zero wear reproduce the
+/// healthy integrals exactly (same panels, same nodes).
+fn exact_zero<'a>(
+    state: ToothState<'a>,
+    _gear: &Gear,
+    check: impl Fn(&RootCrack) -> Result<f64>,
+) -> Result<ToothState<'a>> {
+    if let Some(c) = state.crack {
+        check(c)?;
+    }
+    Ok(ToothState {
+        crack: state.crack.filter(|c| c.penetration() > 0.0),
+        wear: state.wear.filter(|w| w.depth_m > 0.0),
+    })
+}
+
 fn thickness_error(gear: &Gear) -> Error {
     Error::invalid(
         "wear depth",
@@ -156,6 +172,9 @@ pub fn external_tooth_compliance(
     state: ToothState<'_>,
     fillet: bool,
 ) -> Result<ToothCompliance> {
+    let state = exact_zero(state, gear, |c| {
+        c.effective_root_half_thickness(gear.base_radius() * gear.half_base_angle().sin())
+    })?;
     if gear.kind != GearKind::External {
         return Err(Error::invalid(
             "gear",
@@ -288,6 +307,9 @@ pub fn internal_tooth_compliance(
     r_c: f64,
     state: ToothState<'_>,
 ) -> Result<ToothCompliance> {
+    let h_root = gear.half_pitch_thickness()
+        + (gear.root_radius() - gear.pitch_radius()) * gear.pressure_angle_rad.tan();
+    let state = exact_zero(state, gear, |c| c.effective_root_half_thickness(h_root))?;
     if gear.kind != GearKind::Internal {
         return Err(Error::invalid(
             "gear",

@@ -56,6 +56,11 @@ impl MeshStiffness {
     pub fn k_at(&self, mesh_phase: f64) -> f64 {
         let n = self.k.len();
         let x = mesh_phase.rem_euclid(self.span_mesh_cycles as f64) * self.samples_per_mesh as f64;
+        let r = x.round();
+        if (x - r).abs() < 1e-9 {
+            // On a sample (up to rounding of the phase): return it exactly.
+            return self.k[(r as usize) % n];
+        }
         let i = (x.floor() as usize).min(n - 1);
         let f = x - i as f64;
         self.k[i] * (1.0 - f) + self.k[(i + 1) % n] * f
