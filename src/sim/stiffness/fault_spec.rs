@@ -162,6 +162,12 @@ impl FromStr for ToothFault {
     }
 }
 
+/// Up to 6 decimals, trailing zeros trimmed (1.8000000000000003 → "1.8").
+fn short(x: f64) -> String {
+    let s = format!("{x:.6}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
 impl fmt::Display for ToothFault {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -172,11 +178,11 @@ impl fmt::Display for ToothFault {
             } => write!(
                 f,
                 "crack:member={member},depth={}mm,angle={}deg,tooth={tooth}",
-                crack.depth_m * 1e3,
-                crack.angle_rad.to_degrees()
+                short(crack.depth_m * 1e3),
+                short(crack.angle_rad.to_degrees())
             ),
             ToothFault::Wear { member, depth_m } => {
-                write!(f, "wear:member={member},depth={}mm", depth_m * 1e3)
+                write!(f, "wear:member={member},depth={}mm", short(depth_m * 1e3))
             }
         }
     }
@@ -204,7 +210,10 @@ mod tests {
             }
             _ => panic!(),
         }
-        assert_eq!(c.to_string().parse::<ToothFault>().unwrap().member(), "sun");
+        assert_eq!(
+            c.to_string(),
+            "crack:member=sun,depth=1.8mm,angle=60deg,tooth=3"
+        );
         let w: ToothFault = "wear:member=planet,depth=200um".parse().unwrap();
         assert_eq!(
             w,
