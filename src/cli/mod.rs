@@ -10,6 +10,7 @@ mod info;
 mod kinematics;
 mod modes;
 mod spectrum;
+mod stiffness;
 
 use clap::{Parser, Subcommand};
 use std::io::Write;
@@ -47,6 +48,8 @@ enum Command {
     Kinematics(kinematics::KinematicsArgs),
     /// Natural frequencies and mode types of a planetary stage (Lin & Parker model).
     Modes(modes::ModesArgs),
+    /// Time-varying mesh stiffness of one mesh (healthy, cracked, worn) vs mesh angle.
+    Stiffness(stiffness::StiffnessArgs),
     /// Amplitude spectrum, PSD, Welch or zoom spectrum of one channel, with peaks and cursors.
     Spectrum(Box<spectrum::SpectrumArgs>),
 }
@@ -58,6 +61,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Command::Gearbox(a) => gearbox::run(a, cli.format, out),
         Command::Kinematics(a) => kinematics::run(a, cli.format, out),
         Command::Modes(a) => modes::run(a, cli.format, out),
+        Command::Stiffness(a) => stiffness::run(a, cli.format, out),
         Command::Spectrum(a) => spectrum::run(*a, cli.format, out),
     }
 }

@@ -53,7 +53,11 @@ struct Report {
 ///
 /// # Errors
 /// Bad gearbox, stage, planet count or carrier speed; a failed eigenproblem; write errors.
-pub fn run(a: ModesArgs, format: super::Format, out: &mut dyn std::io::Write) -> anyhow::Result<()> {
+pub fn run(
+    a: ModesArgs,
+    format: super::Format,
+    out: &mut dyn std::io::Write,
+) -> anyhow::Result<()> {
     let mut g = gearbox::load(&a.gearbox)?;
     if let Some(n) = a.planets {
         g = g.with_planets(n)?;
@@ -108,7 +112,11 @@ pub fn run(a: ModesArgs, format: super::Format, out: &mut dyn std::io::Write) ->
                 "{} stage {}: {} planets, {} DOF, carrier at rest",
                 report.gearbox, report.stage, report.planets, report.dof
             )?;
-            writeln!(out, "{:>12}  {:<14} {:>12}", "frequency_hz", "type", "multiplicity")?;
+            writeln!(
+                out,
+                "{:>12}  {:<14} {:>12}",
+                "frequency_hz", "type", "multiplicity"
+            )?;
             for gr in &report.groups {
                 writeln!(
                     out,
