@@ -1,17 +1,13 @@
 //! End-to-end tests of the `gearscope` binary: exit statuses, one-line causes, JSON output,
 //! and atomic `--out` files. Expected numbers come from oracles.md, never from the binary.
 
-use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+
+mod util;
+use util::{fixture, shared_data};
 
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_gearscope"))
-}
-
-fn fixture(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("fixtures")
-        .join(rel)
 }
 
 fn run(args: &[&str]) -> Output {
@@ -253,4 +249,43 @@ fn demo_spectrum_shows_the_planetary_line_pattern() {
         .expect("fm1 cursor");
     let a = fm["amplitude"].as_f64().unwrap_or(0.0);
     assert!(a < 0.02, "fm must be absent, found {fm}");
+}
+
+/// Issue 2 acceptance: the CWRU inner-race file reads from .mat and its spectrum shows the
+/// shaft line at 1797 r/min = 29.95 Hz (the file's own RPM variable).
+#[test]
+fn cwru_spectrum_shows_the_shaft_line() {
+    let Some(data) = shared_data() else { return };
+    let f = data.join("cwru/IR007_0.mat");
+    let o = run(&[
+        "spectrum",
+        f.to_str().unwrap(),
+        "--channel",
+        "X105_DE_time",
+        "--fs",
+        "12000",
+        "--gearbox",
+        "6205",
+        "--rpm",
+        "1797",
+        "--cursors",
+        "--band",
+        "0:200",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let shaft = v["cursors"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["label"] == "shaft0")
+        .expect("shaft cursor");
+    let found = shaft["found_hz"]
+        .as_f64()
+        .expect("a line near the shaft frequency");
+    // Within the resolution of the 10.1 s record (0.099 Hz bins) plus slip of a few r/min.
+    assert!((found - 29.95).abs() < 0.1, "{shaft}");
+    assert!(shaft["snr_db"].as_f64().unwrap() > 20.0, "{shaft}");
 }

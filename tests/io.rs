@@ -11,6 +11,9 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
+mod util;
+use util::shared_data;
+
 // ---------------------------------------------------------------------------------------
 // helpers
 
@@ -39,9 +42,7 @@ fn csv(content: &str) -> gearscope::Result<Recording> {
 }
 
 fn fixture(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("fixtures/io")
-        .join(name)
+    util::fixture(&format!("io/{name}"))
 }
 
 fn idx(i: usize) -> ChannelSelector {
@@ -58,22 +59,6 @@ fn format_reason(r: gearscope::Result<Recording>) -> String {
         Err(Error::Format { reason, .. }) => reason,
         other => panic!("expected a Format error, got {other:?}"),
     }
-}
-
-/// ../shared/data, or `None` (after saying so) when absent outside CI.
-fn shared_data() -> Option<PathBuf> {
-    let d = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data"));
-    if d.is_dir() {
-        return Some(d);
-    }
-    if std::env::var("CI").as_deref() == Ok("true") {
-        panic!(
-            "CI=true but the shared data directory {} is missing",
-            d.display()
-        );
-    }
-    println!("skipping: ../shared/data not found");
-    None
 }
 
 /// A 64-bit IEEE-float WAV built by hand (hound cannot write one): plain
