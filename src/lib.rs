@@ -14,6 +14,7 @@
 //! | [`io`] | readers (WAV, CSV/TSV, MATLAB v5) into a multi-channel [`io::Recording`]; atomic writers | foundation |
 //! | [`gearbox`] | gearbox descriptions (TOML), presets, kinematics, bearing frequencies | foundation |
 //! | [`spectral`] | windows, FFT planner, amplitude spectrum, PSD, `welch`, zoom spectrum, peaks | foundation |
+//! | [`random`] | seedable xoshiro256** generator for simulated noise | foundation |
 //! | [`linalg`] | dense linear algebra (generalized symmetric eigenproblem) over nalgebra | foundation |
 //! | [`sim`] | lumped-parameter simulator: planetary model and modes ([`sim::planetary`]), mesh stiffness ([`sim::stiffness`]); bearings, dynamics to come | in progress (issue 3) |
 //! | `order`, `tsa`, `indicators` | tach, order tracking, time-synchronous averaging, FM4/NA4… | planned (issue 4) |
@@ -37,6 +38,7 @@ pub mod error;
 pub mod gearbox;
 pub mod io;
 pub mod linalg;
+pub mod random;
 pub mod signal;
 pub mod sim;
 pub mod spectral;

@@ -9,6 +9,7 @@ mod gearbox;
 mod info;
 mod kinematics;
 mod modes;
+mod simulate;
 mod spectrum;
 mod stiffness;
 
@@ -50,6 +51,8 @@ enum Command {
     Modes(modes::ModesArgs),
     /// Time-varying mesh stiffness of one mesh (healthy, cracked, worn) vs mesh angle.
     Stiffness(stiffness::StiffnessArgs),
+    /// Simulate a recording of a (healthy or faulty) planetary gearbox, with ground truth.
+    Simulate(Box<simulate::SimulateArgs>),
     /// Amplitude spectrum, PSD, Welch or zoom spectrum of one channel, with peaks and cursors.
     Spectrum(Box<spectrum::SpectrumArgs>),
 }
@@ -62,6 +65,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Command::Kinematics(a) => kinematics::run(a, cli.format, out),
         Command::Modes(a) => modes::run(a, cli.format, out),
         Command::Stiffness(a) => stiffness::run(a, cli.format, out),
+        Command::Simulate(a) => simulate::run(*a, cli.format, out),
         Command::Spectrum(a) => spectrum::run(*a, cli.format, out),
     }
 }

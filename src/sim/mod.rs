@@ -3,7 +3,15 @@
 //! | module | concept |
 //! |---|---|
 //! | [`planetary`] | translational–torsional planetary model: parameters, matrices, modes |
+//! | [`dynamics`] | time integration (RK4) of the planetary model |
+//! | [`sensor`] | the fixed housing accelerometer: planet-pass window, structural resonance, noise, tach |
+//! | [`simulate`] | a simulated recording with its ground truth |
 //! | [`stiffness`] | time-varying mesh stiffness: potential-energy method, root crack, wear, Fourier and rectangular-wave stiffness |
 
+pub mod dynamics;
 pub mod planetary;
+pub mod sensor;
+pub mod simulate;
 pub mod stiffness;
+
+pub use simulate::{simulate, Fault, GroundTruth, Simulation, SimulationConfig};

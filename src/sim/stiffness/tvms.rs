@@ -54,16 +54,98 @@ impl MeshStiffness {
     /// Stiffness at mesh phase `mesh_phase` (mesh cycles, any real; periodic with
     /// `span_mesh_cycles`), N/m, by linear interpolation of the table. O(1).
     pub fn k_at(&self, mesh_phase: f64) -> f64 {
-        let n = self.k.len();
-        let x = mesh_phase.rem_euclid(self.span_mesh_cycles as f64) * self.samples_per_mesh as f64;
-        let r = x.round();
-        if (x - r).abs() < 1e-9 {
-            // On a sample (up to rounding of the phase): return it exactly.
-            return self.k[(r as usize) % n];
+        self.sample(&self.k, mesh_phase)
+    }
+
+    /// No-load wear separation at mesh phase `mesh_phase` (mesh cycles), m — the
+    /// transmission-error component of wear, interpolated like [`MeshStiffness::k_at`].
+    pub fn wear_separation_at(&self, mesh_phase: f64) -> f64 {
+        self.sample(&self.wear_separation_m, mesh_phase)
+    }
+
+    /// Periodic linear interpolation of a per-sample table. Hot in the time integration:
+    /// written with integer arithmetic only (baseline x86-64 has no floor instruction, and
+    /// `rem_euclid`/`floor` become library calls).
+    fn sample(&self, v: &[f64], mesh_phase: f64) -> f64 {
+        let n = v.len() as i64;
+        let x = mesh_phase * self.samples_per_mesh as f64;
+        let mut i = x as i64; // truncation toward zero
+        if (i as f64) > x {
+            i -= 1; // floor for negative x
         }
-        let i = (x.floor() as usize).min(n - 1);
         let f = x - i as f64;
-        self.k[i] * (1.0 - f) + self.k[(i + 1) % n] * f
+        let i0 = i.rem_euclid(n) as usize;
+        if f < 1e-9 {
+            // On a sample (up to rounding of the phase): return it exactly.
+            return v[i0];
+        }
+        let i1 = if i0 + 1 == v.len() { 0 } else { i0 + 1 };
+        if f > 1.0 - 1e-9 {
+            return v[i1];
+        }
+        v[i0] * (1.0 - f) + v[i1] * f
+    }
+
+    /// The curve with its content above mesh harmonic `max_harmonic` removed, resampled to
+    /// `out_samples_per_mesh` samples per mesh cycle by Fourier (zero-padding) interpolation.
+    /// `k`, `wear_separation_m` and mean/min/max are updated; the pairs/cracked flags are
+    /// re-sampled by nearest neighbour.
+    ///
+    /// Why: the potential-energy curve jumps where the number of pairs in contact changes, so
+    /// its harmonics decay only as 1/n, and linear interpolation of a coarse table adds images
+    /// at multiples of the table rate. A simulated signal sampled at `fs` would fold both back
+    /// into the band (a real acquisition has an analogue anti-alias filter, and real contact
+    /// transitions are smoothed by tooth deflection and tip relief). Truncating below the
+    /// output Nyquist frequency and interpolating a fine, band-limited table removes them at the
+    /// source. The table itself carries at most `samples_per_mesh/2 − 1` harmonics.
+    ///
+    /// ```text
+    /// K[m] = Σ_i k[i] e^{−j2πmi/L},  L = span·spm;  keep |m| ≤ H·span,  H = min(max_harmonic, spm/2 − 1)
+    /// k'[i'] = (1/L) Σ_m K[m] e^{+j2πmi'/L'},  L' = span·out_spm
+    /// ```
+    pub fn band_limited(&self, max_harmonic: f64, out_samples_per_mesh: usize) -> MeshStiffness {
+        use rustfft::num_complex::Complex;
+        let span = self.span_mesh_cycles;
+        let h = max_harmonic
+            .min(self.samples_per_mesh as f64 / 2.0 - 1.0)
+            .max(0.0);
+        let keep = (h * span as f64).floor() as usize;
+        let out_spm = out_samples_per_mesh.max(self.samples_per_mesh);
+        let (n, n_out) = (self.k.len(), span * out_spm);
+        let mut planner = crate::spectral::Planner::new();
+        let mut resample = |v: &[f64]| -> Vec<f64> {
+            let mut buf: Vec<Complex<f64>> = v.iter().map(|&x| Complex::new(x, 0.0)).collect();
+            planner.complex_forward(n).process(&mut buf);
+            let mut out = vec![Complex::new(0.0, 0.0); n_out];
+            for m in 0..=keep.min(n / 2) {
+                out[m] = buf[m];
+                if m > 0 {
+                    out[n_out - m] = buf[n - m];
+                }
+            }
+            planner.complex_inverse(n_out).process(&mut out);
+            out.iter().map(|c| c.re / n as f64).collect()
+        };
+        let mut out = self.clone();
+        out.k = resample(&self.k);
+        out.wear_separation_m = if self.wear_separation_m.iter().any(|&w| w != 0.0) {
+            resample(&self.wear_separation_m)
+        } else {
+            vec![0.0; n_out]
+        };
+        let nearest = |i: usize| (i * self.samples_per_mesh + out_spm / 2) / out_spm % n;
+        out.pairs_in_contact = (0..n_out)
+            .map(|i| self.pairs_in_contact[nearest(i)])
+            .collect();
+        out.cracked_in_contact = (0..n_out)
+            .map(|i| self.cracked_in_contact[nearest(i)])
+            .collect();
+        out.angle_mesh_cycles = (0..n_out).map(|i| i as f64 / out_spm as f64).collect();
+        out.samples_per_mesh = out_spm;
+        out.min = out.k.iter().cloned().fold(f64::INFINITY, f64::min);
+        out.max = out.k.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        out.mean = out.k.iter().sum::<f64>() / n_out as f64;
+        out
     }
 
     /// Mean transverse backlash increase from wear over the curve, m (C5):

@@ -1,0 +1,295 @@
+//! Simulator acceptance (issue 3): the spectra of simulated recordings against the line rules
+//! of oracles.md B2/B3/G, the seed papers' numbers (DIGEST §1, §3) and the documented effect of
+//! every fault. Expected values come from the oracles and the kinematics, never from a
+//! previous run of the simulator.
+
+use gearscope::gearbox::preset;
+use gearscope::sim::{simulate, Fault, Simulation, SimulationConfig};
+use gearscope::spectral::{amplitude_spectrum, AmplitudeScaling, Spectrum, Window};
+
+fn run(
+    name: &str,
+    rpm: f64,
+    torque: f64,
+    duration: f64,
+    faults: &[&str],
+    outputs: &[&str],
+) -> Simulation {
+    let mut cfg = SimulationConfig::new(preset(name).unwrap());
+    cfg.rpm = rpm;
+    cfg.torque_nm = torque;
+    cfg.duration_s = duration;
+    cfg.fs = 20_480.0;
+    cfg.faults = faults.iter().map(|f| f.parse::<Fault>().unwrap()).collect();
+    cfg.outputs = outputs.iter().map(|s| s.to_string()).collect();
+    simulate(&cfg, &mut |_| {}).unwrap()
+}
+
+fn spectrum(x: &[f64], fs: f64) -> Spectrum {
+    let mean = x.iter().sum::<f64>() / x.len() as f64;
+    let x: Vec<f64> = x.iter().map(|v| v - mean).collect();
+    amplitude_spectrum(&x, fs, Window::Hann, AmplitudeScaling::Peak).unwrap()
+}
+
+/// Largest bin within ±`tol` Hz of `f`.
+fn line(s: &Spectrum, f: f64, tol: f64) -> f64 {
+    let (_, v) = s.band(f - tol, f + tol);
+    v.iter().cloned().fold(0.0, f64::max)
+}
+
+fn xiao_fc() -> f64 {
+    1000.0 / 60.0 * 28.0 / 99.0
+}
+
+/// oracles.md B3/G1: xiao2020 (Zr = 71, N = 3, sequential phasing) at 1000 r/min: the line
+/// at fm + fc = 339.394 Hz is at least 10× the line at fm = 334.680 Hz; every line near fm is
+/// a multiple of N·fc.
+#[test]
+fn xiao2020_healthy_follows_the_fixed_sensor_rule() {
+    let sim = run("xiao2020", 1000.0, 30.0, 4.0, &[], &[]);
+    let s = spectrum(&sim.channels[0], 20_480.0);
+    let fc = xiao_fc();
+    let top = line(&s, 72.0 * fc, 0.3);
+    let fm = line(&s, 71.0 * fc, 0.3);
+    assert!(top >= 10.0 * fm, "fm+fc {top:e} vs fm {fm:e}");
+    // Forbidden lines (71+k)·fc with 3 ∤ (71+k), k = −4…4, are ≥ 100× below the top line.
+    for k in -4i32..=4 {
+        if (71 + k) % 3 != 0 {
+            let a = line(&s, (71 + k) as f64 * fc, 0.3);
+            assert!(a < 1e-2 * top, "k = {k}: {a:e} vs {top:e}");
+        }
+    }
+    // Mean mesh force per planet = T/(N r_bs) = 30/(3 × 0.0296) = 337.84 N (static equilibrium).
+    let f = sim.truth.mean_mesh_force_n[0];
+    assert!((f / (30.0 / (3.0 * 0.0296)) - 1.0).abs() < 0.01, "{f}");
+}
+
+/// oracles.md B3/G2: dds (Zr = 100, N = 4, in phase): fm = 101.5 Hz is present with
+/// symmetric ±N·fc = ±4.06 Hz sidebands, and ±fc lines are absent.
+#[test]
+fn dds_in_phase_meshes_keep_fm_with_planet_pass_sidebands() {
+    let sim = run("dds", 2400.0, 5.0, 8.0, &[], &[]);
+    let s = spectrum(&sim.channels[0], 20_480.0);
+    let (fm, fc) = (101.5, 1.015);
+    let a0 = line(&s, fm, 0.1);
+    let (lo, hi) = (line(&s, fm - 4.0 * fc, 0.1), line(&s, fm + 4.0 * fc, 0.1));
+    assert!(
+        lo > 1e-2 * a0 && hi > 1e-2 * a0,
+        "sidebands {lo:e} {hi:e} vs fm {a0:e}"
+    );
+    assert!(
+        (lo / hi - 1.0).abs() < 0.05,
+        "in-phase sidebands are symmetric: {lo:e} {hi:e}"
+    );
+    for k in [1.0, 2.0, 3.0] {
+        let a = line(&s, fm + k * fc, 0.1).max(line(&s, fm - k * fc, 0.1));
+        assert!(a < 1e-3 * a0, "±{k}·fc line {a:e} should be absent");
+    }
+}
+
+/// DIGEST §1 (xiao2020 seed): a 1.8 mm sun root crack at 1000 r/min, 30 N·m raises the sun's
+/// peak vibration velocity and brings sidebands at ±n·f_sun-fault (N·fm/Zs = 35.86 Hz) around
+/// the dominant mesh line that the healthy run does not have.
+#[test]
+fn sun_crack_raises_velocity_and_adds_sun_fault_sidebands() {
+    let healthy = run("xiao2020", 1000.0, 30.0, 4.0, &[], &["sun"]);
+    let cracked = run(
+        "xiao2020",
+        1000.0,
+        30.0,
+        4.0,
+        &["crack:member=sun,depth=1.8mm,angle=60deg"],
+        &["sun"],
+    );
+    let peak = |s: &Simulation| {
+        let (vx, vy) = (&s.channels[1], &s.channels[2]);
+        vx.iter()
+            .zip(vy)
+            .map(|(a, b)| a.hypot(*b))
+            .fold(0.0, f64::max)
+    };
+    let (vh, vc) = (peak(&healthy), peak(&cracked));
+    println!(
+        "sun peak translational velocity: healthy {:.3} mm/s, cracked {:.3} mm/s",
+        vh * 1e3,
+        vc * 1e3
+    );
+    // The paper reports 5.25 → 8.77 mm/s with its own (unpublished) stiffnesses; the
+    // oracle is the direction, with a margin above run-to-run numerical noise (< 0.1 %).
+    assert!(vc > 1.05 * vh, "healthy {vh:e} cracked {vc:e}");
+    let fc = xiao_fc();
+    let f_sun = 3.0 * 334.680 / 28.0;
+    let (sh, sc) = (
+        spectrum(&healthy.channels[0], 20_480.0),
+        spectrum(&cracked.channels[0], 20_480.0),
+    );
+    let mut rise = Vec::new();
+    for n in [1.0, 2.0, 3.0] {
+        for f in [72.0 * fc - n * f_sun, 72.0 * fc + n * f_sun] {
+            let (h, c) = (line(&sh, f, 0.3), line(&sc, f, 0.3));
+            rise.push(c / h.max(1e-300));
+            println!("sideband {f:.2} Hz: healthy {h:.3e}, cracked {c:.3e}");
+        }
+    }
+    let fm_line = line(&sc, 72.0 * fc, 0.3);
+    assert!(
+        line(&sc, 72.0 * fc - f_sun, 0.3) > 1e-3 * fm_line,
+        "first sun-fault sideband is visible"
+    );
+    assert!(
+        rise.iter().all(|r| *r > 10.0),
+        "every sun-fault sideband rises ≥ 10×: {rise:?}"
+    );
+}
+
+/// DIGEST §3: helicopter stage, main-rotor torque 87 643.66 N·m on the carrier, i.e.
+/// 87 643.66·62/290 N·m on the sun: mean mesh force per planet within 3 % of 16 080 N.
+#[test]
+fn helicopter_mean_mesh_force() {
+    let sun_torque = 87_643.66 * 62.0 / 290.0;
+    let sim = run("helicopter", 1207.5, sun_torque, 0.5, &[], &[]);
+    for (i, f) in sim.truth.mean_mesh_force_n.iter().enumerate() {
+        assert!((f / 16_080.0 - 1.0).abs() < 0.03, "mesh {i}: {f} N");
+    }
+}
+
+/// Wear on one planet (C5; DIGEST §2): breaks the planets' symmetry, so the line at fm,
+/// forbidden by B3 for a symmetric xiao2020 set, appears; and the mesh harmonics grow.
+#[test]
+fn planet_wear_breaks_the_line_rule_and_raises_mesh_harmonics() {
+    let healthy = run("xiao2020", 1000.0, 30.0, 4.0, &[], &[]);
+    let worn = run(
+        "xiao2020",
+        1000.0,
+        30.0,
+        4.0,
+        &["wear:member=planet1,depth=0.2mm"],
+        &[],
+    );
+    let fc = xiao_fc();
+    let (sh, sw) = (
+        spectrum(&healthy.channels[0], 20_480.0),
+        spectrum(&worn.channels[0], 20_480.0),
+    );
+    let (h, w) = (line(&sh, 71.0 * fc, 0.3), line(&sw, 71.0 * fc, 0.3));
+    assert!(w > 10.0 * h, "fm line: healthy {h:e}, worn {w:e}");
+    // Energy in ±20 Hz around the mesh harmonics l = 2, 3, 4 rises.
+    let band = |s: &Spectrum| -> f64 {
+        (2..=4)
+            .map(|l| {
+                let (_, v) = s.band(l as f64 * 334.68 - 20.0, l as f64 * 334.68 + 20.0);
+                v.iter().map(|a| a * a).sum::<f64>()
+            })
+            .sum()
+    };
+    assert!(
+        band(&sw) > 1.1 * band(&sh),
+        "harmonics: healthy {:e}, worn {:e}",
+        band(&sh),
+        band(&sw)
+    );
+}
+
+/// Misalignment mapping (module docs of gearscope::sim::simulate): tilt modulates the sun-mesh
+/// stiffness at 2(fs − fc), giving sidebands around the mesh line; offset adds 1× and 2×
+/// (fs − fc) content to the sun's motion in the carrier frame.
+#[test]
+fn misalignment_tilt_sidebands_and_offset_shaft_orders() {
+    let healthy = run("xiao2020", 1000.0, 30.0, 4.0, &[], &["sun"]);
+    let tilt = run(
+        "xiao2020",
+        1000.0,
+        30.0,
+        4.0,
+        &["misalign:tilt=0.3deg"],
+        &[],
+    );
+    let offset = run(
+        "xiao2020",
+        1000.0,
+        30.0,
+        4.0,
+        &["misalign:offset=0.3mm"],
+        &["sun"],
+    );
+    let fc = xiao_fc();
+    let f_rel = 1000.0 / 60.0 - fc;
+    let (sh, st) = (
+        spectrum(&healthy.channels[0], 20_480.0),
+        spectrum(&tilt.channels[0], 20_480.0),
+    );
+    for f in [72.0 * fc - 2.0 * f_rel, 72.0 * fc + 2.0 * f_rel] {
+        let (h, t) = (line(&sh, f, 0.3), line(&st, f, 0.3));
+        assert!(
+            t > 10.0 * h,
+            "tilt sideband at {f:.2} Hz: healthy {h:e}, tilt {t:e}"
+        );
+    }
+    let (vh, vo) = (
+        spectrum(&healthy.channels[1], 20_480.0),
+        spectrum(&offset.channels[1], 20_480.0),
+    );
+    for order in [1.0, 2.0] {
+        let (h, o) = (line(&vh, order * f_rel, 0.3), line(&vo, order * f_rel, 0.3));
+        assert!(o > 10.0 * h, "offset {order}×: healthy {h:e}, offset {o:e}");
+    }
+}
+
+/// The same seed gives byte-identical WAV output (and a different seed different noise).
+#[test]
+fn same_seed_same_bytes() {
+    let dir = std::env::temp_dir().join(format!("gearscope-sim-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bin = env!("CARGO_BIN_EXE_gearscope");
+    let mut outs = Vec::new();
+    for (i, seed) in ["7", "7", "8"].iter().enumerate() {
+        let f = dir.join(format!("r{i}.wav"));
+        let o = std::process::Command::new(bin)
+            .args([
+                "simulate",
+                "--gearbox",
+                "xiao2020",
+                "--rpm",
+                "1000",
+                "--duration",
+                "0.2",
+                "--fs",
+                "8192",
+                "--snr",
+                "10",
+            ])
+            .args(["--seed", seed, "--out", f.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        outs.push(std::fs::read(&f).unwrap());
+        assert!(f.with_extension("json").is_file(), "sidecar written");
+    }
+    assert_eq!(outs[0], outs[1]);
+    assert_ne!(outs[0], outs[2]);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bad_fault_specs_are_rejected_naming_the_key() {
+    for (spec, key) in [
+        ("crack:member=sun,depth=1.8", "depth"),
+        ("crack:member=moon,depth=1mm", "member"),
+        ("wear:member=planet9,depth=0.1mm", "member"),
+        ("crack:depth=1mm", "member"),
+        ("dent:member=sun", "dent"),
+        ("misalign:tilt=3", "tilt"),
+        ("wear:member=sun,depth=0.1mm,colour=red", "colour"),
+    ] {
+        let e = match spec.parse::<Fault>() {
+            Err(e) => e.to_string(),
+            Ok(f) => {
+                let mut cfg = SimulationConfig::new(preset("xiao2020").unwrap());
+                cfg.duration_s = 0.05;
+                cfg.faults = vec![f];
+                simulate(&cfg, &mut |_| {}).unwrap_err().to_string()
+            }
+        };
+        assert!(e.contains(key), "`{spec}`: `{e}` should name `{key}`");
+    }
+}
