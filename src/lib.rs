@@ -16,7 +16,10 @@
 //! | [`spectral`] | windows, FFT planner, amplitude spectrum, PSD, `welch`, zoom spectrum, peaks | foundation |
 //! | [`linalg`] | dense linear algebra (generalized symmetric eigenproblem) over nalgebra | foundation |
 //! | [`sim`] | lumped-parameter simulator: planetary model and modes ([`sim::planetary`]), mesh stiffness ([`sim::stiffness`]); bearings, dynamics to come | in progress (issue 3) |
-//! | `order`, `tsa`, `indicators` | tach, order tracking, time-synchronous averaging, FM4/NA4… | planned (issue 4) |
+//! | [`order`] | tach, order tracking; on this branch only [`order::AngleSignal`] | in progress (issue 4) |
+//! | [`tsa`] | time-synchronous average of any shaft, regular / residual / difference signals, planetary vibration separation | issue 4 |
+//! | [`indicators`] | RMS, crest factor, kurtosis, FM0, FM4, M6A, M8A, NA4, NB4, energy ratio | issue 4 |
+//! | [`random`] | seeded PRNG ([`random::Rng`]) for reproducible test signals | foundation |
 //! | `sideband`, `envelope` | sideband families, planetary line model, SER, envelope, kurtogram | planned (issue 5) |
 //! | `sysid` | MISO ARX, order selection, Tustin d2c/c2d, path responses | planned (issue 6) |
 //! | `diagnose` | healthy / cracked / worn labels with evidence, validation harness | planned (issue 7) |
@@ -35,11 +38,15 @@
 
 pub mod error;
 pub mod gearbox;
+pub mod indicators;
 pub mod io;
 pub mod linalg;
+pub mod order;
+pub mod random;
 pub mod signal;
 pub mod sim;
 pub mod spectral;
+pub mod tsa;
 pub mod units;
 
 pub use error::{Error, Result};

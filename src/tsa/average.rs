@@ -1,0 +1,240 @@
+//! [`time_synchronous_average`]: the average over whole revolutions of any shaft.
+
+use serde::{Deserialize, Serialize};
+
+use super::interp::CubicSpline;
+use super::order_domain::decimate_periodic;
+use crate::order::AngleSignal;
+use crate::signal::check_finite;
+use crate::spectral::Planner;
+use crate::units::Unit;
+use crate::{Error, Result};
+
+/// A time-synchronous average: one revolution of the target shaft.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Tsa {
+    /// The average, `samples_per_rev` samples at target-shaft angles `j / samples_per_rev`
+    /// revolutions (`j = 0 …`), angle 0 being where the target shaft's angle
+    /// `ratio · θ_tach` is an integer.
+    pub average: Vec<f64>,
+    /// Number of whole target-shaft revolutions averaged, R.
+    pub revolutions: usize,
+    /// Samples per target-shaft revolution of `average`.
+    pub samples_per_rev: usize,
+    /// Samples per target revolution at which the revolutions were interpolated and averaged
+    /// (`≥ samples_per_rev`; larger when the input is denser, then `average` is the
+    /// band-limited decimation of that average).
+    pub interp_samples_per_rev: usize,
+    /// Index of the first averaged target revolution (target angle of its start, revolutions).
+    pub first_rev: i64,
+    /// Revolution-to-revolution scatter: RMS over angle of the per-angle standard deviation
+    /// across revolutions, in the band of `average` (`None` when R = 1), in `unit`.
+    pub scatter_rms: Option<f64>,
+    /// Estimated noise left in the average, `scatter_rms / √R` (`None` when R = 1).
+    pub noise_rms: Option<f64>,
+    /// Unit of the samples.
+    pub unit: Unit,
+}
+
+/// Time-synchronous average over whole revolutions of a target shaft, from a signal sampled
+/// uniformly in the tach shaft's angle.
+///
+/// ```text
+/// target angle       φ = ratio · θ_tach                (revolutions; ratio = f_target / f_tach)
+/// revolutions        r = r₀ … r₀+R−1, all whole revolutions [r, r+1) inside the record
+/// interpolation      y_r[j] = S(p),  p = ((r + j/M′)/ratio − start_rev) · samples_per_rev_in
+///                    S = interpolating cubic B-spline through the input samples
+/// average            a′[j] = (1/R) Σ_r y_r[j],            j = 0 … M′−1
+/// output             a = a′ when M′ = M, else the orders 0 … M/2 of a′ resampled to M points
+/// M′ = M · ⌈(samples_per_rev_in / ratio) / M⌉  when the input is denser than M per target rev, else M
+/// scatter            s = √( (1/M) Σ_j (1/(R−1)) Σ_r (ŷ_r[j] − a[j])² ),   noise = s / √R
+///                    ŷ_r = y_r band-limited to the orders of a (by Parseval on its FFT)
+/// ```
+///
+/// Why interpolate in the angle domain rather than comb-filter in the order domain: when the
+/// target shaft is not the tach shaft (ratio ≠ 1) its revolutions span a non-integer number of
+/// input samples, so a DFT of the record has no bins on the target orders; evaluating the
+/// orders directly costs O(M·n) and a chirp-z O(n log n), while interpolation costs O(n) with
+/// 4 taps. The spline's pass band is flat to 1 − 10⁻³ up to 0.1 cycles/sample and the average
+/// is formed at a grid at least as dense as the input, so no order aliases; the decimation to
+/// `samples_per_rev_out` is exact (periodic, band-limited). A periodic component of the
+/// target shaft is kept; everything else, including components periodic in other shafts,
+/// falls by the comb's rejection ~1/R, and white noise by 1/√R in RMS.
+///
+/// Reference: P. D. McFadden, "A revised model for the extraction of periodic waveforms by time
+/// domain averaging", Mech. Syst. Signal Process. 1(1):83–95, 1987; S. Braun, "The synchronous
+/// (time domain) average revisited", MSSP 25(4):1087–1102, 2011.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] naming `ratio` (not finite and > 0), `samples_per_rev`
+/// (< 4), `x.samples_per_rev` (0) or `x.start_rev` (not finite); [`Error::NonFinite`] for a
+/// NaN/Inf sample; [`Error::TooShort`] when the record holds no whole target revolution.
+///
+/// # Example
+/// A target shaft turning 0.75 times per tach revolution, signal = its 3rd order plus the
+/// tach's 1st order; the average keeps only the former.
+/// ```
+/// use gearscope::order::AngleSignal;
+/// use gearscope::tsa::time_synchronous_average;
+/// use gearscope::Unit;
+/// use std::f64::consts::PI;
+/// let spr = 64;
+/// let samples: Vec<f64> = (0..spr * 400)
+///     .map(|i| {
+///         let th = i as f64 / spr as f64; // tach revolutions
+///         (2.0 * PI * 3.0 * 0.75 * th).cos() + 0.5 * (2.0 * PI * th).sin()
+///     })
+///     .collect();
+/// let x = AngleSignal { samples, samples_per_rev: spr, start_rev: 0.0, unit: Unit::G };
+/// let t = time_synchronous_average(&x, 0.75, 32).unwrap();
+/// assert_eq!(t.revolutions, 299);
+/// for (j, a) in t.average.iter().enumerate() {
+///     let want = (2.0 * PI * 3.0 * j as f64 / 32.0).cos();
+///     assert!((a - want).abs() < 5e-3);
+/// }
+/// ```
+pub fn time_synchronous_average(
+    x: &AngleSignal,
+    ratio: f64,
+    samples_per_rev_out: usize,
+) -> Result<Tsa> {
+    time_synchronous_average_with(&mut Planner::new(), x, ratio, samples_per_rev_out)
+}
+
+/// The whole target revolutions `(first, count)` inside a record, and the validated input
+/// density; shared by the TSA and its tests.
+pub(crate) fn whole_revolutions(x: &AngleSignal, ratio: f64) -> Result<(i64, usize)> {
+    if !(ratio.is_finite() && ratio > 0.0) {
+        return Err(Error::invalid(
+            "ratio",
+            format!("target/tach speed ratio must be finite and > 0, got {ratio}"),
+        ));
+    }
+    if x.samples_per_rev == 0 {
+        return Err(Error::invalid(
+            "samples_per_rev",
+            "input has 0 samples per revolution",
+        ));
+    }
+    if !x.start_rev.is_finite() {
+        return Err(Error::invalid(
+            "start_rev",
+            format!("must be finite, got {}", x.start_rev),
+        ));
+    }
+    let spr = x.samples_per_rev as f64;
+    let n = x.samples.len();
+    let needed = (spr / ratio).ceil() as usize + 2;
+    let too_short = || Error::TooShort {
+        analysis: "time-synchronous average (one whole target revolution)".into(),
+        needed,
+        got: n,
+    };
+    if n < 2 {
+        return Err(too_short());
+    }
+    let eps = 1e-9;
+    let start = ratio * x.start_rev;
+    let end = ratio * (x.start_rev + (n - 1) as f64 / spr);
+    let first = (start - eps).ceil();
+    let last = (end + eps).floor();
+    if last - first < 1.0 {
+        return Err(too_short());
+    }
+    Ok((first as i64, (last - first) as usize))
+}
+
+/// [`time_synchronous_average`] with a caller-owned [`Planner`].
+///
+/// # Errors
+/// As [`time_synchronous_average`].
+pub fn time_synchronous_average_with(
+    planner: &mut Planner,
+    x: &AngleSignal,
+    ratio: f64,
+    samples_per_rev_out: usize,
+) -> Result<Tsa> {
+    if samples_per_rev_out < 4 {
+        return Err(Error::invalid(
+            "samples_per_rev",
+            format!("need at least 4 output samples per revolution, got {samples_per_rev_out}"),
+        ));
+    }
+    let (first, revs) = whole_revolutions(x, ratio)?;
+    check_finite("x", &x.samples)?;
+    let spr_in = x.samples_per_rev as f64;
+    let density = spr_in / ratio;
+    let m = samples_per_rev_out;
+    let factor = ((density / m as f64) - 1e-9).ceil().max(1.0) as usize;
+    let mi = m * factor;
+    let spline = CubicSpline::new(&x.samples);
+    let last = (spline.len() - 1) as f64;
+    let step = spr_in / (ratio * mi as f64);
+    let mut mean = vec![0.0; mi];
+    let mut m2 = vec![0.0; mi];
+    let mut row = vec![0.0; mi];
+    // When the average is decimated, the scatter is measured in the output band: the mean
+    // square of each revolution's band-limited (decimated) version, by Parseval on its FFT.
+    let decimating = mi != m;
+    let fft = planner.forward(mi);
+    let mut fft_in = fft.make_input_vec();
+    let mut fft_out = fft.make_output_vec();
+    let mut scratch = fft.make_scratch_vec();
+    let band_energy = |c: &[realfft::num_complex::Complex<f64>]| -> f64 {
+        let s = 1.0 / mi as f64;
+        let mut e = (c[0].re * s).powi(2);
+        for z in c.iter().take(m.div_ceil(2)).skip(1) {
+            e += 2.0 * z.norm_sqr() * s * s;
+        }
+        if m.is_multiple_of(2) {
+            e += (2.0 * c[m / 2].re * s).powi(2);
+        }
+        e
+    };
+    let mut sum_energy = 0.0;
+    for (k, r) in (first..first + revs as i64).enumerate() {
+        let p0 = (r as f64 / ratio - x.start_rev) * spr_in;
+        for (j, v) in row.iter_mut().enumerate() {
+            *v = spline.eval((p0 + j as f64 * step).clamp(0.0, last));
+        }
+        if decimating {
+            fft_in.copy_from_slice(&row);
+            fft.process_with_scratch(&mut fft_in, &mut fft_out, &mut scratch)
+                .map_err(|e| Error::Internal(format!("real FFT: {e}")))?;
+            sum_energy += band_energy(&fft_out);
+        }
+        // Welford update per angle.
+        let inv = 1.0 / (k + 1) as f64;
+        for ((mu, s2), v) in mean.iter_mut().zip(m2.iter_mut()).zip(&row) {
+            let d = v - *mu;
+            *mu += d * inv;
+            *s2 += d * (v - *mu);
+        }
+    }
+    let (scatter_rms, noise_rms) = if revs >= 2 {
+        let ss = if decimating {
+            fft_in.copy_from_slice(&mean);
+            fft.process_with_scratch(&mut fft_in, &mut fft_out, &mut scratch)
+                .map_err(|e| Error::Internal(format!("real FFT: {e}")))?;
+            // Σ_r Q(y_r) − R·Q(ȳ) = Σ_r Q(y_r − ȳ) for the quadratic form Q = band energy.
+            (sum_energy - revs as f64 * band_energy(&fft_out)).max(0.0)
+        } else {
+            m2.iter().sum::<f64>() / mi as f64
+        };
+        let s = (ss / (revs - 1) as f64).sqrt();
+        (Some(s), Some(s / (revs as f64).sqrt()))
+    } else {
+        (None, None)
+    };
+    let average = decimate_periodic(planner, &mean, m)?;
+    Ok(Tsa {
+        average,
+        revolutions: revs,
+        samples_per_rev: m,
+        interp_samples_per_rev: mi,
+        first_rev: first,
+        scatter_rms,
+        noise_rms,
+        unit: x.unit,
+    })
+}
