@@ -167,9 +167,13 @@ pub fn time_synchronous_average_with(
     let m = samples_per_rev_out;
     let factor = ((density / m as f64) - 1e-9).ceil().max(1.0) as usize;
     let mi = m * factor;
-    let spline = CubicSpline::new(&x.samples);
-    let last = (spline.len() - 1) as f64;
     let step = spr_in / (ratio * mi as f64);
+    // On-grid fast path: when the target grid falls on input samples (step 1, integer offset),
+    // the interpolant equals the samples there, so no spline is needed.
+    let offset = x.start_rev * spr_in;
+    let on_grid = (step - 1.0).abs() < 1e-12 && (offset - offset.round()).abs() < 1e-9;
+    let spline = (!on_grid).then(|| CubicSpline::new(&x.samples));
+    let last = (x.samples.len() - 1) as f64;
     let mut mean = vec![0.0; mi];
     let mut m2 = vec![0.0; mi];
     let mut row = vec![0.0; mi];
@@ -194,8 +198,16 @@ pub fn time_synchronous_average_with(
     let mut sum_energy = 0.0;
     for (k, r) in (first..first + revs as i64).enumerate() {
         let p0 = (r as f64 / ratio - x.start_rev) * spr_in;
-        for (j, v) in row.iter_mut().enumerate() {
-            *v = spline.eval((p0 + j as f64 * step).clamp(0.0, last));
+        match &spline {
+            None => {
+                let i0 = p0.round().max(0.0) as usize;
+                row.copy_from_slice(&x.samples[i0..i0 + mi]);
+            }
+            Some(spline) => {
+                for (j, v) in row.iter_mut().enumerate() {
+                    *v = spline.eval((p0 + j as f64 * step).clamp(0.0, last));
+                }
+            }
         }
         if decimating {
             fft_in.copy_from_slice(&row);

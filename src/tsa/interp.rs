@@ -60,11 +60,6 @@ impl CubicSpline {
         CubicSpline { c }
     }
 
-    /// Number of samples.
-    pub(crate) fn len(&self) -> usize {
-        self.c.len()
-    }
-
     /// The spline at fractional sample position `p` (clamped to `[0, n − 1]`).
     #[inline]
     pub(crate) fn eval(&self, p: f64) -> f64 {
