@@ -15,7 +15,7 @@
 //! | [`gearbox`] | gearbox descriptions (TOML), presets, kinematics, bearing frequencies | foundation |
 //! | [`spectral`] | windows, FFT planner, amplitude spectrum, PSD, `welch`, zoom spectrum, peaks | foundation |
 //! | [`linalg`] | dense linear algebra (generalized symmetric eigenproblem) over nalgebra | foundation |
-//! | [`sim`] | lumped-parameter simulator: planetary model and modes ([`sim::planetary`]), mesh stiffness ([`sim::stiffness`]); bearings, dynamics to come | in progress (issue 3) |
+//! | [`sim`] | lumped-parameter simulator: planetary model and modes ([`sim::planetary`]), mesh stiffness ([`sim::stiffness`]), bearing stiffness ([`sim::bearing`]); dynamics to come | in progress (issue 3) |
 //! | `order`, `tsa`, `indicators` | tach, order tracking, time-synchronous averaging, FM4/NA4… | planned (issue 4) |
 //! | `sideband`, `envelope` | sideband families, planetary line model, SER, envelope, kurtogram | planned (issue 5) |
 //! | `sysid` | MISO ARX, order selection, Tustin d2c/c2d, path responses | planned (issue 6) |

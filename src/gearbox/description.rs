@@ -37,6 +37,13 @@
 //! pitch_diameter_mm = 60.0
 //! contact_angle_deg = 0.0  # default 0
 //! name = "input DE"        # optional
+//! # optional keys of the Hertz stiffness model (crate::sim::bearing), defaults shown:
+//! inner_groove_curvature = 0.52   # f_i = groove radius / ball diameter, in (0.5, 1)
+//! outer_groove_curvature = 0.52   # f_o
+//! radial_clearance_mm = 0.0       # radial internal clearance P_d (total radial play), >= 0
+//! youngs_modulus_pa = 2.068e11    # balls and rings
+//! poisson_ratio = 0.3             # in [0, 0.5)
+//! ball_density_kg_m3 = 7850.0     # ball weight and centrifugal force
 //! ```
 //!
 //! A planetary stage may carry an optional `[stage.lumped]` table with the lumped parameters
@@ -346,6 +353,25 @@ pub struct BearingSpec {
     /// Optional label (e.g. "drive end").
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
+    /// Inner-raceway groove curvature factor f_i = r_i/d (Hertz model; default 0.52).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inner_groove_curvature: Option<f64>,
+    /// Outer-raceway groove curvature factor f_o = r_o/d (Hertz model; default 0.52).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outer_groove_curvature: Option<f64>,
+    /// Radial internal clearance P_d (catalogue sense: total radial play, = Harris's
+    /// diametral clearance), mm (Hertz model; default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radial_clearance_mm: Option<f64>,
+    /// Young's modulus of balls and rings, Pa (Hertz model; default 2.068e11, steel).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub youngs_modulus_pa: Option<f64>,
+    /// Poisson's ratio of balls and rings (Hertz model; default 0.3).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub poisson_ratio: Option<f64>,
+    /// Ball density, kg/m³ (ball mass for weight and centrifugal force; default 7850).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ball_density_kg_m3: Option<f64>,
 }
 
 /// A validated gearbox description.
@@ -613,6 +639,44 @@ impl Gearbox {
                 name("contact_angle_deg"),
                 format!("must be in [0, 90) degrees, got {}", b.contact_angle_deg),
             )?;
+            for (key, v) in [
+                ("inner_groove_curvature", b.inner_groove_curvature),
+                ("outer_groove_curvature", b.outer_groove_curvature),
+            ] {
+                if let Some(f) = v {
+                    need(
+                        f.is_finite() && f > 0.5 && f < 1.0,
+                        name(key),
+                        format!("groove radius / ball diameter must be in (0.5, 1), got {f}"),
+                    )?;
+                }
+            }
+            if let Some(c) = b.radial_clearance_mm {
+                need(
+                    c.is_finite() && c >= 0.0 && c < b.ball_diameter_mm,
+                    name("radial_clearance_mm"),
+                    format!("must be >= 0 and below the ball diameter, got {c}"),
+                )?;
+            }
+            for (key, v) in [
+                ("youngs_modulus_pa", b.youngs_modulus_pa),
+                ("ball_density_kg_m3", b.ball_density_kg_m3),
+            ] {
+                if let Some(x) = v {
+                    need(
+                        x.is_finite() && x > 0.0,
+                        name(key),
+                        format!("must be finite and > 0, got {x}"),
+                    )?;
+                }
+            }
+            if let Some(nu) = b.poisson_ratio {
+                need(
+                    nu.is_finite() && (0.0..0.5).contains(&nu),
+                    name("poisson_ratio"),
+                    format!("must be in [0, 0.5), got {nu}"),
+                )?;
+            }
         }
         Ok(())
     }

@@ -1,0 +1,32 @@
+//! Ball-bearing radial stiffness by Hertz contact, with ball weight and centrifugal force,
+//! varying with the cage angle at the ball-pass rate (xiao2020 §3 eqs 7–10; oracles.md D2–D4).
+//!
+//! | file | concept |
+//! |---|---|
+//! | [`hertz`] | elliptic integrals (AGM), exact ellipticity, contact constant K, series K_n (D3) |
+//! | [`ball_bearing`] | [`BallBearing`]: geometry, groove curvatures, clearance, material, from a `[[bearing]]` |
+//! | [`load`] | [`load_distribution`]: static ball loads and stiffness matrix under F_r (D4, eq. 7) |
+//! | [`stiffness`] | [`bearing_stiffness`] → [`BearingStiffness`] over one ball-pass period (D2) |
+//!
+//! **The xiao2020 bearing.** The preset's bearing (80 × 40 × 18, 9 balls of 12 mm, pitch
+//! 60 mm) with the default groove curvatures 0.52/0.52 and steel gives K_n = 1.137×10¹⁰
+//! N/m^1.5 and, with zero clearance, k_r ≈ 1.55×10⁸ N/m at 2 kN (±0.2 % over the cage
+//! angle), k_r ∝ F_r^{1/3}. The paper's Fig. 3 (3.43–3.51×10⁸ N/m, ±1.2 %) is not
+//! reproducible from its data (no load, groove radii or clearance are given): in this model its
+//! mean needs F_r ≈ 23 kN at zero clearance, implausible for a 0.8 kg sun under 30 N·m, and
+//! its ±1.2 % ripple needs a clearance (see tests/bearing.rs and the closing report of
+//! issue 3).
+//!
+//! References: Harris & Kotzalas, *Rolling Bearing Analysis* (5th ed., 2007) chs 6–7;
+//! Hamrock & Dowson 1981; Sunnersjö, *J. Sound Vib.* 58 (1978) 363–373; Xiao, Cao & Yu,
+//! *Math. Probl. Eng.* 2020, 3185624, §3.
+
+pub mod ball_bearing;
+pub mod hertz;
+pub mod load;
+pub mod stiffness;
+
+pub use ball_bearing::BallBearing;
+pub use hertz::HertzContact;
+pub use load::{load_distribution, LoadCase, LoadDistribution};
+pub use stiffness::{bearing_stiffness, BearingStiffness};
