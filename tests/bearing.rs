@@ -441,6 +441,30 @@ fn xiao2020_bearing_versus_the_papers_fig_3() {
     assert!(f_paper > 1e4, "not reproducible with a plausible load");
     // the paper's ripple (3.43–3.51: ±1.15 %) exceeds the zero-clearance ripple
     assert!(50.0 * s.relative_variation() < 1.15);
+    // Mean and ripple together need a clearance. At the symmetric cage angles (0 and π/Z,
+    // y = 0) a plain numpy/brentq loop (1-D, no body forces; run once by hand) gives, for
+    // F_r = 24 096 N and P_d = 150 µm, k_r = 3.49872e8 and 3.47716e8 N/m.
+    let mut c = xiao();
+    c.radial_clearance_m = 150e-6;
+    for (theta, want) in [(0.0, 3.49872e8), (PI / 9.0, 3.47716e8)] {
+        let k = load_distribution(&c, &LoadCase::radial(24096.0), theta)
+            .unwrap()
+            .radial_stiffness();
+        assert!((k / want - 1.0).abs() < 1e-5, "θ = {theta}: {k}");
+    }
+    // With the full (x, y) equilibrium between those angles, P_d = 160 µm and
+    // F_r = 24.2 kN reproduce both the mean and the 2.3 % ripple of Fig. 3.
+    c.radial_clearance_m = 160e-6;
+    let s = bearing_stiffness(&c, &LoadCase::radial(24214.0), 80).unwrap();
+    println!(
+        "F_r = 24214 N, P_d = 160 µm: {:.4e} .. {:.4e} N/m (mean {:.4e}, p-p {:.2} %)",
+        s.min,
+        s.max,
+        s.mean,
+        100.0 * s.relative_variation()
+    );
+    assert!((s.mean / 3.47e8 - 1.0).abs() < 2e-3);
+    assert!((100.0 * s.relative_variation() - 2.3).abs() < 0.1);
 }
 
 #[test]
