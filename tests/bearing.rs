@@ -537,3 +537,49 @@ fn description_hertz_keys_parse_validate_and_round_trip() {
     // deny_unknown_fields still holds
     assert!(Gearbox::from_toml_str(&format!("{base}groove_curvature = 0.52\n"), "t").is_err());
 }
+
+#[test]
+fn cli_bearing_stiffness_reports_bpfo_and_writes_the_table() {
+    let dir = std::env::temp_dir().join(format!("gearscope-bearing-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("k.csv");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .args([
+            "--format",
+            "json",
+            "bearing-stiffness",
+            "--gearbox",
+            "xiao2020",
+        ])
+        .args([
+            "--load",
+            "2000",
+            "--rpm",
+            "1000",
+            "--samples",
+            "40",
+            "--out",
+        ])
+        .arg(&csv)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    // BPFO of oracle D1 for 9 × 12 mm on 60 mm at 1000/60 Hz: 9/2·(1 − 0.2)·16.667 = 60 Hz
+    assert!((v["variation_hz"].as_f64().unwrap() - 60.0).abs() < 1e-9);
+    let kmean = v["k_mean_n_per_m"].as_f64().unwrap();
+    assert!(kmean > 1.5e8 && kmean < 1.6e8, "{kmean}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(text.lines().count(), 41);
+    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .args(["bearing-stiffness", "--gearbox", "xiao2020", "--load", "0"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("radial_load_n"));
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -4,6 +4,7 @@
 //! stdout), `--out PATH` written atomically, exit status 0 / 2 (bad input, usage) / 1
 //! (internal error), never a panic.
 
+mod bearing_stiffness;
 mod common;
 mod gearbox;
 mod info;
@@ -50,6 +51,8 @@ enum Command {
     Modes(modes::ModesArgs),
     /// Time-varying mesh stiffness of one mesh (healthy, cracked, worn) vs mesh angle.
     Stiffness(stiffness::StiffnessArgs),
+    /// Hertz radial stiffness of a ball bearing vs cage angle (ball weight, centrifugal force).
+    BearingStiffness(bearing_stiffness::BearingStiffnessArgs),
     /// Amplitude spectrum, PSD, Welch or zoom spectrum of one channel, with peaks and cursors.
     Spectrum(Box<spectrum::SpectrumArgs>),
 }
@@ -63,6 +66,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Command::Modes(a) => modes::run(a, cli.format, out),
         Command::Stiffness(a) => stiffness::run(a, cli.format, out),
         Command::Spectrum(a) => spectrum::run(*a, cli.format, out),
+        Command::BearingStiffness(a) => bearing_stiffness::run(a, cli.format, out),
     }
 }
 
