@@ -27,8 +27,8 @@
 //! `Q_j = K_n [u_j]₊^{3/2}` with the series constant K_n of D3.
 //!
 //! **Ring equilibrium (eq. 9).** `Σ_j Q_i,j cos α (cos θ_j, sin θ_j) = (F_r, 0)`, solved for
-//! (x, y): first x by bisection with y = 0 (the x-force is non-decreasing in x), then a
-//! damped Newton iteration in (x, y) whose Jacobian is the stiffness matrix below. For a cage
+//! (x, y): first x with y = 0 by a bracketed Newton iteration (the x-force is
+//! non-decreasing in x, so bisection backs up every step), then a damped Newton iteration in (x, y) whose Jacobian is the stiffness matrix below. For a cage
 //! angle symmetric about the load line y = 0 exactly; otherwise the small transverse shift is
 //! part of the solution.
 //!
@@ -239,21 +239,25 @@ impl Model {
         let (mut lo, mut hi) = (0.0_f64, u);
         let wi = ki.powf(-2.0 / 3.0);
         let mut s = u * wi / (wi + ko.powf(-2.0 / 3.0));
-        for _ in 0..200 {
+        for _ in 0..100 {
             let gs = g(s);
+            let dg = 1.5 * (ki * s.sqrt() + ko * (u - s).sqrt());
+            let newton = gs / dg;
+            if gs == 0.0 || newton.abs() <= 1e-15 * u {
+                break; // converged (a smaller Newton step is below rounding)
+            }
             if gs < 0.0 {
                 lo = s;
             } else {
                 hi = s;
             }
-            let dg = 1.5 * (ki * s.sqrt() + ko * (u - s).sqrt());
-            let mut next = s - gs / dg;
-            if !(next > lo && next < hi) {
-                next = 0.5 * (lo + hi);
-            }
-            let done = (next - s).abs() <= 1e-16 * u || hi - lo <= 1e-16 * u;
-            s = next;
-            if done {
+            let next = s - newton;
+            s = if next > lo && next < hi {
+                next
+            } else {
+                0.5 * (lo + hi)
+            };
+            if hi - lo <= 1e-15 * u {
                 break;
             }
         }
@@ -347,18 +351,32 @@ impl Model {
                 return Err(numerical("cannot bracket the equilibrium".into()));
             }
         }
+        // safeguarded Newton on the bracket (slope K_xx; bisection when a step leaves it)
+        let mut x = 0.5 * (lo + hi);
         for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if fx(mid) < 0.0 {
-                lo = mid;
+            let (r, k) = self.residual(&angles, &fb, fr, x, 0.0);
+            if r[0] < 0.0 {
+                lo = x;
             } else {
-                hi = mid;
+                hi = x;
             }
-            if hi - lo <= 1e-15 * hi.abs().max(scale) {
+            let next = if k[0][0] > 0.0 {
+                x - r[0] / k[0][0]
+            } else {
+                f64::NAN
+            };
+            let next = if next > lo && next < hi {
+                next
+            } else {
+                0.5 * (lo + hi)
+            };
+            let step = (next - x).abs();
+            x = next;
+            if r[0] == 0.0 || step <= 1e-13 * x.abs().max(scale) || hi - lo <= 1e-13 * scale {
                 break;
             }
         }
-        let (mut x, mut y) = (0.5 * (lo + hi), 0.0);
+        let mut y = 0.0;
         // Damped Newton in (x, y).
         let (mut r, mut k) = self.residual(&angles, &fb, fr, x, y);
         let tol = 1e-11 * fr;
@@ -381,7 +399,7 @@ impl Model {
             };
             let mut t = 1.0;
             let mut improved = false;
-            for _ in 0..40 {
+            for _ in 0..12 {
                 let (r2, k2) = self.residual(&angles, &fb, fr, x + t * dx, y + t * dy);
                 if norm(r2) < norm(r) {
                     x += t * dx;
