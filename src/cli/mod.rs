@@ -4,6 +4,7 @@
 //! stdout), `--out PATH` written atomically, exit status 0 / 2 (bad input, usage) / 1
 //! (internal error), never a panic.
 
+mod bearing_stiffness;
 mod common;
 mod gearbox;
 mod info;
@@ -53,6 +54,8 @@ enum Command {
     Stiffness(stiffness::StiffnessArgs),
     /// Simulate a recording of a (healthy or faulty) planetary gearbox, with ground truth.
     Simulate(Box<simulate::SimulateArgs>),
+    /// Hertz radial stiffness of a ball bearing vs cage angle (ball weight, centrifugal force).
+    BearingStiffness(bearing_stiffness::BearingStiffnessArgs),
     /// Amplitude spectrum, PSD, Welch or zoom spectrum of one channel, with peaks and cursors.
     Spectrum(Box<spectrum::SpectrumArgs>),
 }
@@ -67,6 +70,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Command::Stiffness(a) => stiffness::run(a, cli.format, out),
         Command::Simulate(a) => simulate::run(*a, cli.format, out),
         Command::Spectrum(a) => spectrum::run(*a, cli.format, out),
+        Command::BearingStiffness(a) => bearing_stiffness::run(a, cli.format, out),
     }
 }
 

@@ -2,12 +2,14 @@
 //!
 //! | module | concept |
 //! |---|---|
+//! | [`bearing`] | ball-bearing radial stiffness by Hertz contact vs cage angle |
 //! | [`planetary`] | translational–torsional planetary model: parameters, matrices, modes |
 //! | [`dynamics`] | time integration (RK4) of the planetary model |
 //! | [`sensor`] | the fixed housing accelerometer: planet-pass window, structural resonance, noise, tach |
 //! | [`simulate`] | a simulated recording with its ground truth |
 //! | [`stiffness`] | time-varying mesh stiffness: potential-energy method, root crack, wear, Fourier and rectangular-wave stiffness |
 
+pub mod bearing;
 pub mod dynamics;
 pub mod planetary;
 pub mod sensor;
