@@ -14,10 +14,12 @@
 //! | [`io`] | readers (WAV, CSV/TSV, MATLAB v5) into a multi-channel [`io::Recording`]; atomic writers | foundation |
 //! | [`gearbox`] | gearbox descriptions (TOML), presets, kinematics, bearing frequencies | foundation |
 //! | [`spectral`] | windows, FFT planner, amplitude spectrum, PSD, `welch`, zoom spectrum, peaks | foundation |
+//! | [`filter`] | Butterworth design (`butter`, second-order sections), `sosfilt`, zero-phase `sosfiltfilt` | issue 5 |
+//! | [`envelope`] | `hilbert`, envelope spectrum, fast kurtogram, bearing fault bands with evidence and significance | issue 5 |
 //! | [`linalg`] | dense linear algebra (generalized symmetric eigenproblem) over nalgebra | foundation |
 //! | [`sim`] | lumped-parameter simulator: planetary model and modes ([`sim::planetary`]), mesh stiffness ([`sim::stiffness`]); bearings, dynamics to come | in progress (issue 3) |
 //! | `order`, `tsa`, `indicators` | tach, order tracking, time-synchronous averaging, FM4/NA4… | planned (issue 4) |
-//! | `sideband`, `envelope` | sideband families, planetary line model, SER, envelope, kurtogram | planned (issue 5) |
+//! | `sideband` | sideband families, planetary line model, SER | planned (issue 5) |
 //! | `sysid` | MISO ARX, order selection, Tustin d2c/c2d, path responses | planned (issue 6) |
 //! | `diagnose` | healthy / cracked / worn labels with evidence, validation harness | planned (issue 7) |
 //!
@@ -33,7 +35,9 @@
 #![deny(missing_docs)]
 #![doc(test(attr(deny(warnings))))]
 
+pub mod envelope;
 pub mod error;
+pub mod filter;
 pub mod gearbox;
 pub mod io;
 pub mod linalg;
