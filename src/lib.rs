@@ -16,6 +16,7 @@
 //! | [`spectral`] | windows, FFT planner, amplitude spectrum, PSD, `welch`, zoom spectrum, peaks | foundation |
 //! | [`filter`] | Butterworth design (`butter`, second-order sections), `sosfilt`, zero-phase `sosfiltfilt` | issue 5 |
 //! | [`envelope`] | `hilbert`, envelope spectrum, fast kurtogram, bearing fault bands with evidence and significance | issue 5 |
+//! | [`random`] | [`random::Rng`]: seeded xoshiro256++ with uniform and normal draws | foundation |
 //! | [`linalg`] | dense linear algebra (generalized symmetric eigenproblem) over nalgebra | foundation |
 //! | [`sim`] | lumped-parameter simulator: planetary model and modes ([`sim::planetary`]), mesh stiffness ([`sim::stiffness`]); bearings, dynamics to come | in progress (issue 3) |
 //! | `order`, `tsa`, `indicators` | tach, order tracking, time-synchronous averaging, FM4/NA4… | planned (issue 4) |
@@ -41,6 +42,7 @@ pub mod filter;
 pub mod gearbox;
 pub mod io;
 pub mod linalg;
+pub mod random;
 pub mod signal;
 pub mod sim;
 pub mod spectral;

@@ -5,6 +5,7 @@
 //! (internal error), never a panic.
 
 mod common;
+mod envelope;
 mod gearbox;
 mod info;
 mod kinematics;
@@ -52,6 +53,8 @@ enum Command {
     Stiffness(stiffness::StiffnessArgs),
     /// Amplitude spectrum, PSD, Welch or zoom spectrum of one channel, with peaks and cursors.
     Spectrum(Box<spectrum::SpectrumArgs>),
+    /// Envelope spectrum (band-pass or fast kurtogram, Hilbert) and bearing fault evidence.
+    Envelope(Box<envelope::EnvelopeArgs>),
 }
 
 /// Runs a parsed command, writing its report to `out`.
@@ -63,6 +66,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Command::Modes(a) => modes::run(a, cli.format, out),
         Command::Stiffness(a) => stiffness::run(a, cli.format, out),
         Command::Spectrum(a) => spectrum::run(*a, cli.format, out),
+        Command::Envelope(a) => envelope::run(*a, cli.format, out),
     }
 }
 

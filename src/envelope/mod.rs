@@ -7,9 +7,21 @@
 //! |---|---|
 //! | `hilbert.rs` | [`hilbert`] (scipy.signal.hilbert), [`envelope`] |
 //! | `spectrum.rs` | [`EnvelopeParams`], [`band_limit`], [`envelope_spectrum`] |
+//! | `fault_bands.rs` | [`FaultKind`], [`FaultFamily`], [`bearing_fault_families`] |
+//! | `evidence.rs` | [`EvidenceParams`], [`line_evidence`] (reusable for any line family), [`line_mask`], [`shaft_rates`], [`fault_evidence`] |
+//! | `kurtogram.rs` | [`fast_kurtogram`], [`Kurtogram`] (Antoni 2007) |
 
+mod evidence;
+mod fault_bands;
 mod hilbert;
+mod kurtogram;
 mod spectrum;
 
+pub use evidence::{
+    fault_evidence, line_evidence, line_mask, shaft_rates, EvidenceParams, FaultEvidence,
+    LineEvidence,
+};
+pub use fault_bands::{bearing_fault_families, FaultFamily, FaultKind, FaultLine, FAULT_HARMONICS};
 pub use hilbert::{envelope, envelope_with, hilbert, hilbert_with};
+pub use kurtogram::{fast_kurtogram, Kurtogram};
 pub use spectrum::{band_limit, envelope_spectrum, envelope_spectrum_with, EnvelopeParams};

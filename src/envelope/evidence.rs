@@ -1,0 +1,466 @@
+//! Line evidence against a robust local noise floor, with significance: [`line_evidence`]
+//! (one expected line, reusable for any spectral line family), [`fault_evidence`] (bearing
+//! fault families, Fisher-combined, Bonferroni-flagged).
+
+use serde::{Deserialize, Serialize};
+
+use super::fault_bands::{FaultFamily, FaultKind};
+use crate::gearbox::Kinematics;
+use crate::spectral::{find_peaks, Spectrum};
+
+/// The rotation frequencies (Hz, positive) of every shaft of `k`: the lines whose harmonics
+/// [`fault_evidence`] masks.
+pub fn shaft_rates(k: &Kinematics) -> Vec<f64> {
+    k.shafts
+        .iter()
+        .map(|s| s.hz.abs())
+        .filter(|f| *f > 0.0)
+        .collect()
+}
+use crate::{Error, Result};
+
+/// Parameters of [`line_evidence`] and [`fault_evidence`].
+///
+/// | Name | Default | Purpose | Range |
+/// |---|---|---|---|
+/// | `tolerance_rel` | 0.01 | search half-width as a fraction of the expected frequency (slip, speed error) | ≥ 0 |
+/// | `tolerance_bins` | 1 | minimum search half-width, bins | ≥ 0 |
+/// | `floor_bins` | 100 | bins each side of the search window for the median noise floor | ≥ 10 |
+/// | `alpha` | 0.01 | family-wise significance level (Bonferroni over the families tested) | (0, 1) |
+/// | `mask_rel` | 0.002 | half-width of the mask around each known (explained) line, fraction of its frequency; at least 2 bins | ≥ 0 |
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct EvidenceParams {
+    /// Relative search half-width.
+    pub tolerance_rel: f64,
+    /// Minimum search half-width, bins.
+    pub tolerance_bins: f64,
+    /// Bins each side for the noise floor.
+    pub floor_bins: usize,
+    /// Family-wise significance level.
+    pub alpha: f64,
+    /// Relative half-width of the masks around known lines.
+    pub mask_rel: f64,
+}
+
+impl Default for EvidenceParams {
+    fn default() -> Self {
+        EvidenceParams {
+            tolerance_rel: 0.01,
+            tolerance_bins: 1.0,
+            floor_bins: 100,
+            alpha: 0.01,
+            mask_rel: 0.002,
+        }
+    }
+}
+
+impl EvidenceParams {
+    fn validate(&self) -> Result<()> {
+        let bad = |n: &str, r: String| Err(Error::invalid(n, r));
+        if !(self.tolerance_rel.is_finite() && self.tolerance_rel >= 0.0) {
+            return bad(
+                "tolerance_rel",
+                format!("must be ≥ 0, got {}", self.tolerance_rel),
+            );
+        }
+        if !(self.tolerance_bins.is_finite() && self.tolerance_bins >= 0.0) {
+            return bad(
+                "tolerance_bins",
+                format!("must be ≥ 0, got {}", self.tolerance_bins),
+            );
+        }
+        if self.floor_bins < 10 {
+            return bad(
+                "floor_bins",
+                format!("must be ≥ 10, got {}", self.floor_bins),
+            );
+        }
+        if !(self.mask_rel.is_finite() && self.mask_rel >= 0.0) {
+            return bad("mask_rel", format!("must be ≥ 0, got {}", self.mask_rel));
+        }
+        if !(self.alpha > 0.0 && self.alpha < 1.0) {
+            return bad("alpha", format!("must be in (0, 1), got {}", self.alpha));
+        }
+        Ok(())
+    }
+}
+
+/// What an amplitude spectrum shows near one expected line.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LineEvidence {
+    /// Label of the expected line.
+    pub label: String,
+    /// Expected frequency, Hz.
+    pub expected_hz: f64,
+    /// Frequency of the strongest bin in the search window (interpolated when it is a local
+    /// maximum), Hz.
+    pub found_hz: f64,
+    /// Value of that bin (spectrum units, uncorrected).
+    pub amplitude: f64,
+    /// Median of the bins beside the search window (spectrum units).
+    pub floor: f64,
+    /// `amplitude / floor`.
+    pub ratio: f64,
+    /// Number of bins searched.
+    pub bins: usize,
+    /// Natural log of the p-value of the strongest bin of the window under the noise model.
+    pub ln_p: f64,
+}
+
+/// Natural log of `1 − (1 − p)^n`, accurate for tiny `p`.
+fn ln_max_of_n(ln_p1: f64, n: usize) -> f64 {
+    let n = n.max(1) as f64;
+    let p1 = ln_p1.exp();
+    if n * p1 < 1e-8 {
+        n.ln() + ln_p1
+    } else {
+        (-(n * (-p1).ln_1p()).exp_m1()).ln()
+    }
+}
+
+/// The strongest bin of an amplitude spectrum within `±tol_hz` of `expected_hz`, against the
+/// median of the `floor_bins` bins each side of the window (DC excluded), with its p-value
+/// under Gaussian noise.
+///
+/// ```text
+/// window W = bins with |f − f_e| ≤ tol;     A = max_W |X|,  m = median(bins beside W)
+/// noise model: a bin of Gaussian noise has |X|² ~ σ²·χ²₂/2, so P(|X| > a) = e^{−a²/σ²}
+///              and median |X| = σ√ln2, hence
+/// p₁ = P(|X| > A) = 2^{−(A/m)²};    p = 1 − (1 − p₁)^{#W}   (strongest of #W bins, Šidák)
+/// ```
+///
+/// Window bins are treated as independent (conservative for a windowed spectrum, whose
+/// neighbouring bins are correlated); the floor is a sample median (about ±7 % for 200
+/// bins). Bins with `mask[k]` true (lines explained by something else, see [`line_mask`])
+/// are left out of both the window and the floor. `None` when the window lies outside the
+/// spectrum, is wholly masked, or fewer than 10 floor bins exist.
+/// For any amplitude spectrum ([`crate::spectral::SpectrumKind::AmplitudePeak`] or `Rms`)
+/// of a single segment.
+///
+/// # Example
+/// ```
+/// use gearscope::envelope::line_evidence;
+/// use gearscope::spectral::{amplitude_spectrum, AmplitudeScaling, Window};
+/// use gearscope::random::Rng;
+/// use std::f64::consts::PI;
+/// let fs = 1000.0;
+/// let mut rng = Rng::new(1);
+/// let x: Vec<f64> = (0..10_000)
+///     .map(|i| (2.0 * PI * 100.0 * i as f64 / fs).sin() * 0.2 + rng.normal())
+///     .collect();
+/// let s = amplitude_spectrum(&x, fs, Window::Hann, AmplitudeScaling::Peak).unwrap();
+/// let e = line_evidence(&s, "tone", 100.0, 0.5, 100, None).unwrap();
+/// assert!((e.found_hz - 100.0).abs() < 0.1);
+/// assert!(e.ln_p < (1e-6f64).ln()); // clearly significant
+/// ```
+pub fn line_evidence(
+    spectrum: &Spectrum,
+    label: &str,
+    expected_hz: f64,
+    tol_hz: f64,
+    floor_bins: usize,
+    mask: Option<&[bool]>,
+) -> Option<LineEvidence> {
+    let free = |k: usize| mask.is_none_or(|m| !m.get(k).copied().unwrap_or(false));
+    let len = spectrum.len();
+    if len < 3 || !(expected_hz.is_finite() && tol_hz >= 0.0) {
+        return None;
+    }
+    let (a, b) = spectrum.band_indices(expected_hz - tol_hz, expected_hz + tol_hz);
+    let (a, b) = if a == b {
+        let k = spectrum.nearest_bin(expected_hz)?;
+        (k, k + 1)
+    } else {
+        (a, b)
+    };
+    if a == 0 && b <= 1 || a >= len {
+        return None;
+    }
+    let a = a.max(1);
+    let lo = a.saturating_sub(floor_bins).max(1);
+    let hi = (b + floor_bins).min(len);
+    let mut floor: Vec<f64> = (lo..a)
+        .chain(b..hi)
+        .filter(|&k| free(k))
+        .map(|k| spectrum.values[k])
+        .collect();
+    if floor.len() < 10 {
+        return None;
+    }
+    floor.sort_by(|x, y| x.total_cmp(y));
+    let m = floor.len();
+    let median = if m % 2 == 1 {
+        floor[m / 2]
+    } else {
+        0.5 * (floor[m / 2 - 1] + floor[m / 2])
+    };
+    let searched = (a..b).filter(|&k| free(k)).count();
+    if searched == 0 {
+        return None;
+    }
+    let (kmax, amp) = (a..b)
+        .filter(|&k| free(k))
+        .fold((a, f64::NEG_INFINITY), |best, k| {
+            let v = spectrum.values[k];
+            if v > best.1 {
+                (k, v)
+            } else {
+                best
+            }
+        });
+    let found_hz = find_peaks(
+        spectrum,
+        1,
+        Some((spectrum.frequencies[a], spectrum.frequencies[b - 1])),
+    )
+    .first()
+    .filter(|p| p.bin == kmax)
+    .map_or(spectrum.frequencies[kmax], |p| p.frequency);
+    let ratio = if median > 0.0 {
+        amp / median
+    } else {
+        f64::INFINITY
+    };
+    let ln_p1 = -std::f64::consts::LN_2 * ratio * ratio;
+    Some(LineEvidence {
+        label: label.to_string(),
+        expected_hz,
+        found_hz,
+        amplitude: amp,
+        floor: median,
+        ratio,
+        bins: searched,
+        ln_p: ln_max_of_n(ln_p1, searched).min(0.0),
+    })
+}
+
+/// A per-bin mask of `spectrum` around known lines (and their harmonics up to the end of the
+/// spectrum): bins within `±max(2·Δf, rel·h·f)` of `h·f`, `h = 1, 2, …`.
+///
+/// Used by [`fault_evidence`] to set aside the shaft-rate harmonics that every rotating
+/// machine's envelope spectrum shows (unbalance, misalignment, run-out modulate the noise),
+/// so that a fault line coinciding with one (e.g. 2·(2·BSF) − FTF ≈ 9·f_r on the 6205) does
+/// not count as fault evidence. The 2-bin floor is the Hann main-lobe half-width.
+///
+/// ```
+/// use gearscope::envelope::line_mask;
+/// use gearscope::spectral::{amplitude_spectrum, AmplitudeScaling, Window};
+/// let s = amplitude_spectrum(&vec![0.0; 1000], 1000.0, Window::Hann, AmplitudeScaling::Peak).unwrap();
+/// let m = line_mask(&s, &[100.0], 0.0);
+/// assert!(m[98] && m[100] && m[102] && m[200] && m[300] && !m[97] && !m[150]);
+/// ```
+pub fn line_mask(spectrum: &Spectrum, lines_hz: &[f64], rel: f64) -> Vec<bool> {
+    let mut mask = vec![false; spectrum.len()];
+    let fmax = spectrum.frequencies.last().copied().unwrap_or(0.0);
+    for &f in lines_hz {
+        if !(f.is_finite() && f > 0.0) {
+            continue;
+        }
+        let mut h = 1.0;
+        while h * f <= fmax + 2.0 * spectrum.resolution {
+            let c = h * f;
+            let w = (2.0 * spectrum.resolution).max(rel * c);
+            let (a, b) = spectrum.band_indices(c - w, c + w);
+            mask[a..b].iter_mut().for_each(|m| *m = true);
+            h += 1.0;
+        }
+    }
+    mask
+}
+
+/// Natural log of the survival function of χ² with `2L` degrees of freedom at `x`:
+///
+/// ```text
+/// P(χ²_{2L} > x) = e^{−x/2} Σ_{i<L} (x/2)^i / i!
+/// ```
+pub(crate) fn ln_chi2_sf_even(x: f64, l: usize) -> f64 {
+    if x <= 0.0 {
+        return 0.0;
+    }
+    let h = x / 2.0;
+    let terms: Vec<f64> = (0..l)
+        .scan(0.0, |lf, i| {
+            if i > 0 {
+                *lf += (i as f64).ln();
+            }
+            Some(i as f64 * h.ln() - *lf)
+        })
+        .collect();
+    let mx = terms.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    -h + mx + terms.iter().map(|t| (t - mx).exp()).sum::<f64>().ln()
+}
+
+/// The evidence for one bearing fault.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FaultEvidence {
+    /// Bearing label.
+    pub bearing: String,
+    /// Fault kind.
+    pub kind: FaultKind,
+    /// Expected fundamental (BPFO, BPFI, 2·BSF, FTF), Hz.
+    pub expected_hz: f64,
+    /// Found frequency of the first harmonic, Hz (`None` if outside the spectrum).
+    pub found_hz: Option<f64>,
+    /// Score: Σ over the harmonics (not the sidebands) of `amplitude / floor`.
+    pub score: f64,
+    /// Family p-value (Fisher's combination of the line p-values).
+    pub p_value: f64,
+    /// `−log₁₀ p` (finite even when `p` underflows); the ranking key.
+    pub evidence: f64,
+    /// `p_value < alpha / families tested` (Bonferroni).
+    pub flagged: bool,
+    /// Every line searched.
+    pub lines: Vec<LineEvidence>,
+}
+
+/// Scores every fault family against an envelope amplitude spectrum; best evidence first.
+/// `known_hz` are lines explained otherwise — pass the shaft rates (see
+/// [`shaft_rates`]); their harmonics are masked ([`line_mask`]).
+///
+/// ```text
+/// per line j:    line_evidence within ±max(tolerance_bins·Δf, tolerance_rel·f_j)  → r_j, p_j
+/// score          = Σ_{harmonics} r_j
+/// Fisher:        X = −2 Σ_j ln p_j ~ χ²_{2L} under H0 (L lines, independent p_j)
+///                p_family = P(χ²_{2L} > X) = e^{−X/2} Σ_{i<L} (X/2)^i / i!
+/// flagged        p_family < alpha / M,   M = families with at least one line in the spectrum
+/// order          by p_family ascending (−log₁₀ p descending), then score
+/// ```
+///
+/// One rule for every recording: the noise model (χ²₂ bins, median floor) and `alpha` are
+/// fixed in advance; nothing is tuned per file. Lines outside the spectrum are skipped.
+///
+/// Physical basis (Randall & Antoni 2011, §2): an outer-race defect is fixed in the load
+/// zone, so its impacts have constant strength and give pure BPFO harmonics; an inner-race
+/// defect rotates with the shaft through the load zone, so its impact train is modulated at
+/// the shaft rate (BPFI ± k·f_r sidebands); a ball defect strikes both races (2·BSF) and is
+/// carried through the load zone at the cage rate (± FTF sidebands) — it is often weak, as
+/// the ball also rolls the defect in and out of contact.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] naming the offending field of `params`.
+///
+/// # Example
+/// ```
+/// use gearscope::envelope::{
+///     bearing_fault_families, fault_evidence, shaft_rates, EvidenceParams, FaultKind,
+/// };
+/// use gearscope::gearbox::{preset, Kinematics};
+/// use gearscope::spectral::{amplitude_spectrum, AmplitudeScaling, Window};
+/// use gearscope::random::Rng;
+/// use std::f64::consts::PI;
+/// let k = Kinematics::compute(&preset("6205").unwrap(), 1797.0 / 60.0).unwrap();
+/// let fams = bearing_fault_families(&k);
+/// let bpfo = k.bearings[0].frequencies.bpfo;
+/// // An envelope with BPFO harmonics in noise.
+/// let (fs, mut rng) = (2000.0, Rng::new(3));
+/// let e: Vec<f64> = (0..20_000)
+///     .map(|i| {
+///         let t = i as f64 / fs;
+///         (1..=3).map(|h| (2.0 * PI * h as f64 * bpfo * t).cos() * 0.3).sum::<f64>()
+///             + rng.normal()
+///     })
+///     .collect();
+/// let s = amplitude_spectrum(&e, fs, Window::Hann, AmplitudeScaling::Peak).unwrap();
+/// let ev = fault_evidence(&s, &fams, &shaft_rates(&k), &EvidenceParams::default()).unwrap();
+/// assert_eq!(ev[0].kind, FaultKind::Bpfo);
+/// assert!(ev[0].flagged);
+/// assert!(ev.iter().skip(1).all(|f| !f.flagged));
+/// ```
+pub fn fault_evidence(
+    spectrum: &Spectrum,
+    families: &[FaultFamily],
+    known_hz: &[f64],
+    params: &EvidenceParams,
+) -> Result<Vec<FaultEvidence>> {
+    params.validate()?;
+    let mask = line_mask(spectrum, known_hz, params.mask_rel);
+    let mut out: Vec<FaultEvidence> = Vec::new();
+    for fam in families {
+        let mut lines = Vec::new();
+        let mut found_hz = None;
+        for l in &fam.lines {
+            let tol =
+                (params.tolerance_bins * spectrum.resolution).max(params.tolerance_rel * l.hz);
+            if let Some(e) = line_evidence(
+                spectrum,
+                &l.label,
+                l.hz,
+                tol,
+                params.floor_bins,
+                Some(&mask),
+            ) {
+                if l.harmonic == 1 && l.sideband == 0 {
+                    found_hz = Some(e.found_hz);
+                }
+                lines.push((l.sideband, e));
+            }
+        }
+        if lines.is_empty() {
+            continue;
+        }
+        let score = lines
+            .iter()
+            .filter(|(s, _)| *s == 0)
+            .map(|(_, e)| e.ratio)
+            .sum();
+        let x = -2.0 * lines.iter().map(|(_, e)| e.ln_p).sum::<f64>();
+        let ln_p = ln_chi2_sf_even(x, lines.len()).min(0.0);
+        out.push(FaultEvidence {
+            bearing: fam.bearing.clone(),
+            kind: fam.kind,
+            expected_hz: fam.fundamental_hz,
+            found_hz,
+            score,
+            p_value: ln_p.exp(),
+            evidence: -ln_p / std::f64::consts::LN_10,
+            flagged: false,
+            lines: lines.into_iter().map(|(_, e)| e).collect(),
+        });
+    }
+    let m = out.len().max(1) as f64;
+    let ln_threshold = (params.alpha / m).ln();
+    for f in &mut out {
+        f.flagged = -f.evidence * std::f64::consts::LN_10 < ln_threshold;
+    }
+    out.sort_by(|a, b| {
+        b.evidence
+            .total_cmp(&a.evidence)
+            .then(b.score.total_cmp(&a.score))
+    });
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use statrs::distribution::{ChiSquared, ContinuousCDF};
+
+    #[test]
+    fn chi2_survival_matches_statrs() {
+        // Independent oracle: statrs' regularised incomplete gamma.
+        for l in [1usize, 2, 3, 5, 15] {
+            let d = ChiSquared::new(2.0 * l as f64).unwrap();
+            for x in [0.1, 1.0, 5.0, 20.0, 60.0] {
+                let want = d.sf(x);
+                let got = ln_chi2_sf_even(x, l).exp();
+                assert!(
+                    (got - want).abs() <= 1e-10 * want.max(1e-300),
+                    "L={l} x={x}"
+                );
+            }
+        }
+        // Far tail, where sf underflows in double: compare logs with the leading term.
+        let got = ln_chi2_sf_even(4000.0, 3);
+        let want = -2000.0 + (2000f64.powi(2) / 2.0 + 2000.0 + 1.0).ln();
+        assert!((got - want).abs() < 1e-9);
+    }
+
+    #[test]
+    fn max_of_n_is_sidak() {
+        let p: f64 = 0.01;
+        let got = ln_max_of_n(p.ln(), 5).exp();
+        assert!((got - (1.0 - 0.99f64.powi(5))).abs() < 1e-15);
+        let tiny: f64 = 1e-30;
+        assert!((ln_max_of_n(tiny.ln(), 7) - (7e-30f64).ln()).abs() < 1e-9);
+    }
+}

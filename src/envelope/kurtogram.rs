@@ -1,0 +1,350 @@
+//! [`fast_kurtogram`]: Antoni's fast kurtogram (1/3-binary tree of quasi-analytic filters).
+
+use std::f64::consts::PI;
+
+use realfft::num_complex::Complex;
+use serde::Serialize;
+
+use crate::signal::{check_finite, check_fs};
+use crate::spectral::Window;
+use crate::{Error, Result};
+
+type C = Complex<f64>;
+
+/// The result of [`fast_kurtogram`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Kurtogram {
+    /// Number of binary decomposition levels.
+    pub nlevel: usize,
+    /// Sample rate, Hz.
+    pub fs: f64,
+    /// The level of each row: `0, 1, log₂3, 2, 1 + log₂3, …, nlevel` (`2·nlevel` rows). A row
+    /// at level `L` splits `[0, fs/2]` into bands of width `fs / 2^(L+1)`.
+    pub levels: Vec<f64>,
+    /// Spectral kurtosis, `kurtosis[row][column]`, clipped at 0; `3·2^nlevel` columns over
+    /// `[0, fs/2]`, each band's value repeated over the columns it covers.
+    pub kurtosis: Vec<Vec<f64>>,
+    /// Column centre frequencies, Hz.
+    pub frequencies: Vec<f64>,
+    /// Row of the maximum.
+    pub best_row: usize,
+    /// Level of the maximum.
+    pub best_level: f64,
+    /// The maximum kurtosis.
+    pub best_kurtosis: f64,
+    /// Centre of the best band, Hz.
+    pub fc: f64,
+    /// Width of the best band, Hz.
+    pub bandwidth: f64,
+}
+
+impl Kurtogram {
+    /// The best band `(fc − bw/2, fc + bw/2)`, Hz.
+    pub fn best_band(&self) -> (f64, f64) {
+        (
+            self.fc - self.bandwidth / 2.0,
+            self.fc + self.bandwidth / 2.0,
+        )
+    }
+}
+
+/// The analysis filters of the tree (Antoni's `Fast_kurtogram.m`).
+struct Bank {
+    h: Vec<C>,
+    g: Vec<C>,
+    h3: [Vec<C>; 3],
+}
+
+/// MATLAB `fir1(n, wc)` (Hamming window, unit DC gain) = scipy `firwin(n + 1, wc)`.
+pub(crate) fn fir1(n: usize, wc: f64) -> Vec<f64> {
+    let w = Window::Hamming.coefficients_symmetric(n + 1);
+    let m = n as f64 / 2.0;
+    let h: Vec<f64> = (0..=n)
+        .map(|i| {
+            let t = i as f64 - m;
+            let s = if t == 0.0 {
+                wc
+            } else {
+                (PI * wc * t).sin() / (PI * t)
+            };
+            s * w[i]
+        })
+        .collect();
+    let sum: f64 = h.iter().sum();
+    h.into_iter().map(|v| v / sum).collect()
+}
+
+fn modulate(h: &[f64], f: f64) -> Vec<C> {
+    h.iter()
+        .enumerate()
+        .map(|(i, &v)| C::from_polar(v, 2.0 * PI * f * i as f64))
+        .collect()
+}
+
+impl Bank {
+    fn new() -> Bank {
+        let h = modulate(&fir1(16, 0.4), 0.125);
+        // g(i) = −(−1)^i h(15 − i), i = 0 … 15 (MATLAB: g = h(1+mod(1−n,N)).*(−1).^(1−n)).
+        let g = (0..16)
+            .map(|i| {
+                let s = if i % 2 == 0 { -1.0 } else { 1.0 };
+                h[15 - i] * s
+            })
+            .collect();
+        let h1 = fir1(24, 2.0 / 3.0 * 0.4);
+        let h3 = [
+            modulate(&h1, 0.25 / 3.0),
+            modulate(&h1, 0.25 / 3.0 + 1.0 / 6.0),
+            modulate(&h1, 0.25 / 3.0 + 1.0 / 3.0),
+        ];
+        Bank { h, g, h3 }
+    }
+}
+
+/// `filter(h, 1, x)` sampled at `offset, offset + step, …` (causal, zero initial state).
+fn filter_decimate(h: &[C], x: &[C], step: usize, offset: usize) -> Vec<C> {
+    let mut out = Vec::with_capacity(x.len() / step + 1);
+    let mut n = offset;
+    while n < x.len() {
+        let mut acc = C::new(0.0, 0.0);
+        let taps = h.len().min(n + 1);
+        for (i, hv) in h[..taps].iter().enumerate() {
+            acc += hv * x[n - i];
+        }
+        out.push(acc);
+        n += step;
+    }
+    out
+}
+
+/// Antoni's `kurt(x, 'kurt2')`: `E|x − x̄|⁴ / (E|x − x̄|²)² − 2` (complex) or `− 3` (real).
+fn kurt(x: &[C], real: bool) -> f64 {
+    if x.is_empty() {
+        return 0.0;
+    }
+    let n = x.len() as f64;
+    let mean = x.iter().sum::<C>() / n;
+    let (mut e2, mut e4) = (0.0, 0.0);
+    for v in x {
+        let a = (v - mean).norm_sqr();
+        e2 += a;
+        e4 += a * a;
+    }
+    e2 /= n;
+    e4 /= n;
+    if e2 < f64::EPSILON {
+        return 0.0;
+    }
+    e4 / (e2 * e2) - if real { 3.0 } else { 2.0 }
+}
+
+/// Samples skipped before the kurtosis of a filtered sequence (Antoni: `a(length(h):end)`).
+const WARMUP: usize = 16;
+
+struct Tree<'a> {
+    bank: &'a Bank,
+    nlevel: usize,
+    /// `dbfb[k][j]`: kurtosis of band j of level k (2^k bands).
+    dbfb: Vec<Vec<f64>>,
+    /// `tbfb[k][j]`: kurtosis of band j of level k + log₂3 (3·2^k bands).
+    tbfb: Vec<Vec<f64>>,
+}
+
+impl Tree<'_> {
+    fn node(&mut self, z: &[C], k: usize, j: usize) {
+        let skip = if k == 0 { 0 } else { WARMUP };
+        self.dbfb[k][j] = kurt(z.get(skip..).unwrap_or(&[]), k == 0);
+        if k + 2 <= self.nlevel {
+            for (i, h) in self.bank.h3.iter().enumerate() {
+                let y = filter_decimate(h, z, 3, 2);
+                self.tbfb[k][3 * j + i] = kurt(y.get(WARMUP..).unwrap_or(&[]), false);
+            }
+        }
+        if k < self.nlevel {
+            let a = filter_decimate(&self.bank.h, z, 2, 1);
+            let mut d = filter_decimate(&self.bank.g, z, 2, 1);
+            // Shift the high band down to [0, r/4]: d[m] · (−1)^(m+1).
+            for (m, v) in d.iter_mut().enumerate() {
+                if m % 2 == 0 {
+                    *v = -*v;
+                }
+            }
+            self.node(&a, k + 1, 2 * j);
+            self.node(&d, k + 1, 2 * j + 1);
+        }
+    }
+}
+
+/// Fast kurtogram of `x` over `nlevel` binary levels (Antoni 2007): the spectral kurtosis of
+/// the complex envelope in every band of a 1/3-binary tree, and the band where it is
+/// largest — the band to demodulate for envelope analysis.
+///
+/// ```text
+/// tree:   node (level k, band j of width W = fs/2^(k+1)), complex signal at rate 2W
+///         → h (low half) and g (high half), decimate by 2 → level k+1, bands 2j, 2j+1
+///         → h1, h2, h3 (thirds),           decimate by 3 → level k + log₂3, bands 3j…3j+2
+/// h  = fir1(16, 0.4) · e^{j2π·n/8}                  (quasi-analytic half-band, 17 taps)
+/// g[i] = −(−1)^i h[15 − i], i = 0…15               (its mirror image)
+/// h1 = fir1(24, 0.4·2/3) · e^{j2π·n/12},  h2 = h1·e^{j2π·n/6},  h3 = h1·e^{j2π·n/3}
+/// K(band) = E|c − c̄|⁴ / (E|c − c̄|²)² − 2           (c complex; −3 for the real level-0 x)
+///           over the band's decimated output after its first 16 samples; clipped at 0
+/// best  = the maximum over the grid (first on ties, as Antoni's max_IJ);
+/// fc    = centre of that band, bandwidth = fs / 2^(level+1)
+/// ```
+///
+/// This is a port of Antoni's reference MATLAB `Fast_kurtogram.m` (option `'kurt2'`, the
+/// kurtosis of the complex envelope): the same filters (MATLAB `fir1` is a Hamming-windowed
+/// sinc scaled to unit DC gain, checked against scipy `firwin`), decimation phases (`2:2:N`,
+/// `3:3:N`), the `(−1)^n` shift of the high band, the warm-up skip and the row layout
+/// (`Level_w`). The recursion is written per node rather than in Antoni's matrix form; the
+/// grid is the same.
+///
+/// Reference: J. Antoni, "Fast computation of the kurtogram for the detection of transient
+/// faults", MSSP 21 (2007) 108–124.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] naming `fs`, or `nlevel` unless `1 ≤ nlevel ≤ log₂(len) − 7`
+/// (Antoni's limit); [`Error::TooShort`] below 256 samples; [`Error::NonFinite`].
+///
+/// # Example
+/// ```
+/// use gearscope::envelope::fast_kurtogram;
+/// use gearscope::random::Rng;
+/// use std::f64::consts::PI;
+/// // Impulses every 25 ms ringing at 3 kHz (fs 16 kHz) in white noise.
+/// let fs = 16_000.0;
+/// let mut rng = Rng::new(7);
+/// let x: Vec<f64> = (0..1 << 14)
+///     .map(|i| {
+///         let t = (i % 400) as f64 / fs;
+///         3.0 * (-t * 1500.0).exp() * (2.0 * PI * 3000.0 * t).sin() + 0.5 * rng.normal()
+///     })
+///     .collect();
+/// let k = fast_kurtogram(&x, fs, 5).unwrap();
+/// let (lo, hi) = k.best_band();
+/// assert!(lo <= 3000.0 && 3000.0 <= hi, "{lo}–{hi}");
+/// assert_eq!(k.kurtosis.len(), 10);
+/// ```
+pub fn fast_kurtogram(x: &[f64], fs: f64, nlevel: usize) -> Result<Kurtogram> {
+    check_fs(fs)?;
+    if x.len() < 256 {
+        return Err(Error::TooShort {
+            analysis: "fast kurtogram".into(),
+            needed: 256,
+            got: x.len(),
+        });
+    }
+    check_finite("x", x)?;
+    let max_level = (x.len() as f64).log2().floor() as usize - 7;
+    if nlevel == 0 || nlevel > max_level {
+        return Err(Error::invalid(
+            "nlevel",
+            format!(
+                "must be between 1 and log2(len) − 7 = {max_level} for {} samples, got {nlevel}",
+                x.len()
+            ),
+        ));
+    }
+    let mean = x.iter().sum::<f64>() / x.len() as f64;
+    let z: Vec<C> = x.iter().map(|&v| C::new(v - mean, 0.0)).collect();
+    let bank = Bank::new();
+    let mut tree = Tree {
+        bank: &bank,
+        nlevel,
+        dbfb: (0..=nlevel).map(|k| vec![0.0; 1 << k]).collect(),
+        tbfb: (0..nlevel).map(|k| vec![0.0; 3 << k]).collect(),
+    };
+    tree.node(&z, 0, 0);
+
+    let ncol = 3usize << nlevel;
+    let log3 = 3f64.log2();
+    let mut levels = Vec::with_capacity(2 * nlevel);
+    let mut rows: Vec<&[f64]> = Vec::with_capacity(2 * nlevel);
+    levels.push(0.0);
+    rows.push(&tree.dbfb[0]);
+    for i in 1..nlevel {
+        levels.push(i as f64);
+        rows.push(&tree.dbfb[i]);
+        levels.push(i as f64 - 1.0 + log3);
+        rows.push(&tree.tbfb[i - 1]);
+    }
+    levels.push(nlevel as f64);
+    rows.push(&tree.dbfb[nlevel]);
+    let kurtosis: Vec<Vec<f64>> = rows
+        .iter()
+        .map(|r| {
+            let per = ncol / r.len();
+            (0..ncol).map(|c| r[c / per].max(0.0)).collect()
+        })
+        .collect();
+    // First maximum scanning columns, then rows (MATLAB column-major max_IJ).
+    let (mut best_row, mut best_col, mut best) = (0, 0, f64::NEG_INFINITY);
+    for c in 0..ncol {
+        for (r, row) in kurtosis.iter().enumerate() {
+            if row[c] > best {
+                (best_row, best_col, best) = (r, c, row[c]);
+            }
+        }
+    }
+    let level = levels[best_row];
+    let bandwidth = fs / 2f64.powf(level + 1.0);
+    let nband = rows[best_row].len();
+    let band = best_col / (ncol / nband);
+    let fc = (band as f64 + 0.5) * bandwidth;
+    Ok(Kurtogram {
+        nlevel,
+        fs,
+        levels,
+        frequencies: (0..ncol)
+            .map(|c| (c as f64 + 0.5) * fs / 2.0 / ncol as f64)
+            .collect(),
+        kurtosis,
+        best_row,
+        best_level: level,
+        best_kurtosis: best,
+        fc,
+        bandwidth,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quasi_analytic_filters_cover_their_bands() {
+        let bank = Bank::new();
+        let resp = |h: &[C], f: f64| -> f64 {
+            h.iter()
+                .enumerate()
+                .map(|(i, v)| v * C::from_polar(1.0, -2.0 * PI * f * i as f64))
+                .sum::<C>()
+                .norm()
+        };
+        // h passes the lower half (0 … 0.25 cycles/sample), g the upper; both reject the
+        // negative frequencies of their band's mirror image.
+        assert!((resp(&bank.h, 0.125) - 1.0).abs() < 0.01);
+        assert!(resp(&bank.h, -0.25) < 0.01 && resp(&bank.h, 0.5) < 0.01);
+        assert!((resp(&bank.g, 0.375) - 1.0).abs() < 0.01);
+        assert!(resp(&bank.g, 0.0) < 0.01);
+        for (i, h) in bank.h3.iter().enumerate() {
+            let centre = (2 * i + 1) as f64 / 12.0;
+            assert!((resp(h, centre) - 1.0).abs() < 0.01, "third {i}");
+            assert!(resp(h, centre + 0.5) < 0.01);
+        }
+    }
+
+    #[test]
+    fn kurtosis_of_known_laws() {
+        // Complex Gaussian has E|c|⁴/(E|c|²)² = 2; a constant-modulus sequence has 1 → −1.
+        let unit: Vec<C> = (0..1000)
+            .map(|i| C::from_polar(1.0, 0.37 * i as f64))
+            .collect();
+        assert!((kurt(&unit, false) + 1.0).abs() < 1e-3);
+        // Real ±1 (Bernoulli) has kurtosis 1 → excess −2.
+        let pm: Vec<C> = (0..1000)
+            .map(|i| C::new(if i % 2 == 0 { 1.0 } else { -1.0 }, 0.0))
+            .collect();
+        assert!((kurt(&pm, true) + 2.0).abs() < 1e-12);
+    }
+}
