@@ -335,6 +335,40 @@ mod tests {
     }
 
     #[test]
+    fn fir1_equals_scipy_firwin() {
+        // fixtures/scipy/kurtogram_fir.csv: scipy 1.17.1 firwin(17, 0.4), firwin(25, 0.4·2/3).
+        let text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/fixtures/scipy/kurtogram_fir.csv"
+        ))
+        .unwrap();
+        let rows: Vec<Vec<f64>> = text
+            .lines()
+            .filter(|l| !l.starts_with('#') && !l.starts_with('h'))
+            .map(|l| {
+                l.split(',')
+                    .map(|v| v.parse().unwrap_or(f64::NAN))
+                    .collect()
+            })
+            .collect();
+        let want_h: Vec<f64> = rows
+            .iter()
+            .map(|r| r[0])
+            .filter(|v| v.is_finite())
+            .collect();
+        let want_h1: Vec<f64> = rows.iter().map(|r| r[1]).collect();
+        for (got, want) in [
+            (fir1(16, 0.4), want_h),
+            (fir1(24, 0.4 * 2.0 / 3.0), want_h1),
+        ] {
+            assert_eq!(got.len(), want.len());
+            for (g, w) in got.iter().zip(&want) {
+                assert!((g - w).abs() < 1e-14, "{g} vs {w}");
+            }
+        }
+    }
+
+    #[test]
     fn kurtosis_of_known_laws() {
         // Complex Gaussian has E|c|⁴/(E|c|²)² = 2; a constant-modulus sequence has 1 → −1.
         let unit: Vec<C> = (0..1000)

@@ -122,14 +122,24 @@ fn cascade(sections: &[[f64; 6]], buf: &mut [f64], z: &mut [[f64; 2]], reverse: 
     }
 }
 
+/// One sample through `K` sections. Coefficients are `[b0, b1 − a1·b0, b2 − a2·b0, a1, a2]`:
+/// substituting `y = b0 v + z0` into the state update,
+///
+/// ```text
+/// z0' = (b1 − a1 b0) v + z1 − a1 z0,    z1' = (b2 − a2 b0) v − a2 z0,    y = b0 v + z0
+/// ```
+///
+/// which is the same transposed direct form II (equal to scipy's to rounding) with a
+/// loop-carried dependency of one multiply–add instead of two.
 #[inline(always)]
 fn step<const K: usize>(c: &[[f64; 5]; K], st: &mut [[f64; 2]; K], x: f64) -> f64 {
     let mut v = x;
     for j in 0..K {
-        let [b0, b1, b2, a1, a2] = c[j];
-        let y = b0 * v + st[j][0];
-        st[j][0] = b1 * v - a1 * y + st[j][1];
-        st[j][1] = b2 * v - a2 * y;
+        let [b0, c1, c2, a1, a2] = c[j];
+        let z0 = st[j][0];
+        let y = b0 * v + z0;
+        st[j][0] = c1 * v + st[j][1] - a1 * z0;
+        st[j][1] = c2 * v - a2 * z0;
         v = y;
     }
     v
@@ -143,7 +153,7 @@ fn fused<const K: usize>(
 ) {
     let c: [[f64; 5]; K] = std::array::from_fn(|j| {
         let s = sections[j];
-        [s[0], s[1], s[2], s[4], s[5]]
+        [s[0], s[1] - s[4] * s[0], s[2] - s[5] * s[0], s[4], s[5]]
     });
     let mut st: [[f64; 2]; K] = std::array::from_fn(|j| z[j]);
     if reverse {

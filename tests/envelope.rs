@@ -1,0 +1,277 @@
+//! Integration tests of `gearscope::envelope`: theory (AM envelope, χ² false-alarm rate on
+//! Gaussian noise), synthetic bearing faults, the fast kurtogram on a band-limited impulsive
+//! component, scipy 1.17.1 FIR prototypes, and the CWRU bearing data (../shared/data/cwru).
+
+use std::f64::consts::PI;
+use std::path::PathBuf;
+
+use gearscope::envelope::*;
+use gearscope::gearbox::{preset, Kinematics};
+use gearscope::io::{read, ChannelSelector, ReadOptions};
+use gearscope::random::Rng;
+use gearscope::spectral::{amplitude_spectrum, AmplitudeScaling, Window};
+
+/// Periodic decaying 3 kHz ringing (one impulse every `period` samples) in white noise.
+fn impulsive(n: usize, fs: f64, period: usize, fres: f64, amp: f64, seed: u64) -> Vec<f64> {
+    let mut rng = Rng::new(seed);
+    (0..n)
+        .map(|i| {
+            let t = (i % period) as f64 / fs;
+            amp * (-t * 800.0).exp() * (2.0 * PI * fres * t).sin() + rng.normal()
+        })
+        .collect()
+}
+
+#[test]
+fn kurtogram_finds_a_3_khz_resonance() {
+    // Impulses every 10 ms exciting a 3 kHz resonance (decay 800 1/s) in unit white noise at
+    // fs = 20 kHz: the kurtogram's best band must contain 3 kHz (Antoni 2007, §4).
+    let fs = 20_000.0;
+    for seed in [1u64, 2, 3] {
+        let x = impulsive(1 << 16, fs, 200, 3000.0, 2.0, seed);
+        let k = fast_kurtogram(&x, fs, 6).unwrap();
+        let (lo, hi) = k.best_band();
+        assert!(lo <= 3000.0 && 3000.0 <= hi, "seed {seed}: {lo}–{hi} Hz");
+        assert!(k.best_kurtosis > 0.5, "seed {seed}: {}", k.best_kurtosis); // noise alone: < 0.3
+        assert!(
+            k.bandwidth <= fs / 4.0,
+            "a narrow band beats the whole spectrum"
+        );
+        assert_eq!(k.levels.len(), 12);
+        assert!(k.kurtosis.iter().all(|r| r.len() == 3 << 6));
+    }
+    // White noise alone: no band is impulsive (spectral kurtosis ≈ 0 everywhere).
+    let mut rng = Rng::new(9);
+    let w: Vec<f64> = (0..1 << 16).map(|_| rng.normal()).collect();
+    let k = fast_kurtogram(&w, fs, 6).unwrap();
+    assert!(k.best_kurtosis < 0.3, "{}", k.best_kurtosis);
+    assert!(fast_kurtogram(&w[..1000], fs, 6).is_err()); // nlevel > log2(1000) − 7
+}
+
+#[test]
+fn envelope_of_am_signal_and_spectrum_line() {
+    // (1 + m cos 2πf_m t) cos 2πf_c t: envelope line at f_m of amplitude m (theory).
+    let fs = 12_000.0;
+    let x: Vec<f64> = (0..24_000)
+        .map(|i| {
+            let t = i as f64 / fs;
+            (1.0 + 0.3 * (2.0 * PI * 107.0 * t).cos()) * (2.0 * PI * 3000.0 * t).cos()
+        })
+        .collect();
+    let p = EnvelopeParams {
+        band: Some((2500.0, 3500.0)),
+        ..Default::default()
+    };
+    let s = envelope_spectrum(&x, fs, &p).unwrap();
+    assert!((s.value_at(107.0).unwrap() - 0.3).abs() < 1e-3);
+    assert!(envelope_spectrum(
+        &x,
+        fs,
+        &EnvelopeParams {
+            band: Some((0.0, 7000.0)),
+            ..p
+        }
+    )
+    .is_err());
+}
+
+#[test]
+fn false_flag_rate_on_gaussian_noise_is_within_alpha() {
+    // Under H0 (envelope spectrum of Gaussian noise) each family's p-value is ≈ uniform and
+    // conservative, so over many seeds the fraction of recordings with any flag must not
+    // exceed alpha (Bonferroni) by more than the binomial spread. 200 seeds, alpha = 0.05:
+    // expected ≤ 10 flagged; 3σ bound 10 + 3·√(200·0.05·0.95) ≈ 19.
+    let k = Kinematics::compute(&preset("6205").unwrap(), 1797.0 / 60.0).unwrap();
+    let fams = bearing_fault_families(&k);
+    let params = EvidenceParams {
+        alpha: 0.05,
+        ..Default::default()
+    };
+    let (fs, n) = (2000.0, 20_000);
+    let (mut any, mut small_p, mut total) = (0, 0, 0);
+    for seed in 0..200u64 {
+        let mut rng = Rng::new(1000 + seed);
+        let e: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
+        let s = amplitude_spectrum(&e, fs, Window::Hann, AmplitudeScaling::Peak).unwrap();
+        let ev = fault_evidence(&s, &fams, &shaft_rates(&k), &params).unwrap();
+        if ev.iter().any(|f| f.flagged) {
+            any += 1;
+        }
+        for f in &ev {
+            total += 1;
+            if f.p_value < 0.1 {
+                small_p += 1;
+            }
+        }
+    }
+    assert!(any <= 19, "{any} of 200 noise records flagged");
+    // Conservative but not useless: P(p < 0.1) is at most 0.1 (+3σ) and not vanishing.
+    let frac = small_p as f64 / total as f64;
+    assert!(frac < 0.1 + 3.0 * (0.09f64 / total as f64).sqrt(), "{frac}");
+    assert!(frac > 0.005, "{frac}");
+}
+
+/// A synthetic bearing fault: impacts at `rate` Hz ringing at 3 kHz, amplitude modulated by
+/// `1 + depth·cos 2π f_r t`, in white noise; fs 12 kHz, 10 s.
+fn bearing_signal(rate: f64, fr: f64, depth: f64, seed: u64) -> Vec<f64> {
+    let fs = 12_000.0;
+    let n = 120_000;
+    let mut rng = Rng::new(seed);
+    let mut x: Vec<f64> = (0..n).map(|_| 0.5 * rng.normal()).collect();
+    let mut t0 = 0.0;
+    while t0 < n as f64 / fs {
+        let a = 1.0 + depth * (2.0 * PI * fr * t0).cos();
+        let i0 = (t0 * fs).ceil() as usize;
+        for i in i0..(i0 + 120).min(n) {
+            let t = i as f64 / fs - t0;
+            x[i] += a * (-t * 1500.0).exp() * (2.0 * PI * 3000.0 * t).sin();
+        }
+        t0 += 1.0 / rate;
+    }
+    x
+}
+
+#[test]
+fn synthetic_outer_and_inner_race_faults_are_ranked_first() {
+    let fr = 1797.0 / 60.0;
+    let k = Kinematics::compute(&preset("6205").unwrap(), fr).unwrap();
+    let f = k.bearings[0].frequencies;
+    let fams = bearing_fault_families(&k);
+    let p = EnvelopeParams {
+        band: Some((2000.0, 4000.0)),
+        ..Default::default()
+    };
+    for (rate, depth, want) in [
+        (f.bpfo, 0.0, FaultKind::Bpfo),
+        (f.bpfi, 0.8, FaultKind::Bpfi),
+    ] {
+        let x = bearing_signal(rate, fr, depth, 5);
+        let s = envelope_spectrum(&x, 12_000.0, &p).unwrap();
+        let ev = fault_evidence(&s, &fams, &shaft_rates(&k), &EvidenceParams::default()).unwrap();
+        assert_eq!(ev[0].kind, want);
+        assert!(ev[0].flagged);
+        let found = ev[0].found_hz.unwrap();
+        assert!(
+            (found / rate - 1.0).abs() < 0.002,
+            "{want:?}: {found} vs {rate}"
+        );
+    }
+}
+
+// ------------------------------------------------------------------ CWRU (third-party data)
+
+fn cwru() -> Option<PathBuf> {
+    let d = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/cwru"));
+    if d.is_dir() {
+        return Some(d);
+    }
+    if std::env::var("CI").as_deref() == Ok("true") {
+        panic!(
+            "CI=true but the CWRU data directory {} is missing",
+            d.display()
+        );
+    }
+    println!("skipping: ../shared/data/cwru not found");
+    None
+}
+
+/// The one rule for every CWRU file: fast kurtogram (nlevel = min(log2 N − 7, 7)) → 4th-order
+/// Butterworth band-pass of its best band → envelope spectrum (Hann) → fault evidence with
+/// the default parameters (±1 % search, median floor of 100 bins each side, shaft harmonics
+/// masked, alpha 0.01 Bonferroni over the 4 families) at the file's own RPM.
+fn analyse(file: &str, var: &str, fs: f64) -> (Kurtogram, Vec<FaultEvidence>, f64) {
+    let dir = cwru().unwrap();
+    let rec = read(
+        &dir.join(file),
+        &ReadOptions {
+            fs: Some(fs),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let rpm_key = format!("{}RPM", &var[..4]);
+    let rpm = rec
+        .metadata
+        .iter()
+        .find(|(k, _)| *k == rpm_key)
+        .map(|(_, v)| *v)
+        .unwrap_or_else(|| panic!("{file}: no {rpm_key}"));
+    let sig = rec
+        .signal(&var.parse::<ChannelSelector>().unwrap())
+        .unwrap();
+    let x = sig.samples();
+    let nlevel = ((x.len() as f64).log2().floor() as usize - 7).min(7);
+    let kg = fast_kurtogram(x, fs, nlevel).unwrap();
+    let p = EnvelopeParams {
+        band: Some(kg.best_band()),
+        ..Default::default()
+    };
+    let s = envelope_spectrum(x, fs, &p).unwrap();
+    let k = Kinematics::compute(&preset("6205").unwrap(), rpm / 60.0).unwrap();
+    let ev = fault_evidence(
+        &s,
+        &bearing_fault_families(&k),
+        &shaft_rates(&k),
+        &EvidenceParams::default(),
+    )
+    .unwrap();
+    for f in &ev {
+        println!(
+            "{file}: {:?} expected {:.3} found {:?} score {:.2} p {:.3e} flagged {}",
+            f.kind, f.expected_hz, f.found_hz, f.score, f.p_value, f.flagged
+        );
+    }
+    println!(
+        "{file}: rpm {rpm}, kurtogram level {:.2} band {:?} K {:.2}",
+        kg.best_level,
+        kg.best_band(),
+        kg.best_kurtosis
+    );
+    (kg, ev, rpm)
+}
+
+#[test]
+fn cwru_inner_race_bpfi_is_top_evidence() {
+    if cwru().is_none() {
+        return;
+    }
+    let (_, ev, rpm) = analyse("IR007_0.mat", "X105_DE_time", 12_000.0);
+    assert_eq!(rpm, 1797.0);
+    assert_eq!(ev[0].kind, FaultKind::Bpfi);
+    assert!(ev[0].flagged);
+    let f = ev[0].found_hz.unwrap();
+    assert!((f / 162.19 - 1.0).abs() < 0.01, "{f}");
+}
+
+#[test]
+fn cwru_outer_race_bpfo_is_top_evidence() {
+    if cwru().is_none() {
+        return;
+    }
+    let (_, ev, _) = analyse("OR007@6_0.mat", "X130_DE_time", 12_000.0);
+    assert_eq!(ev[0].kind, FaultKind::Bpfo);
+    assert!(ev[0].flagged);
+    let f = ev[0].found_hz.unwrap();
+    assert!((f / 107.36 - 1.0).abs() < 0.01, "{f}");
+}
+
+#[test]
+fn cwru_normal_flags_no_bearing_fault() {
+    if cwru().is_none() {
+        return;
+    }
+    // normal_0 is 48 kHz; analysed at its own rate (no decimation).
+    let (_, ev, _) = analyse("normal_0.mat", "X097_DE_time", 48_000.0);
+    assert!(ev.iter().all(|f| !f.flagged), "{ev:?}");
+}
+
+#[test]
+fn cwru_ball_fault_reported() {
+    if cwru().is_none() {
+        return;
+    }
+    // Reported, not asserted: ball faults are often not diagnosable on this data (Smith &
+    // Randall 2015). Only the pipeline's sanity is checked.
+    let (_, ev, _) = analyse("B007_0.mat", "X118_DE_time", 12_000.0);
+    assert_eq!(ev.len(), 4);
+}
