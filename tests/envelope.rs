@@ -122,9 +122,9 @@ fn bearing_signal(rate: f64, fr: f64, depth: f64, seed: u64) -> Vec<f64> {
     while t0 < n as f64 / fs {
         let a = 1.0 + depth * (2.0 * PI * fr * t0).cos();
         let i0 = (t0 * fs).ceil() as usize;
-        for i in i0..(i0 + 120).min(n) {
+        for (i, v) in x.iter_mut().enumerate().skip(i0).take(120) {
             let t = i as f64 / fs - t0;
-            x[i] += a * (-t * 1500.0).exp() * (2.0 * PI * 3000.0 * t).sin();
+            *v += a * (-t * 1500.0).exp() * (2.0 * PI * 3000.0 * t).sin();
         }
         t0 += 1.0 / rate;
     }
