@@ -364,7 +364,9 @@ pub struct FaultEvidence {
 /// let ev = fault_evidence(&s, &fams, &shaft_rates(&k), &EvidenceParams::default()).unwrap();
 /// assert_eq!(ev[0].kind, FaultKind::Bpfo);
 /// assert!(ev[0].flagged);
-/// assert!(ev.iter().skip(1).all(|f| !f.flagged));
+/// // Families sharing a line may be flagged too (3·BPFO = 322.1 Hz lies within 1 % of
+/// // 2·BPFI = 324.4 Hz); the ranking puts the true one first.
+/// assert!(ev[0].evidence > 2.0 * ev[1].evidence);
 /// ```
 pub fn fault_evidence(
     spectrum: &Spectrum,
