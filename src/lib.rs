@@ -21,6 +21,12 @@
 //! | [`tsa`] | time-synchronous average of any shaft, regular / residual / difference signals, planetary vibration separation | issue 4 |
 //! | [`indicators`] | RMS, crest factor, kurtosis, FM0, FM4, M6A, M8A, NA4, NB4, energy ratio | issue 4 |
 //! | `sideband`, `envelope` | sideband families, planetary line model, SER, envelope, kurtogram | planned (issue 5) |
+//! | [`filter`] | Butterworth design (`butter`, second-order sections), `sosfilt`, zero-phase `sosfiltfilt` | issue 5 |
+//! | [`envelope`] | `hilbert`, envelope spectrum, fast kurtogram, bearing fault bands with evidence and significance | issue 5 |
+//! | [`random`] | [`random::Rng`]: seeded xoshiro256++ with uniform and normal draws | foundation |
+//! | [`sim`] | lumped-parameter simulator: planetary model and modes ([`sim::planetary`]), mesh stiffness ([`sim::stiffness`]); bearings, dynamics to come | in progress (issue 3) |
+//! | `order`, `tsa`, `indicators` | tach, order tracking, time-synchronous averaging, FM4/NA4… | planned (issue 4) |
+//! | `sideband` | sideband families, planetary line model, SER | planned (issue 5) |
 //! | `sysid` | MISO ARX, order selection, Tustin d2c/c2d, path responses | planned (issue 6) |
 //! | `diagnose` | healthy / cracked / worn labels with evidence, validation harness | planned (issue 7) |
 //!
@@ -36,7 +42,9 @@
 #![deny(missing_docs)]
 #![doc(test(attr(deny(warnings))))]
 
+pub mod envelope;
 pub mod error;
+pub mod filter;
 pub mod gearbox;
 pub mod indicators;
 pub mod io;

@@ -6,6 +6,7 @@
 
 mod bearing_stiffness;
 mod common;
+mod envelope;
 mod gearbox;
 mod info;
 mod kinematics;
@@ -58,6 +59,8 @@ enum Command {
     BearingStiffness(bearing_stiffness::BearingStiffnessArgs),
     /// Amplitude spectrum, PSD, Welch or zoom spectrum of one channel, with peaks and cursors.
     Spectrum(Box<spectrum::SpectrumArgs>),
+    /// Envelope spectrum (band-pass or fast kurtogram, Hilbert) and bearing fault evidence.
+    Envelope(Box<envelope::EnvelopeArgs>),
 }
 
 /// Runs a parsed command, writing its report to `out`.
@@ -71,6 +74,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Command::Simulate(a) => simulate::run(*a, cli.format, out),
         Command::Spectrum(a) => spectrum::run(*a, cli.format, out),
         Command::BearingStiffness(a) => bearing_stiffness::run(a, cli.format, out),
+        Command::Envelope(a) => envelope::run(*a, cli.format, out),
     }
 }
 
