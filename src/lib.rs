@@ -14,11 +14,12 @@
 //! | [`io`] | readers (WAV, CSV/TSV, MATLAB v5) into a multi-channel [`io::Recording`]; atomic writers | foundation |
 //! | [`gearbox`] | gearbox descriptions (TOML), presets, kinematics, bearing frequencies | foundation |
 //! | [`spectral`] | windows, FFT planner, amplitude spectrum, PSD, `welch`, zoom spectrum, peaks | foundation |
-//! | [`linalg`] | dense linear algebra (generalized symmetric eigenproblem) over nalgebra | foundation |
+//! | [`linalg`] | dense linear algebra (generalized symmetric eigenproblem, least squares) over nalgebra | foundation |
+//! | [`random`] | deterministic seeded generator ([`random::Rng`]: xoshiro256**, normals) | foundation |
 //! | [`sim`] | lumped-parameter simulator: planetary model and modes ([`sim::planetary`]), mesh stiffness ([`sim::stiffness`]); bearings, dynamics to come | in progress (issue 3) |
 //! | `order`, `tsa`, `indicators` | tach, order tracking, time-synchronous averaging, FM4/NA4… | planned (issue 4) |
 //! | `sideband`, `envelope` | sideband families, planetary line model, SER, envelope, kurtogram | planned (issue 5) |
-//! | `sysid` | MISO ARX, order selection, Tustin d2c/c2d, path responses | planned (issue 6) |
+//! | [`sysid`] | MISO ARX, order selection, validation, Tustin d2c/c2d, path responses, H1/H2 | done (issue 6) |
 //! | `diagnose` | healthy / cracked / worn labels with evidence, validation harness | planned (issue 7) |
 //!
 //! The binary `gearscope` (feature `cli`, on by default) is a thin shell over this library;
@@ -37,9 +38,11 @@ pub mod error;
 pub mod gearbox;
 pub mod io;
 pub mod linalg;
+pub mod random;
 pub mod signal;
 pub mod sim;
 pub mod spectral;
+pub mod sysid;
 pub mod units;
 
 pub use error::{Error, Result};
