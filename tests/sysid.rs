@@ -501,8 +501,20 @@ fn arx_path_response_agrees_with_h1_where_coherence_exceeds_0_9() {
     let u2 = white(&mut rng, n);
     let a1 = a_from_poles(&[(0.97, std::f64::consts::TAU * 100.0 / fs)]);
     let a2 = a_from_poles(&[(0.95, std::f64::consts::TAU * 250.0 / fs)]);
-    let y1 = arx_sim(&a1, &[vec![0.2]], &[1], std::slice::from_ref(&u1), &vec![0.0; n]);
-    let y2 = arx_sim(&a2, &[vec![0.3]], &[1], std::slice::from_ref(&u2), &vec![0.0; n]);
+    let y1 = arx_sim(
+        &a1,
+        &[vec![0.2]],
+        &[1],
+        std::slice::from_ref(&u1),
+        &vec![0.0; n],
+    );
+    let y2 = arx_sim(
+        &a2,
+        &[vec![0.3]],
+        &[1],
+        std::slice::from_ref(&u2),
+        &vec![0.0; n],
+    );
     let sd = var(&y1.iter().zip(&y2).map(|(a, b)| a + b).collect::<Vec<_>>()).sqrt();
     let y: Vec<f64> = (0..n)
         .map(|t| y1[t] + y2[t] + 0.03 * sd * rng.normal())

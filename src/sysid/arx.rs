@@ -198,6 +198,8 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
         .map(|(x, y)| x * y)
         .sum();
     for (x, y) in ca.zip(cb) {
+        let x: &[f64; 8] = x.try_into().expect("chunk of 8");
+        let y: &[f64; 8] = y.try_into().expect("chunk of 8");
         for k in 0..8 {
             acc[k] += x[k] * y[k];
         }
@@ -236,35 +238,65 @@ fn lagged_gram(signals: &[&[f64]], p: &ArxParams, t0: usize) -> DMatrix<f64> {
         }
         off += nb;
     }
-    let mut g = DMatrix::zeros(np + 1, np + 1);
+    // Pass 1: the first entry of every diagonal is a full-length lagged dot product; collect
+    // them as tasks (signal a, delay da, signal b, delay db).
+    struct Diag {
+        ia: usize,
+        ib: usize,
+        i: usize,
+        j: usize,
+    }
+    let mut diags = Vec::new();
     for (ia, a) in blocks.iter().enumerate() {
-        for b in &blocks[ia..] {
-            let (sa, sb) = (signals[a.sig], signals[b.sig]);
+        for (ib, b) in blocks.iter().enumerate().skip(ia) {
             let (na, nb) = (a.idx.len() as isize, b.idx.len() as isize);
-            let same = std::ptr::eq(a, b);
-            let k_lo = if same { 0 } else { -(na - 1) };
+            let k_lo = if ia == ib { 0 } else { -(na - 1) };
             for k in k_lo..nb {
-                // Diagonal j − i = k, starting at i = max(0, −k).
-                let mut i = (-k).max(0) as usize;
-                let mut j = (i as isize + k) as usize;
-                let (mut da, mut db) = (a.lo + i, b.lo + j);
-                let mut s = dot(&sa[t0 - da..len - da], &sb[t0 - db..len - db]);
-                loop {
-                    let (ca, sga) = a.idx[i];
-                    let (cb, sgb) = b.idx[j];
-                    let v = sga * sgb * s;
-                    g[(ca, cb)] = v;
-                    g[(cb, ca)] = v;
-                    i += 1;
-                    j += 1;
-                    if i >= a.idx.len() || j >= b.idx.len() {
-                        break;
-                    }
-                    s += sa[t0 - 1 - da] * sb[t0 - 1 - db] - sa[len - 1 - da] * sb[len - 1 - db];
-                    da += 1;
-                    db += 1;
-                }
+                let i = (-k).max(0) as usize;
+                let j = (i as isize + k) as usize;
+                diags.push(Diag { ia, ib, i, j });
             }
+        }
+    }
+    // Pass 2: the dot products, blocked over time so that each block of every signal stays
+    // in cache while all diagonals use it (one pass over memory instead of one per diagonal).
+    let mut sums = vec![0.0; diags.len()];
+    const BLOCK: usize = 4096;
+    let mut t = t0;
+    while t < len {
+        let te = (t + BLOCK).min(len);
+        for (d, acc) in diags.iter().zip(sums.iter_mut()) {
+            let (a, b) = (&blocks[d.ia], &blocks[d.ib]);
+            let (da, db) = (a.lo + d.i, b.lo + d.j);
+            *acc += dot(
+                &signals[a.sig][t - da..te - da],
+                &signals[b.sig][t - db..te - db],
+            );
+        }
+        t = te;
+    }
+    // Pass 3: walk each diagonal with the edge corrections.
+    let mut g = DMatrix::zeros(np + 1, np + 1);
+    for (d, s0) in diags.iter().zip(&sums) {
+        let (a, b) = (&blocks[d.ia], &blocks[d.ib]);
+        let (sa, sb) = (signals[a.sig], signals[b.sig]);
+        let (mut i, mut j) = (d.i, d.j);
+        let (mut da, mut db) = (a.lo + i, b.lo + j);
+        let mut s = *s0;
+        loop {
+            let (ca, sga) = a.idx[i];
+            let (cb, sgb) = b.idx[j];
+            let v = sga * sgb * s;
+            g[(ca, cb)] = v;
+            g[(cb, ca)] = v;
+            i += 1;
+            j += 1;
+            if i >= a.idx.len() || j >= b.idx.len() {
+                break;
+            }
+            s += sa[t0 - 1 - da] * sb[t0 - 1 - db] - sa[len - 1 - da] * sb[len - 1 - db];
+            da += 1;
+            db += 1;
         }
     }
     g
