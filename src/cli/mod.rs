@@ -4,6 +4,7 @@
 //! stdout), `--out PATH` written atomically, exit status 0 / 2 (bad input, usage) / 1
 //! (internal error), never a panic.
 
+mod arx;
 mod common;
 mod gearbox;
 mod info;
@@ -52,6 +53,8 @@ enum Command {
     Stiffness(stiffness::StiffnessArgs),
     /// Amplitude spectrum, PSD, Welch or zoom spectrum of one channel, with peaks and cursors.
     Spectrum(Box<spectrum::SpectrumArgs>),
+    /// Transfer paths inputs → output: MISO ARX, validation, Tustin d2c, path responses.
+    Arx(Box<arx::ArxArgs>),
 }
 
 /// Runs a parsed command, writing its report to `out`.
@@ -63,6 +66,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Command::Modes(a) => modes::run(a, cli.format, out),
         Command::Stiffness(a) => stiffness::run(a, cli.format, out),
         Command::Spectrum(a) => spectrum::run(*a, cli.format, out),
+        Command::Arx(a) => arx::run(*a, cli.format, out),
     }
 }
 
