@@ -187,7 +187,7 @@ fn channel(
     let sel: ChannelSelector = col.parse()?;
     let sig = cache[&path]
         .signal(&sel)
-        .with_context(|| format!("{spec}"))?;
+        .with_context(|| spec.to_string())?;
     Ok(sig)
 }
 
@@ -314,8 +314,7 @@ pub fn run(a: ArxArgs, format: Format, out: &mut dyn Write) -> anyhow::Result<()
     let model_fs = model.model_fs(fs);
     let se = model.std_errors();
     let mut names: Vec<String> = (1..=params.na).map(|k| format!("a{k}")).collect();
-    for (i, spec) in a.inputs.iter().enumerate() {
-        let _ = spec;
+    for i in 0..m_in {
         names.extend((0..params.nb[i]).map(|j| format!("b{i}_{j}")));
     }
     let parameters: Vec<Param> = names
