@@ -28,6 +28,9 @@
 //! | `order`, `tsa`, `indicators` | tach, order tracking, time-synchronous averaging, FM4/NA4… | planned (issue 4) |
 //! | `sideband` | sideband families, planetary line model, SER | planned (issue 5) |
 //! | `sysid` | MISO ARX, order selection, Tustin d2c/c2d, path responses | planned (issue 6) |
+//! | [`linalg`] | dense linear algebra (generalized symmetric eigenproblem, least squares) over nalgebra | foundation |
+//! | [`random`] | deterministic seeded generator ([`random::Rng`]: xoshiro256**, normals) | foundation |
+//! | [`sysid`] | MISO ARX, order selection, validation, Tustin d2c/c2d, path responses, H1/H2 | done (issue 6) |
 //! | `diagnose` | healthy / cracked / worn labels with evidence, validation harness | planned (issue 7) |
 //!
 //! The binary `gearscope` (feature `cli`, on by default) is a thin shell over this library;
@@ -55,6 +58,7 @@ pub mod signal;
 pub mod sim;
 pub mod spectral;
 pub mod tsa;
+pub mod sysid;
 pub mod units;
 
 pub use error::{Error, Result};

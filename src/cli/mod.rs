@@ -5,6 +5,7 @@
 //! (internal error), never a panic.
 
 mod bearing_stiffness;
+mod arx;
 mod common;
 mod envelope;
 mod gearbox;
@@ -61,6 +62,8 @@ enum Command {
     Spectrum(Box<spectrum::SpectrumArgs>),
     /// Envelope spectrum (band-pass or fast kurtogram, Hilbert) and bearing fault evidence.
     Envelope(Box<envelope::EnvelopeArgs>),
+    /// Transfer paths inputs → output: MISO ARX, validation, Tustin d2c, path responses.
+    Arx(Box<arx::ArxArgs>),
 }
 
 /// Runs a parsed command, writing its report to `out`.
@@ -75,6 +78,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Command::Spectrum(a) => spectrum::run(*a, cli.format, out),
         Command::BearingStiffness(a) => bearing_stiffness::run(a, cli.format, out),
         Command::Envelope(a) => envelope::run(*a, cli.format, out),
+        Command::Arx(a) => arx::run(*a, cli.format, out),
     }
 }
 
