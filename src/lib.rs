@@ -16,7 +16,9 @@
 //! | [`spectral`] | windows, FFT planner, amplitude spectrum, PSD, `welch`, zoom spectrum, peaks | foundation |
 //! | [`linalg`] | dense linear algebra (generalized symmetric eigenproblem) over nalgebra | foundation |
 //! | [`sim`] | lumped-parameter simulator: planetary model and modes ([`sim::planetary`]), mesh stiffness ([`sim::stiffness`]); bearings, dynamics to come | in progress (issue 3) |
-//! | `order`, `tsa`, `indicators` | tach, order tracking, time-synchronous averaging, FM4/NA4… | planned (issue 4) |
+//! | [`order`] | tach pulses and repair, speed without a tach, shaft angle, resampling to angle, order spectrum, RPM–order map | issue 4 |
+//! | [`random`] | [`random::Rng`]: seeded xoshiro256** with normals, for simulations and tests | foundation |
+//! | `tsa`, `indicators` | time-synchronous averaging, FM4/NA4… | planned (issue 4) |
 //! | `sideband`, `envelope` | sideband families, planetary line model, SER, envelope, kurtogram | planned (issue 5) |
 //! | `sysid` | MISO ARX, order selection, Tustin d2c/c2d, path responses | planned (issue 6) |
 //! | `diagnose` | healthy / cracked / worn labels with evidence, validation harness | planned (issue 7) |
@@ -37,6 +39,8 @@ pub mod error;
 pub mod gearbox;
 pub mod io;
 pub mod linalg;
+pub mod order;
+pub mod random;
 pub mod signal;
 pub mod sim;
 pub mod spectral;

@@ -4,7 +4,7 @@ use std::collections::HashMap;
 use std::fmt;
 use std::sync::Arc;
 
-use realfft::{RealFftPlanner, RealToComplex};
+use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 use rustfft::{Fft, FftPlanner};
 
 use super::window::Window;
@@ -80,6 +80,11 @@ impl Planner {
     /// The forward real-to-complex FFT of length `n` (unnormalised, `n/2 + 1` outputs).
     pub fn forward(&mut self, n: usize) -> Arc<dyn RealToComplex<f64>> {
         self.real.plan_fft_forward(n)
+    }
+
+    /// The inverse complex-to-real FFT of length `n` (unnormalised, `n/2 + 1` inputs).
+    pub fn inverse(&mut self, n: usize) -> Arc<dyn ComplexToReal<f64>> {
+        self.real.plan_fft_inverse(n)
     }
 
     /// The forward complex FFT of length `n` (unnormalised, `e^{−j2πkn/N}`).

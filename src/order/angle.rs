@@ -1,0 +1,421 @@
+//! [`ShaftAngle`]: the monotone shaft angle θ(t), in revolutions, of the shaft a tach (or a
+//! tach-less estimate) refers to.
+
+use crate::{Error, Result};
+
+/// Monotone shaft angle θ(t) in revolutions, a piecewise cubic Hermite function of time.
+///
+/// Stored as knots `(t_k, θ_k, dθ/dt_k)` (s, rev, rev/s = Hz). Between knots θ is the cubic
+/// Hermite interpolant; outside [`span`](Self::span) it is extended linearly with the end
+/// slope (analyses should stay inside the span).
+///
+/// ```text
+/// from_pulses:         θ(t_k) = k / ppr,  slopes by Fritsch–Carlson (PCHIP, as
+///                      scipy.interpolate.PchipInterpolator): monotone and C¹
+/// from_speed_profile:  θ(t_0) = 0,  θ_{k+1} = θ_k + (t_{k+1} − t_k)(f_k + f_{k+1})/2,
+///                      slopes f_k: θ(t) is exactly ∫ f dt for f linear between knots
+/// constant:            θ(t) = f · t on [0, duration]
+/// Hermite on [t_k, t_{k+1}], h = t_{k+1} − t_k, τ = (t − t_k)/h:
+///   θ = (2τ³−3τ²+1)θ_k + (τ³−2τ²+τ)h d_k + (−2τ³+3τ²)θ_{k+1} + (τ³−τ²)h d_{k+1}
+/// ```
+///
+/// Reference: F. N. Fritsch & R. E. Carlson, "Monotone piecewise cubic interpolation",
+/// SIAM J. Numer. Anal. 17 (1980); the end slopes follow scipy's `PchipInterpolator`.
+///
+/// # Example
+/// ```
+/// use gearscope::order::ShaftAngle;
+/// // Pulses of a shaft accelerating uniformly: θ(t) = f0 t + a t²/2 with f0 = 10 Hz, a = 2 Hz/s.
+/// let (f0, a) = (10.0, 2.0);
+/// let t_of = |th: f64| (-f0 + (f0 * f0 + 2.0 * a * th).sqrt()) / a;
+/// let pulses: Vec<f64> = (0..=50).map(|k| t_of(k as f64)).collect();
+/// let sa = ShaftAngle::from_pulses(&pulses, 1.0).unwrap();
+/// let t = 2.345;
+/// assert!((sa.revolutions_at(t) - (f0 * t + a * t * t / 2.0)).abs() < 1e-4);
+/// assert!((sa.time_at(sa.revolutions_at(t)) - t).abs() < 1e-12);
+/// assert!((sa.scaled(0.5).revolutions_at(t) - 0.5 * sa.revolutions_at(t)).abs() < 1e-12);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShaftAngle {
+    t: Vec<f64>,
+    theta: Vec<f64>,
+    d: Vec<f64>,
+}
+
+fn check_times(name: &str, t: &[f64]) -> Result<()> {
+    if let Some(i) = t.iter().position(|v| !v.is_finite()) {
+        return Err(Error::invalid(
+            name,
+            format!("value {i} is not finite ({})", t[i]),
+        ));
+    }
+    if let Some(i) = t.windows(2).position(|w| w[1] <= w[0]) {
+        return Err(Error::invalid(
+            name,
+            format!(
+                "times must increase strictly: value {} ({}) ≤ value {i} ({})",
+                i + 1,
+                t[i + 1],
+                t[i]
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Fritsch–Carlson slopes of the points (x, y), as scipy's `PchipInterpolator` (x strictly
+/// increasing, n ≥ 2).
+fn pchip_slopes(x: &[f64], y: &[f64]) -> Vec<f64> {
+    let n = x.len();
+    let h: Vec<f64> = x.windows(2).map(|w| w[1] - w[0]).collect();
+    let m: Vec<f64> = (0..n - 1).map(|k| (y[k + 1] - y[k]) / h[k]).collect();
+    if n == 2 {
+        return vec![m[0], m[0]];
+    }
+    let mut d = vec![0.0; n];
+    for k in 1..n - 1 {
+        let (m0, m1) = (m[k - 1], m[k]);
+        if m0 * m1 <= 0.0 {
+            d[k] = 0.0;
+        } else {
+            let w1 = 2.0 * h[k] + h[k - 1];
+            let w2 = h[k] + 2.0 * h[k - 1];
+            d[k] = (w1 + w2) / (w1 / m0 + w2 / m1);
+        }
+    }
+    let end = |h0: f64, h1: f64, m0: f64, m1: f64| {
+        let d = ((2.0 * h0 + h1) * m0 - h0 * m1) / (h0 + h1);
+        if d.signum() != m0.signum() || d == 0.0 {
+            0.0
+        } else if m0.signum() != m1.signum() && d.abs() > 3.0 * m0.abs() {
+            3.0 * m0
+        } else {
+            d
+        }
+    };
+    d[0] = end(h[0], h[1], m[0], m[1]);
+    d[n - 1] = end(h[n - 2], h[n - 3], m[n - 2], m[n - 3]);
+    d
+}
+
+impl ShaftAngle {
+    /// The angle from tach pulse times (s): pulse `k` is at `k / pulses_per_rev` revolutions,
+    /// monotone C¹ cubic (PCHIP) in between. Pulse times are on the signal's time base
+    /// (seconds from its first sample).
+    ///
+    /// # Errors
+    /// [`Error::TooShort`] with fewer than 2 pulses; [`Error::InvalidParameter`] naming
+    /// `pulse_times_s` (not finite or not strictly increasing) or `pulses_per_rev` (not finite
+    /// and > 0).
+    pub fn from_pulses(pulse_times_s: &[f64], pulses_per_rev: f64) -> Result<ShaftAngle> {
+        if !(pulses_per_rev.is_finite() && pulses_per_rev > 0.0) {
+            return Err(Error::invalid(
+                "pulses_per_rev",
+                format!("must be finite and > 0, got {pulses_per_rev}"),
+            ));
+        }
+        if pulse_times_s.len() < 2 {
+            return Err(Error::TooShort {
+                analysis: "shaft angle from pulses".into(),
+                needed: 2,
+                got: pulse_times_s.len(),
+            });
+        }
+        check_times("pulse_times_s", pulse_times_s)?;
+        let theta: Vec<f64> = (0..pulse_times_s.len())
+            .map(|k| k as f64 / pulses_per_rev)
+            .collect();
+        let d = pchip_slopes(pulse_times_s, &theta);
+        Ok(ShaftAngle {
+            t: pulse_times_s.to_vec(),
+            theta,
+            d,
+        })
+    }
+
+    /// The angle from a speed profile `hz(t)` (rev/s at times `t_s`), θ(t_s[0]) = 0 and
+    /// θ = ∫ f dt by the trapezoid rule (exact for f linear between samples).
+    ///
+    /// # Errors
+    /// [`Error::TooShort`] with fewer than 2 points; [`Error::LengthMismatch`];
+    /// [`Error::InvalidParameter`] naming `t_s` (not finite / not increasing) or `hz` (not
+    /// finite and > 0).
+    pub fn from_speed_profile(t_s: &[f64], hz: &[f64]) -> Result<ShaftAngle> {
+        if t_s.len() != hz.len() {
+            return Err(Error::LengthMismatch {
+                what: "speed profile (t_s, hz)".into(),
+                expected: t_s.len(),
+                got: hz.len(),
+            });
+        }
+        if t_s.len() < 2 {
+            return Err(Error::TooShort {
+                analysis: "shaft angle from a speed profile".into(),
+                needed: 2,
+                got: t_s.len(),
+            });
+        }
+        check_times("t_s", t_s)?;
+        if let Some(i) = hz.iter().position(|f| !(f.is_finite() && *f > 0.0)) {
+            return Err(Error::invalid(
+                "hz",
+                format!("speed {i} must be finite and > 0 Hz, got {}", hz[i]),
+            ));
+        }
+        let mut theta = Vec::with_capacity(t_s.len());
+        theta.push(0.0);
+        for k in 1..t_s.len() {
+            let prev = theta[k - 1];
+            theta.push(prev + (t_s[k] - t_s[k - 1]) * 0.5 * (hz[k] + hz[k - 1]));
+        }
+        Ok(ShaftAngle {
+            t: t_s.to_vec(),
+            theta,
+            d: hz.to_vec(),
+        })
+    }
+
+    /// A shaft at constant speed `hz` from t = 0 to `duration_s`: θ = hz · t.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming `hz` or `duration_s` unless finite and > 0.
+    pub fn constant(hz: f64, duration_s: f64) -> Result<ShaftAngle> {
+        if !(hz.is_finite() && hz > 0.0) {
+            return Err(Error::invalid(
+                "hz",
+                format!("must be finite and > 0, got {hz}"),
+            ));
+        }
+        if !(duration_s.is_finite() && duration_s > 0.0) {
+            return Err(Error::invalid(
+                "duration_s",
+                format!("must be finite and > 0, got {duration_s}"),
+            ));
+        }
+        Ok(ShaftAngle {
+            t: vec![0.0, duration_s],
+            theta: vec![0.0, hz * duration_s],
+            d: vec![hz, hz],
+        })
+    }
+
+    /// Segment index k with t_k ≤ t < t_{k+1} (clamped to the valid range).
+    fn segment_of_time(&self, t: f64) -> usize {
+        let n = self.t.len();
+        self.t.partition_point(|&v| v <= t).clamp(1, n - 1) - 1
+    }
+
+    fn eval(&self, k: usize, t: f64) -> f64 {
+        let h = self.t[k + 1] - self.t[k];
+        let s = (t - self.t[k]) / h;
+        let s2 = s * s;
+        let s3 = s2 * s;
+        (2.0 * s3 - 3.0 * s2 + 1.0) * self.theta[k]
+            + (s3 - 2.0 * s2 + s) * h * self.d[k]
+            + (-2.0 * s3 + 3.0 * s2) * self.theta[k + 1]
+            + (s3 - s2) * h * self.d[k + 1]
+    }
+
+    fn eval_slope(&self, k: usize, t: f64) -> f64 {
+        let h = self.t[k + 1] - self.t[k];
+        let s = (t - self.t[k]) / h;
+        let s2 = s * s;
+        ((6.0 * s2 - 6.0 * s) * (self.theta[k] - self.theta[k + 1])) / h
+            + (3.0 * s2 - 4.0 * s + 1.0) * self.d[k]
+            + (3.0 * s2 - 2.0 * s) * self.d[k + 1]
+    }
+
+    /// θ(t), revolutions. Outside [`span`](Self::span): linear with the end slope.
+    pub fn revolutions_at(&self, t_s: f64) -> f64 {
+        let n = self.t.len();
+        if t_s < self.t[0] {
+            self.theta[0] + (t_s - self.t[0]) * self.d[0]
+        } else if t_s > self.t[n - 1] {
+            self.theta[n - 1] + (t_s - self.t[n - 1]) * self.d[n - 1]
+        } else {
+            self.eval(self.segment_of_time(t_s), t_s)
+        }
+    }
+
+    /// Shaft speed dθ/dt at `t_s`, Hz (rev/s); the end slopes outside the span.
+    pub fn hz_at(&self, t_s: f64) -> f64 {
+        let n = self.t.len();
+        if t_s < self.t[0] {
+            self.d[0]
+        } else if t_s > self.t[n - 1] {
+            self.d[n - 1]
+        } else {
+            self.eval_slope(self.segment_of_time(t_s), t_s)
+        }
+    }
+
+    /// Solves θ(t) = `rev` inside segment `k` (θ_k ≤ rev ≤ θ_{k+1}): safeguarded Newton.
+    fn solve_in(&self, k: usize, rev: f64, guess: Option<f64>) -> f64 {
+        let (t0, t1) = (self.t[k], self.t[k + 1]);
+        let (th0, th1) = (self.theta[k], self.theta[k + 1]);
+        if th1 <= th0 {
+            return t0;
+        }
+        let (mut lo, mut hi) = (t0, t1);
+        let mut t = guess
+            .filter(|g| *g >= t0 && *g <= t1)
+            .unwrap_or(t0 + (rev - th0) / (th1 - th0) * (t1 - t0));
+        let tol = 1e-13 * (1.0 + t1.abs());
+        for _ in 0..60 {
+            let f = self.eval(k, t) - rev;
+            if f == 0.0 {
+                return t;
+            }
+            if f < 0.0 {
+                lo = t;
+            } else {
+                hi = t;
+            }
+            let s = self.eval_slope(k, t);
+            let mut next = if s > 0.0 { t - f / s } else { f64::NAN };
+            if !(next > lo && next < hi) {
+                next = 0.5 * (lo + hi);
+            }
+            if (next - t).abs() <= tol || hi - lo <= tol {
+                return next;
+            }
+            t = next;
+        }
+        t
+    }
+
+    /// The time at which the shaft reaches `revolutions` (inverse of
+    /// [`revolutions_at`](Self::revolutions_at); monotone). Outside the span: linear with the
+    /// end slope.
+    pub fn time_at(&self, revolutions: f64) -> f64 {
+        let n = self.t.len();
+        if revolutions <= self.theta[0] {
+            let s = self.d[0].max(f64::MIN_POSITIVE);
+            return self.t[0] + (revolutions - self.theta[0]) / s;
+        }
+        if revolutions >= self.theta[n - 1] {
+            let s = self.d[n - 1].max(f64::MIN_POSITIVE);
+            return self.t[n - 1] + (revolutions - self.theta[n - 1]) / s;
+        }
+        let k = self
+            .theta
+            .partition_point(|&v| v <= revolutions)
+            .clamp(1, n - 1)
+            - 1;
+        self.solve_in(k, revolutions, None)
+    }
+
+    /// The times of the increasing angles `start + j · step`, j = 0 … n−1 (one sequential
+    /// walk through the segments, for resampling). Angles must lie inside the span.
+    pub(crate) fn times_of_uniform(&self, start: f64, step: f64, n: usize) -> Vec<f64> {
+        let last = self.t.len() - 1;
+        let mut out = Vec::with_capacity(n);
+        let mut k = self.theta.partition_point(|&v| v <= start).clamp(1, last) - 1;
+        let mut prev: Option<f64> = None;
+        for j in 0..n {
+            let rev = start + j as f64 * step;
+            if rev < self.theta[0] || rev > self.theta[last] {
+                out.push(self.time_at(rev));
+                continue;
+            }
+            while k + 1 < last && self.theta[k + 1] < rev {
+                k += 1;
+                prev = None;
+            }
+            let t = self.solve_in(k, rev, prev.map(|p| p + step / self.d[k].max(1e-300)));
+            out.push(t);
+            prev = Some(t);
+        }
+        out
+    }
+
+    /// The angle of another shaft, `|ratio| · θ` (ratio = that shaft's speed over this one's,
+    /// from the kinematics).
+    pub fn scaled(&self, ratio: f64) -> ShaftAngle {
+        let r = ratio.abs();
+        ShaftAngle {
+            t: self.t.clone(),
+            theta: self.theta.iter().map(|v| v * r).collect(),
+            d: self.d.iter().map(|v| v * r).collect(),
+        }
+    }
+
+    /// Valid time range (first knot, last knot), s.
+    pub fn span(&self) -> (f64, f64) {
+        (self.t[0], self.t[self.t.len() - 1])
+    }
+
+    /// Lowest speed on [t0, t1] (Hz): the minimum of the knot slopes and of the segment
+    /// mean speeds there, a lower bound for the Hermite speed in practice.
+    pub fn min_hz(&self, t0: f64, t1: f64) -> f64 {
+        let n = self.t.len();
+        let a = self.segment_of_time(t0);
+        let b = self.segment_of_time(t1).min(n - 2);
+        let mut m = f64::INFINITY;
+        for k in a..=b {
+            let mean = (self.theta[k + 1] - self.theta[k]) / (self.t[k + 1] - self.t[k]);
+            m = m.min(mean).min(self.d[k]).min(self.d[k + 1]);
+        }
+        m
+    }
+
+    /// Highest speed on [t0, t1] (Hz), as [`min_hz`](Self::min_hz).
+    pub fn max_hz(&self, t0: f64, t1: f64) -> f64 {
+        let n = self.t.len();
+        let a = self.segment_of_time(t0);
+        let b = self.segment_of_time(t1).min(n - 2);
+        let mut m = 0.0f64;
+        for k in a..=b {
+            let mean = (self.theta[k + 1] - self.theta[k]) / (self.t[k + 1] - self.t[k]);
+            m = m.max(mean).max(self.d[k]).max(self.d[k + 1]);
+        }
+        m
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pchip_slopes_match_scipy_closed_form() {
+        // scipy.interpolate.PchipInterpolator([0,1,3,4],[0,1,2,4]).derivative()(x) — by hand:
+        // h = [1,2,1], m = [1, 0.5, 2]; d1 = (w1+w2)/(w1/m0 + w2/m1), w1 = 2·2+1 = 5, w2 = 2+2 = 4
+        // → 9/(5 + 8) = 9/13; d2: w1 = 2+2 = 4, w2 = 1+4 = 5 → 9/(8 + 2.5) = 9/10.5;
+        // d0 = ((2·1+2)·1 − 1·0.5)/3 = 3.5/3; d3 = ((2+2)·2 − 1·0.5)/3 = 7.5/3.
+        let d = pchip_slopes(&[0.0, 1.0, 3.0, 4.0], &[0.0, 1.0, 2.0, 4.0]);
+        let want = [3.5 / 3.0, 9.0 / 13.0, 9.0 / 10.5, 7.5 / 3.0];
+        for (a, b) in d.iter().zip(want) {
+            assert!((a - b).abs() < 1e-12, "{d:?}");
+        }
+    }
+
+    #[test]
+    fn speed_profile_integrates_linear_speed_exactly() {
+        let t: Vec<f64> = (0..11).map(|k| k as f64 * 0.3).collect();
+        let f: Vec<f64> = t.iter().map(|t| 5.0 + 2.0 * t).collect();
+        let sa = ShaftAngle::from_speed_profile(&t, &f).unwrap();
+        for &x in &[0.1, 0.77, 1.5, 2.99] {
+            assert!((sa.revolutions_at(x) - (5.0 * x + x * x)).abs() < 1e-12);
+            assert!((sa.hz_at(x) - (5.0 + 2.0 * x)).abs() < 1e-12);
+        }
+        let ts = sa.times_of_uniform(0.5, 0.01, 1000);
+        for (j, &tj) in ts.iter().enumerate() {
+            let want = 0.5 + j as f64 * 0.01;
+            assert!((sa.revolutions_at(tj) - want).abs() < 1e-11);
+        }
+    }
+
+    #[test]
+    fn bad_inputs_are_named_errors() {
+        assert!(ShaftAngle::from_pulses(&[0.0], 1.0).is_err());
+        let e = ShaftAngle::from_pulses(&[0.0, 1.0, 1.0], 1.0).unwrap_err();
+        assert!(e.to_string().contains("pulse_times_s"), "{e}");
+        let e = ShaftAngle::from_pulses(&[0.0, 1.0], 0.0).unwrap_err();
+        assert!(e.to_string().contains("pulses_per_rev"), "{e}");
+        let e = ShaftAngle::from_speed_profile(&[0.0, 1.0], &[1.0, -1.0]).unwrap_err();
+        assert!(e.to_string().contains("hz"), "{e}");
+        assert!(ShaftAngle::constant(f64::NAN, 1.0).is_err());
+        assert!(ShaftAngle::constant(1.0, 0.0).is_err());
+    }
+}

@@ -1,0 +1,477 @@
+//! Computed order tracking: [`resample_to_angle`] turns a time signal into an
+//! [`AngleSignal`], uniformly sampled in shaft angle.
+
+use realfft::num_complex::Complex;
+use serde::{Deserialize, Serialize};
+
+use super::angle::ShaftAngle;
+use crate::spectral::Planner;
+use crate::{Error, Result, Signal, Unit};
+
+/// A signal sampled uniformly in shaft angle: sample `j` is at
+/// `start_rev + j / samples_per_rev` revolutions of the reference shaft.
+///
+/// Fields are public so that angle-domain signals can be built directly (tests, TSA).
+///
+/// ```
+/// use gearscope::order::AngleSignal;
+/// use gearscope::Unit;
+/// let a = AngleSignal { samples: vec![0.0; 1024], samples_per_rev: 256, start_rev: 3.0, unit: Unit::G };
+/// assert_eq!(a.revolutions(), 4.0);
+/// assert_eq!(a.angle_of(256), 4.0);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct AngleSignal {
+    /// The samples, in `unit`.
+    pub samples: Vec<f64>,
+    /// Samples per revolution of the reference shaft.
+    pub samples_per_rev: usize,
+    /// Angle of sample 0, revolutions.
+    pub start_rev: f64,
+    /// Physical unit of the samples.
+    pub unit: Unit,
+}
+
+impl AngleSignal {
+    /// Length in revolutions, `len / samples_per_rev`.
+    pub fn revolutions(&self) -> f64 {
+        self.samples.len() as f64 / self.samples_per_rev as f64
+    }
+
+    /// Angle of sample `j`, revolutions: `start_rev + j / samples_per_rev`.
+    pub fn angle_of(&self, j: usize) -> f64 {
+        self.start_rev + j as f64 / self.samples_per_rev as f64
+    }
+}
+
+/// Interpolator used at the times of uniform angle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Interpolation {
+    /// Interpolating cubic spline (cubic B-spline with mirror boundaries; Unser 1991). Error
+    /// for a sine of `p` samples per cycle ≈ (2π/p)⁴·5/384 relative, e.g. 2·10⁻³ at p = 10.
+    #[default]
+    CubicSpline,
+    /// Straight lines between samples (as `numpy.interp`): error ≈ (2π/p)²/8, e.g. 5 % at
+    /// p = 10. Kept only for comparison; do not use it for order tracking.
+    Linear,
+}
+
+/// Options of [`resample_to_angle`].
+///
+/// | Name | Default | Purpose | Range |
+/// |---|---|---|---|
+/// | `anti_alias` | `true` | zero-phase low-pass before resampling | — |
+/// | `passband` | 0.8 | pass edge as a fraction of the stop edge `f_stop` | (0, 1) |
+/// | `oversample` | 4 | the filtered signal is kept at a rate ≥ `oversample · 2 f_stop` (≤ fs) | ≥ 1 |
+/// | `interpolation` | `CubicSpline` | interpolator | [`Interpolation`] |
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ResampleOptions {
+    /// Low-pass the signal below the angle-domain Nyquist order at the minimum speed.
+    pub anti_alias: bool,
+    /// Pass-band edge as a fraction of the stop edge.
+    pub passband: f64,
+    /// Oversampling of the filtered time signal relative to 2·f_stop.
+    pub oversample: f64,
+    /// Interpolator.
+    pub interpolation: Interpolation,
+}
+
+impl Default for ResampleOptions {
+    fn default() -> Self {
+        ResampleOptions {
+            anti_alias: true,
+            passband: 0.8,
+            oversample: 4.0,
+            interpolation: Interpolation::CubicSpline,
+        }
+    }
+}
+
+impl ResampleOptions {
+    fn validate(&self) -> Result<()> {
+        if !(self.passband > 0.0 && self.passband < 1.0) {
+            return Err(Error::invalid(
+                "passband",
+                format!("must be in (0, 1), got {}", self.passband),
+            ));
+        }
+        if !(self.oversample.is_finite() && self.oversample >= 1.0) {
+            return Err(Error::invalid(
+                "oversample",
+                format!("must be finite and ≥ 1, got {}", self.oversample),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Smallest even `m ≥ n` whose prime factors are 2, 3 and 5 (a fast FFT length).
+pub(crate) fn next_fast_len(n: usize) -> usize {
+    let mut m = n.max(2);
+    loop {
+        if m.is_multiple_of(2) {
+            let mut r = m;
+            for p in [2, 3, 5] {
+                while r.is_multiple_of(p) {
+                    r /= p;
+                }
+            }
+            if r == 1 {
+                return m;
+            }
+        }
+        m += 1;
+    }
+}
+
+/// Gain of the raised-cosine low-pass: 1 up to `f_pass`, cosine taper to 0 at `f_stop`.
+pub(crate) fn lowpass_gain(f: f64, f_pass: f64, f_stop: f64) -> f64 {
+    if f <= f_pass {
+        1.0
+    } else if f >= f_stop {
+        0.0
+    } else {
+        0.5 * (1.0 + (std::f64::consts::PI * (f - f_pass) / (f_stop - f_pass)).cos())
+    }
+}
+
+/// Zero-phase FFT-domain low-pass with decimation: returns the filtered signal sampled at
+/// `fs_out = fs · K / N_pad ≥ fs_min` (K ≤ N_pad), `fs_out`, and the time of output sample 0
+/// (s, on the input's time base; in [0, 1/fs_out)).
+///
+/// End handling: each end is extended by `P = min(N − 1, ⌈8 fs / f_pass⌉)` samples of its
+/// mirror image `x[−k] = x[k]` (continuous in value whatever the content; an odd reflection
+/// `2 x[0] − x[k]`, scipy `filtfilt`'s default, pivots on a sample dominated by out-of-band
+/// content and leaves a step in the pass band), the extensions are tapered to 0 by half-Hann ramps (so that the
+/// circular FFT sees no jump), the whole is zero-padded to a fast length `N_pad`, multiplied
+/// by [`lowpass_gain`] and the first `K/2 + 1` bins are inverted at length K (exact
+/// band-limited resampling).
+pub(crate) fn lowpass_decimate(
+    planner: &mut Planner,
+    x: &[f64],
+    fs: f64,
+    f_pass: f64,
+    f_stop: f64,
+    fs_min: f64,
+) -> Result<(Vec<f64>, f64, f64)> {
+    let n = x.len();
+    let p = ((8.0 * fs / f_pass).ceil() as usize).min(n - 1);
+    let n_ext = n + 2 * p;
+    let n_pad = next_fast_len(n_ext);
+    let mut buf = vec![0.0; n_pad];
+    let taper = |k: usize| {
+        // k = 1 … p: distance from the data edge; 1 at the edge, 0 at p + 1
+        0.5 * (1.0 + (std::f64::consts::PI * k as f64 / (p + 1) as f64).cos())
+    };
+    for k in 1..=p {
+        buf[p - k] = x[k] * taper(k);
+        buf[p + n - 1 + k] = x[n - 1 - k] * taper(k);
+    }
+    buf[p..p + n].copy_from_slice(x);
+    let fwd = planner.forward(n_pad);
+    let mut spec = fwd.make_output_vec();
+    fwd.process(&mut buf, &mut spec)
+        .map_err(|e| Error::Internal(format!("real FFT: {e}")))?;
+    drop(buf);
+    let want = ((n_pad as f64 * fs_min / fs).ceil() as usize).min(n_pad);
+    let mut k_len = next_fast_len(want).min(n_pad);
+    // The stop band must fit below the output Nyquist.
+    while ((k_len / 2) as f64) * fs / (n_pad as f64) < f_stop && k_len < n_pad {
+        k_len = next_fast_len(k_len + 1).min(n_pad);
+    }
+    let bins = k_len / 2 + 1;
+    let mut out_spec = vec![Complex::new(0.0, 0.0); bins];
+    let df = fs / n_pad as f64;
+    let scale = 1.0 / n_pad as f64;
+    for (k, o) in out_spec.iter_mut().enumerate() {
+        if k < spec.len() {
+            let g = lowpass_gain(k as f64 * df, f_pass, f_stop);
+            if g > 0.0 {
+                *o = spec[k] * (g * scale);
+            }
+        }
+    }
+    out_spec[0].im = 0.0;
+    out_spec[bins - 1].im = 0.0;
+    drop(spec);
+    let inv = planner.inverse(k_len);
+    let mut y = inv.make_output_vec();
+    inv.process(&mut out_spec, &mut y)
+        .map_err(|e| Error::Internal(format!("inverse real FFT: {e}")))?;
+    let step = n_pad as f64 / k_len as f64; // input samples per output sample
+                                            // keep the outputs from data sample 0 (or just after) to data sample n − 1 (or just before)
+    let m0 = ((p as f64 / step).ceil() as usize).min(y.len() - 1);
+    let m1 = (((p + n - 1) as f64 / step).floor() as usize).min(y.len() - 1);
+    let t0 = (m0 as f64 * step - p as f64) / fs;
+    Ok((y[m0..=m1].to_vec(), fs * k_len as f64 / n_pad as f64, t0))
+}
+
+/// Cubic B-spline coefficients of `y` (interpolating, mirror boundaries), Unser, Aldroubi &
+/// Eden, IEEE Trans. Signal Process. 41 (1993): causal + anti-causal first-order recursions
+/// with pole z = √3 − 2.
+pub(crate) fn bspline_coefficients(y: &[f64]) -> Vec<f64> {
+    let n = y.len();
+    if n < 2 {
+        return y.to_vec();
+    }
+    let z = 3f64.sqrt() - 2.0;
+    let mut c = vec![0.0; n];
+    // causal initialisation, mirror boundary (truncated sum; z^40 < 1e-22)
+    let horizon = n.min(40);
+    let mut zk = 1.0;
+    let mut s = 0.0;
+    for v in y.iter().take(horizon) {
+        s += zk * v;
+        zk *= z;
+    }
+    c[0] = s;
+    for k in 1..n {
+        c[k] = y[k] + z * c[k - 1];
+    }
+    c[n - 1] = (z / (z * z - 1.0)) * (c[n - 1] + z * c[n - 2]);
+    for k in (0..n - 1).rev() {
+        c[k] = z * (c[k + 1] - c[k]);
+    }
+    for v in &mut c {
+        *v *= 6.0;
+    }
+    c
+}
+
+/// Value at fractional sample position `x` of the cubic B-spline with coefficients `c`.
+#[inline]
+pub(crate) fn bspline_eval(c: &[f64], x: f64) -> f64 {
+    let n = c.len() as isize;
+    let i = x.floor();
+    let u = x - i;
+    let i = i as isize;
+    let mirror = |k: isize| -> usize {
+        let period = 2 * (n - 1);
+        let mut k = k.rem_euclid(period.max(1));
+        if k >= n {
+            k = period - k;
+        }
+        k as usize
+    };
+    let u2 = u * u;
+    let u3 = u2 * u;
+    let w0 = (1.0 - u).powi(3) / 6.0;
+    let w1 = (4.0 - 6.0 * u2 + 3.0 * u3) / 6.0;
+    let w2 = (1.0 + 3.0 * u + 3.0 * u2 - 3.0 * u3) / 6.0;
+    let w3 = u3 / 6.0;
+    if i >= 1 && i + 2 < n {
+        let i = i as usize;
+        w0 * c[i - 1] + w1 * c[i] + w2 * c[i + 1] + w3 * c[i + 2]
+    } else {
+        w0 * c[mirror(i - 1)] + w1 * c[mirror(i)] + w2 * c[mirror(i + 1)] + w3 * c[mirror(i + 2)]
+    }
+}
+
+/// Resamples `signal` to uniform shaft angle: `samples_per_rev` samples per revolution of the
+/// shaft described by `angle`.
+///
+/// ```text
+/// time base:     sample n of `signal` is at t = n / fs; `angle` uses the same time base
+/// angle grid:    θ_j = start_rev + j / samples_per_rev,  start_rev = ⌈θ(t_a)⌉ (a whole
+///                revolution), j = 0 … while θ_j ≤ θ(t_b);  [t_a, t_b] = [0, (N−1)/fs] ∩ span,
+///                shrunk by the guard g = 2 / (f_stop − f_pass) at each end when filtering
+/// anti-alias:    f_stop = (samples_per_rev / 2) · f_min    (the angle-domain Nyquist order at
+///                the minimum speed f_min on [t_a, t_b]),  f_pass = passband · f_stop;
+///                zero-phase FFT-domain mask, 1 below f_pass, raised-cosine to 0 at f_stop;
+///                the filtered signal is kept at fs' ≥ oversample · 2 f_stop (skipped when
+///                f_stop ≥ 0.45 fs or anti_alias is false)
+/// interpolation: y(θ_j) = spline(t_j · fs'),  t_j = θ⁻¹(θ_j)
+/// ```
+///
+/// The stop edge is fixed in Hz, so at higher speeds orders above `f_stop / f(t)` are removed
+/// too (a 4:1 speed sweep keeps orders up to `samples_per_rev / 8 · passband` throughout).
+/// The ends are extended by mirror images before filtering; the remaining end transients
+/// (a pass-band tone: < 10⁻³ of its amplitude beyond 2 / (f_stop − f_pass) from an end,
+/// tested) are dropped with the guard g.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] naming `samples_per_rev` (< 4), `passband`, `oversample`, or
+/// `angle` when the angle span and the signal share less than one revolution;
+/// [`Error::TooShort`] for a signal of fewer than 4 samples.
+///
+/// # Example
+/// ```
+/// use gearscope::order::{resample_to_angle, ResampleOptions, ShaftAngle};
+/// use gearscope::{Signal, Unit};
+/// let fs = 5000.0;
+/// let f = 12.5; // Hz, constant
+/// let x: Vec<f64> = (0..20_000)
+///     .map(|i| (2.0 * std::f64::consts::PI * 7.0 * f * i as f64 / fs).cos()) // order 7
+///     .collect();
+/// let sig = Signal::new(x, fs, Unit::G).unwrap();
+/// let sa = ShaftAngle::constant(f, 4.0).unwrap();
+/// let a = resample_to_angle(&sig, &sa, 64, &ResampleOptions::default()).unwrap();
+/// for (j, v) in a.samples.iter().enumerate().skip(64).take(3000) {
+///     let want = (2.0 * std::f64::consts::PI * 7.0 * a.angle_of(j)).cos();
+///     assert!((v - want).abs() < 1e-3);
+/// }
+/// ```
+pub fn resample_to_angle(
+    signal: &Signal,
+    angle: &ShaftAngle,
+    samples_per_rev: usize,
+    opts: &ResampleOptions,
+) -> Result<AngleSignal> {
+    resample_to_angle_with(&mut Planner::new(), signal, angle, samples_per_rev, opts)
+}
+
+/// [`resample_to_angle`] with a caller-owned [`Planner`].
+///
+/// # Errors
+/// As [`resample_to_angle`].
+pub fn resample_to_angle_with(
+    planner: &mut Planner,
+    signal: &Signal,
+    angle: &ShaftAngle,
+    samples_per_rev: usize,
+    opts: &ResampleOptions,
+) -> Result<AngleSignal> {
+    opts.validate()?;
+    if samples_per_rev < 4 {
+        return Err(Error::invalid(
+            "samples_per_rev",
+            format!("must be ≥ 4, got {samples_per_rev}"),
+        ));
+    }
+    signal.require_len(4, "resampling to angle")?;
+    let fs = signal.fs();
+    let spr_f = samples_per_rev as f64;
+    let (s0, s1) = angle.span();
+    let t_end = (signal.len() - 1) as f64 / fs;
+    let f_min = angle
+        .min_hz(s0.max(0.0), s1.min(t_end))
+        .max(f64::MIN_POSITIVE);
+    let f_stop = 0.5 * spr_f * f_min;
+    let filter = opts.anti_alias && f_stop < 0.45 * fs;
+    // end transients of the low-pass last about 2 / (f_stop − f_pass)
+    let guard = if filter {
+        2.0 / ((1.0 - opts.passband) * f_stop)
+    } else {
+        0.0
+    };
+    let ta = s0.max(0.0) + guard;
+    let tb = s1.min((signal.len() - 1) as f64 / fs) - guard;
+    let no_overlap = || {
+        Error::invalid(
+            "angle",
+            format!(
+                "the angle span {s0:.6}–{s1:.6} s and the signal 0–{:.6} s share less than one revolution",
+                (signal.len() - 1) as f64 / fs
+            ),
+        )
+    };
+    if tb <= ta {
+        return Err(no_overlap());
+    }
+    let (th_a, th_b) = (angle.revolutions_at(ta), angle.revolutions_at(tb));
+    let start_rev = (th_a - 1e-9).ceil();
+    let spr = spr_f;
+    if th_b - start_rev < 1.0 {
+        return Err(no_overlap());
+    }
+    let n_out = ((th_b - start_rev) * spr + 1e-9).floor() as usize + 1;
+
+    let (y, fs_y, t0) = if filter {
+        lowpass_decimate(
+            planner,
+            signal.samples(),
+            fs,
+            opts.passband * f_stop,
+            f_stop,
+            (opts.oversample * 2.0 * f_stop).min(fs),
+        )?
+    } else {
+        (signal.samples().to_vec(), fs, 0.0)
+    };
+    let times = angle.times_of_uniform(start_rev, 1.0 / spr, n_out);
+    let last = (y.len() - 1) as f64;
+    let samples: Vec<f64> = match opts.interpolation {
+        Interpolation::CubicSpline => {
+            let c = bspline_coefficients(&y);
+            times
+                .iter()
+                .map(|t| bspline_eval(&c, ((t - t0) * fs_y).clamp(0.0, last)))
+                .collect()
+        }
+        Interpolation::Linear => times
+            .iter()
+            .map(|t| {
+                let x = ((t - t0) * fs_y).clamp(0.0, last);
+                let i = (x.floor() as usize).min(y.len() - 2);
+                let u = x - i as f64;
+                y[i] + u * (y[i + 1] - y[i])
+            })
+            .collect(),
+    };
+    Ok(AngleSignal {
+        samples,
+        samples_per_rev,
+        start_rev,
+        unit: signal.unit(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bspline_interpolates_samples_and_cubics() {
+        // A cubic spline reproduces its samples exactly and is exact for polynomials of
+        // degree ≤ 1 everywhere (mirror boundary: exact for constants and, away from the
+        // ends, for lines and cubics up to the boundary transient).
+        let y: Vec<f64> = (0..50).map(|i| ((i * 7 % 11) as f64).sin()).collect();
+        let c = bspline_coefficients(&y);
+        for (i, v) in y.iter().enumerate() {
+            assert!((bspline_eval(&c, i as f64) - v).abs() < 1e-12, "{i}");
+        }
+        let cube: Vec<f64> = (0..200).map(|i| (i as f64 * 0.1).powi(3)).collect();
+        let c = bspline_coefficients(&cube);
+        for &x in &[80.3, 100.5, 120.77] {
+            let want = (x * 0.1f64).powi(3);
+            assert!((bspline_eval(&c, x) - want).abs() < 1e-9 * want, "{x}");
+        }
+    }
+
+    #[test]
+    fn fast_len_is_5_smooth_and_even() {
+        assert_eq!(next_fast_len(1), 2);
+        assert_eq!(next_fast_len(7), 8);
+        assert_eq!(next_fast_len(3_072_000), 3_072_000);
+        assert_eq!(next_fast_len(1001), 1024);
+        assert_eq!(next_fast_len(97), 100);
+    }
+
+    #[test]
+    fn lowpass_keeps_passband_and_kills_stopband() {
+        let fs = 1000.0;
+        let n = 4000;
+        let x: Vec<f64> = (0..n)
+            .map(|i| {
+                let t = i as f64 / fs;
+                (2.0 * std::f64::consts::PI * 20.0 * t).sin()
+                    + (2.0 * std::f64::consts::PI * 300.0 * t).sin()
+            })
+            .collect();
+        let mut p = Planner::new();
+        let (y, fs_y, t0) = lowpass_decimate(&mut p, &x, fs, 40.0, 50.0, 200.0).unwrap();
+        assert!((200.0..260.0).contains(&fs_y), "{fs_y}");
+        let mut worst = vec![0.0f64; 8];
+        for (m, v) in y.iter().enumerate() {
+            let t = t0 + m as f64 / fs_y;
+            let want = (2.0 * std::f64::consts::PI * 20.0 * t).sin();
+            let edge = m.min(y.len() - 1 - m) as f64 / fs_y; // s from the nearer end
+            let b = ((edge / 0.05) as usize).min(7);
+            worst[b] = worst[b].max((v - want).abs());
+        }
+        // end transients last about 2/(f_stop − f_pass) = 0.2 s (4 buckets)
+        assert!(worst[4..].iter().all(|w| *w < 1e-3), "{worst:?}");
+        assert!(t0 >= 0.0 && t0 < 1.0 / fs_y);
+    }
+}
