@@ -427,3 +427,82 @@ fn order_line_stays_in_one_bin_through_a_4_to_1_sweep() {
     assert!((p.amplitude - 0.7).abs() < 0.7 * 1e-3);
     assert!(tp.amplitude < 0.2);
 }
+
+#[test]
+fn order_spectrum_of_a_prime_revolution_count_is_padded_and_still_calibrated() {
+    // 31 revolutions × 64 = 2^6·31: zero-padded to 32 revolutions (a fast length)
+    let spr = 64;
+    let samples: Vec<f64> = (0..spr * 31)
+        .map(|j| 0.5 * (2.0 * PI * 9.0 * j as f64 / spr as f64).sin() + 0.2)
+        .collect();
+    let a = gearscope::order::AngleSignal {
+        samples,
+        samples_per_rev: spr,
+        start_rev: 0.0,
+        unit: Unit::G,
+    };
+    let s = order_spectrum(&a, Window::FlatTop, AmplitudeScaling::Peak).unwrap();
+    assert!((s.resolution - 1.0 / 32.0).abs() < 1e-12);
+    // flat-top: scallop loss < 0.02 dB wherever the line falls
+    assert!((s.value_at(9.0).unwrap() - 0.5).abs() < 0.5 * 3e-3);
+    assert!((s.values[0] - 0.2).abs() < 0.2 * 3e-3);
+    let r = order_spectrum(&a, Window::FlatTop, AmplitudeScaling::Rms).unwrap();
+    assert!((r.value_at(9.0).unwrap() - 0.5 / 2f64.sqrt()).abs() < 0.5 * 3e-3);
+}
+
+#[test]
+fn cli_order_and_speed_on_the_demo_fixture_match_the_oracle_lines() {
+    // fixtures/README.md (demo): sun shaft at 1000 r/min (16.667 Hz); lines at 72·fc =
+    // 339.394 Hz (0.75), 69·fc = 325.253 Hz (0.1875), 141·fc = 664.646 Hz (0.3), i.e. orders
+    // 20.364, 19.515, 39.879 of the sun shaft.
+    let demo = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/fixtures/demo/xiao2020_healthy.wav"
+    );
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .args([
+            "--format",
+            "json",
+            "order",
+            demo,
+            "--channel",
+            "0",
+            "--tach-channel",
+            "1",
+        ])
+        .args(["--samples-per-rev", "512", "--peaks", "3"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let peaks = v["peaks"].as_array().unwrap();
+    let fsun = 1000.0 / 60.0;
+    for (p, (hz, amp)) in peaks
+        .iter()
+        .zip([(339.394, 0.75), (664.646, 0.3), (325.253, 0.1875)])
+    {
+        let o = p["frequency"].as_f64().unwrap();
+        let a = p["amplitude"].as_f64().unwrap();
+        assert!((o - hz / fsun).abs() < 0.01, "{o} vs {}", hz / fsun);
+        assert!((a / amp - 1.0).abs() < 0.03, "{a} vs {amp}");
+    }
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .args(["--format", "json", "speed", demo, "--tach-channel", "1"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!((v["rpm_mean"].as_f64().unwrap() - 1000.0).abs() < 1.0);
+    assert_eq!(v["repaired_revolutions"].as_u64(), Some(0));
+    // neither a tach nor a gearbox: exit 2 with the parameter named
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .args(["order", demo, "--channel", "0"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--tach-channel"));
+}

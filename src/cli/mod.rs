@@ -9,7 +9,9 @@ mod gearbox;
 mod info;
 mod kinematics;
 mod modes;
+mod order;
 mod spectrum;
+mod speed;
 mod stiffness;
 
 use clap::{Parser, Subcommand};
@@ -52,6 +54,10 @@ enum Command {
     Stiffness(stiffness::StiffnessArgs),
     /// Amplitude spectrum, PSD, Welch or zoom spectrum of one channel, with peaks and cursors.
     Spectrum(Box<spectrum::SpectrumArgs>),
+    /// Tach pulses (repaired), speed profile and per-revolution confidence.
+    Speed(speed::SpeedArgs),
+    /// Computed order tracking: order spectrum peaks and RPM–order map (tach or tach-less).
+    Order(Box<order::OrderArgs>),
 }
 
 /// Runs a parsed command, writing its report to `out`.
@@ -63,6 +69,8 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Command::Modes(a) => modes::run(a, cli.format, out),
         Command::Stiffness(a) => stiffness::run(a, cli.format, out),
         Command::Spectrum(a) => spectrum::run(*a, cli.format, out),
+        Command::Speed(a) => speed::run(a, cli.format, out),
+        Command::Order(a) => order::run(*a, cli.format, out),
     }
 }
 

@@ -5,7 +5,10 @@ use serde::Serialize;
 
 use super::angle::ShaftAngle;
 use super::resample::AngleSignal;
-use crate::spectral::{amplitude_spectrum_with, AmplitudeScaling, Planner, Spectrum, Window};
+use crate::spectral::{
+    amplitude_spectrum_with, periodogram_with, AmplitudeScaling, Detrend, PeriodogramParams,
+    Planner, Scaling, Spectrum, SpectrumKind, Window,
+};
 use crate::{Error, Result};
 
 /// Amplitude spectrum of an angle-domain signal over its whole revolutions, on an **order**
@@ -19,7 +22,11 @@ use crate::{Error, Result};
 /// The returned [`Spectrum`] is the crate's usual one with the angle taking the place of
 /// time: `frequencies` are **orders** (cycles per revolution of the reference shaft),
 /// `resolution = 1 / n_rev` orders, `fs = samples_per_rev` (samples/rev), `enbw_hz` the ENBW
-/// in orders. Integer orders fall exactly on bins (bin `o · n_rev`). No detrending.
+/// in orders. Integer orders fall exactly on bins. No detrending. When `n_rev ·
+/// samples_per_rev` is not a fast FFT length (prime factors other than 2, 3, 5), the data
+/// are zero-padded to the next whole number of revolutions `n_fft` that is: resolution
+/// `1/n_fft`, amplitudes still window-corrected over the data (scipy `periodogram` with
+/// `nfft`).
 ///
 /// # Errors
 /// [`Error::TooShort`] for less than one whole revolution; [`Error::NonFinite`] for a NaN
@@ -69,13 +76,51 @@ pub fn order_spectrum_with(
             got: signal.samples.len(),
         });
     }
-    amplitude_spectrum_with(
-        planner,
-        &signal.samples[..n_rev * spr],
-        spr as f64,
+    let x = &signal.samples[..n_rev * spr];
+    // Zero-pad to a whole number of revolutions with a fast FFT length: integer orders stay
+    // on bins and a prime revolution count does not fall back to a slow FFT.
+    let mut n_fft_rev = n_rev;
+    while !is_5_smooth(n_fft_rev * spr) {
+        n_fft_rev += 1;
+    }
+    if n_fft_rev == n_rev {
+        return amplitude_spectrum_with(planner, x, spr as f64, window, scaling);
+    }
+    let p = PeriodogramParams {
         window,
-        scaling,
-    )
+        nfft: Some(n_fft_rev * spr),
+        detrend: Detrend::None,
+        scaling: Scaling::Spectrum,
+    };
+    let mut s = periodogram_with(planner, x, spr as f64, &p)?;
+    let last = s.values.len() - 1;
+    let even = (n_fft_rev * spr).is_multiple_of(2);
+    for (k, v) in s.values.iter_mut().enumerate() {
+        let edge = k == 0 || (even && k == last);
+        // power A²/2 (interior) or A² (DC, Nyquist) → amplitude
+        *v = match (edge, scaling) {
+            (true, _) => v.max(0.0).sqrt(),
+            (false, AmplitudeScaling::Peak) => (2.0 * v.max(0.0)).sqrt(),
+            (false, AmplitudeScaling::Rms) => v.max(0.0).sqrt(),
+        };
+    }
+    s.kind = match scaling {
+        AmplitudeScaling::Peak => SpectrumKind::AmplitudePeak,
+        AmplitudeScaling::Rms => SpectrumKind::AmplitudeRms,
+    };
+    Ok(s)
+}
+
+fn is_5_smooth(mut n: usize) -> bool {
+    if n == 0 {
+        return false;
+    }
+    for p in [2, 3, 5] {
+        while n.is_multiple_of(p) {
+            n /= p;
+        }
+    }
+    n == 1
 }
 
 /// Parameters of [`rpm_order_map`].
