@@ -375,6 +375,20 @@ fn resampled_chirp_angle_within_1e_3_rev_and_linear_interpolation_is_worse() {
          θ error {pchip_err:.2e} rev): {e_pulse:.2e} rev",
         e_lin * spr as f64
     );
+    // at 51.2 kHz the half-band stages (×2, ×2) run before the FFT low-pass
+    let (e_hb, a_hb, _) = angle_errors(
+        ramp,
+        51_200.0,
+        dur,
+        order,
+        spr,
+        &exact,
+        Interpolation::CubicSpline,
+    );
+    eprintln!(
+        "order tracking at fs 51200 (half-band stages): angle {e_hb:.2e} rev, amplitude {a_hb:.2e}"
+    );
+    assert!(e_hb < 1e-3 && a_hb < 2e-3, "{e_hb} {a_hb}");
     assert!(e_cubic < 1e-3, "{e_cubic}");
     assert!(e_pulse < 1e-3, "{e_pulse}");
     assert!(e_lin > e_cubic && a_lin > 10.0 * a_cubic);

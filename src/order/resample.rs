@@ -207,6 +207,51 @@ pub(crate) fn lowpass_decimate(
     Ok((y[m0..=m1].to_vec(), fs * k_len as f64 / n_pad as f64, t0))
 }
 
+/// One stage of zero-phase decimation by 2 with the maximally flat (Lagrange) half-band FIR
+/// `h = [3, 0, −25, 0, 150, 256, 150, 0, −25, 0, 3] / 512`: `y[m] = Σ h[k] x[2m + k − 5]`
+/// (even reflection at the ends), so `y[m]` is at the time of `x[2m]`.
+///
+/// ```text
+/// |H(f)|: 1 − 2.3·10⁻⁶ at f = 0.025 fs, 1 − 6·10⁻⁵ at 0.04 fs;  ≤ 6·10⁻⁵ above 0.46 fs
+/// ```
+/// Used while the pass edge is ≤ 0.04 of the current rate, so the pass band is flat to
+/// < 10⁻⁴ and what folds into it is attenuated by > 80 dB.
+pub(crate) fn halfband_decimate(x: &[f64]) -> Vec<f64> {
+    const H1: f64 = 150.0 / 512.0;
+    const H3: f64 = -25.0 / 512.0;
+    const H5: f64 = 3.0 / 512.0;
+    let n = x.len() as isize;
+    let at = |i: isize| -> f64 {
+        let mut i = i;
+        if i < 0 {
+            i = -i;
+        }
+        if i >= n {
+            i = 2 * (n - 1) - i;
+        }
+        x[i.clamp(0, n - 1) as usize]
+    };
+    let m = x.len().div_ceil(2);
+    let mut y = Vec::with_capacity(m);
+    for j in 0..m {
+        let c = 2 * j as isize;
+        let v = if c >= 5 && c + 5 < n {
+            let c = c as usize;
+            0.5 * x[c]
+                + H1 * (x[c - 1] + x[c + 1])
+                + H3 * (x[c - 3] + x[c + 3])
+                + H5 * (x[c - 5] + x[c + 5])
+        } else {
+            0.5 * at(c)
+                + H1 * (at(c - 1) + at(c + 1))
+                + H3 * (at(c - 3) + at(c + 3))
+                + H5 * (at(c - 5) + at(c + 5))
+        };
+        y.push(v);
+    }
+    y
+}
+
 /// Cubic B-spline coefficients of `y` (interpolating, mirror boundaries), Unser, Aldroubi &
 /// Eden, IEEE Trans. Signal Process. 41 (1993): causal + anti-causal first-order recursions
 /// with pole z = √3 − 2.
@@ -278,7 +323,9 @@ pub(crate) fn bspline_eval(c: &[f64], x: f64) -> f64 {
 ///                shrunk by the guard g = 2 / (f_stop − f_pass) at each end when filtering
 /// anti-alias:    f_stop = (samples_per_rev / 2) · f_min    (the angle-domain Nyquist order at
 ///                the minimum speed f_min on [t_a, t_b]),  f_pass = passband · f_stop;
-///                zero-phase FFT-domain mask, 1 below f_pass, raised-cosine to 0 at f_stop;
+///                zero-phase half-band decimation by 2 while f_pass ≤ 0.04 × rate (flat to
+///                < 10⁻⁴), then a zero-phase FFT-domain mask, 1 below f_pass, raised-cosine
+///                to 0 at f_stop;
 ///                the filtered signal is kept at fs' ≥ oversample · 2 f_stop (skipped when
 ///                f_stop ≥ 0.45 fs or anti_alias is false)
 /// interpolation: y(θ_j) = spline(t_j · fs'),  t_j = θ⁻¹(θ_j)
@@ -378,13 +425,22 @@ pub fn resample_to_angle_with(
     let n_out = ((th_b - start_rev) * spr + 1e-9).floor() as usize + 1;
 
     let (y, fs_y, t0) = if filter {
+        // cheap half-band stages first, while the pass band is ≤ 0.04 of the rate and the
+        // rate stays ≥ 2 × the target
+        let target = (opts.oversample * 2.0 * f_stop).min(fs);
+        let mut x = std::borrow::Cow::Borrowed(signal.samples());
+        let mut fs_x = fs;
+        while opts.passband * f_stop <= 0.04 * fs_x && fs_x / 2.0 >= target && x.len() >= 64 {
+            x = std::borrow::Cow::Owned(halfband_decimate(&x));
+            fs_x /= 2.0;
+        }
         lowpass_decimate(
             planner,
-            signal.samples(),
-            fs,
+            &x,
+            fs_x,
             opts.passband * f_stop,
             f_stop,
-            (opts.oversample * 2.0 * f_stop).min(fs),
+            target.min(fs_x),
         )?
     } else {
         (signal.samples().to_vec(), fs, 0.0)
@@ -437,6 +493,35 @@ mod tests {
             let want = (x * 0.1f64).powi(3);
             assert!((bspline_eval(&c, x) - want).abs() < 1e-9 * want, "{x}");
         }
+    }
+
+    #[test]
+    fn halfband_matches_its_closed_form_response() {
+        // |H(f)| = |Σ h_k e^{−j2πf(k−5)}|, evaluated independently here
+        let h = [
+            3.0, 0.0, -25.0, 0.0, 150.0, 256.0, 150.0, 0.0, -25.0, 0.0, 3.0,
+        ];
+        let resp = |f: f64| {
+            let (mut re, mut im) = (0.0, 0.0);
+            for (k, v) in h.iter().enumerate() {
+                let w = -2.0 * std::f64::consts::PI * f * (k as f64 - 5.0);
+                re += v / 512.0 * w.cos();
+                im += v / 512.0 * w.sin();
+            }
+            (re * re + im * im).sqrt()
+        };
+        for f in [0.025, 0.04, 0.46] {
+            let x: Vec<f64> = (0..4000)
+                .map(|i| (2.0 * std::f64::consts::PI * f * i as f64).cos())
+                .collect();
+            let y = halfband_decimate(&x);
+            let g = resp(f);
+            for (m, v) in y.iter().enumerate().skip(10).take(1900) {
+                let want = g * (2.0 * std::f64::consts::PI * f * (2 * m) as f64).cos();
+                assert!((v - want).abs() < 1e-12, "{f} {m}");
+            }
+        }
+        assert!(1.0 - resp(0.04) < 1e-4 && resp(0.46) < 1e-4);
     }
 
     #[test]
