@@ -27,6 +27,10 @@
 //! | [`sim`] | lumped-parameter simulator: planetary model and modes ([`sim::planetary`]), mesh stiffness ([`sim::stiffness`]); bearings, dynamics to come | in progress (issue 3) |
 //! | `order`, `tsa`, `indicators` | tach, order tracking, time-synchronous averaging, FM4/NA4… | planned (issue 4) |
 //! | `sideband` | sideband families, planetary line model, SER | planned (issue 5) |
+//! | [`order`] | tach pulses and repair, speed without a tach, shaft angle, resampling to angle, order spectrum, RPM–order map | issue 4 |
+//! | [`random`] | [`random::Rng`]: seeded xoshiro256** with normals, for simulations and tests | foundation |
+//! | `tsa`, `indicators` | time-synchronous averaging, FM4/NA4… | planned (issue 4) |
+//! | `sideband`, `envelope` | sideband families, planetary line model, SER, envelope, kurtogram | planned (issue 5) |
 //! | `sysid` | MISO ARX, order selection, Tustin d2c/c2d, path responses | planned (issue 6) |
 //! | [`linalg`] | dense linear algebra (generalized symmetric eigenproblem, least squares) over nalgebra | foundation |
 //! | [`random`] | deterministic seeded generator ([`random::Rng`]: xoshiro256**, normals) | foundation |

@@ -13,7 +13,9 @@ mod info;
 mod kinematics;
 mod modes;
 mod simulate;
+mod order;
 mod spectrum;
+mod speed;
 mod stiffness;
 
 use clap::{Parser, Subcommand};
@@ -64,6 +66,10 @@ enum Command {
     Envelope(Box<envelope::EnvelopeArgs>),
     /// Transfer paths inputs → output: MISO ARX, validation, Tustin d2c, path responses.
     Arx(Box<arx::ArxArgs>),
+    /// Tach pulses (repaired), speed profile and per-revolution confidence.
+    Speed(speed::SpeedArgs),
+    /// Computed order tracking: order spectrum peaks and RPM–order map (tach or tach-less).
+    Order(Box<order::OrderArgs>),
 }
 
 /// Runs a parsed command, writing its report to `out`.
@@ -79,6 +85,8 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Command::BearingStiffness(a) => bearing_stiffness::run(a, cli.format, out),
         Command::Envelope(a) => envelope::run(*a, cli.format, out),
         Command::Arx(a) => arx::run(*a, cli.format, out),
+        Command::Speed(a) => speed::run(a, cli.format, out),
+        Command::Order(a) => order::run(*a, cli.format, out),
     }
 }
 

@@ -84,6 +84,7 @@ impl Planner {
 
     /// The inverse complex-to-real FFT of length `n` (unnormalised, `n/2 + 1` inputs whose
     /// DC and, for even `n`, Nyquist imaginary parts must be zero).
+    /// The inverse complex-to-real FFT of length `n` (unnormalised, `n/2 + 1` inputs).
     pub fn inverse(&mut self, n: usize) -> Arc<dyn ComplexToReal<f64>> {
         self.real.plan_fft_inverse(n)
     }
