@@ -61,8 +61,8 @@ pub mod random;
 pub mod signal;
 pub mod sim;
 pub mod spectral;
-pub mod tsa;
 pub mod sysid;
+pub mod tsa;
 pub mod units;
 
 pub use error::{Error, Result};

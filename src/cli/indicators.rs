@@ -45,7 +45,11 @@ pub fn run(a: IndicatorsArgs, format: Format, out: &mut dyn Write) -> anyhow::Re
     }
     let (x, ratio) = a.angle.angle_signal(&a.input)?;
     let p = IndicatorParams {
-        gear: GearSignalParams { mesh_teeth: a.teeth, shaft_orders: a.shaft_orders, sidebands: a.sidebands },
+        gear: GearSignalParams {
+            mesh_teeth: a.teeth,
+            shaft_orders: a.shaft_orders,
+            sidebands: a.sidebands,
+        },
         nb4_half_width: None,
     };
     let per = x.samples.len() / a.records;

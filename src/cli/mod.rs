@@ -4,19 +4,21 @@
 //! stdout), `--out PATH` written atomically, exit status 0 / 2 (bad input, usage) / 1
 //! (internal error), never a panic.
 
-mod bearing_stiffness;
 mod arx;
+mod bearing_stiffness;
 mod common;
 mod envelope;
 mod gearbox;
+mod indicators;
 mod info;
 mod kinematics;
 mod modes;
-mod simulate;
 mod order;
+mod simulate;
 mod spectrum;
 mod speed;
 mod stiffness;
+mod tsa;
 
 use clap::{Parser, Subcommand};
 use std::io::Write;
@@ -70,6 +72,10 @@ enum Command {
     Speed(speed::SpeedArgs),
     /// Computed order tracking: order spectrum peaks and RPM–order map (tach or tach-less).
     Order(Box<order::OrderArgs>),
+    /// Time-synchronous average of one shaft (regular / residual / difference signals).
+    Tsa(Box<tsa::TsaArgs>),
+    /// Gear condition indicators (RMS, crest, kurtosis, FM0, FM4, M6A, M8A, NA4, NB4, ER).
+    Indicators(Box<indicators::IndicatorsArgs>),
 }
 
 /// Runs a parsed command, writing its report to `out`.
@@ -87,6 +93,8 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Command::Arx(a) => arx::run(*a, cli.format, out),
         Command::Speed(a) => speed::run(a, cli.format, out),
         Command::Order(a) => order::run(*a, cli.format, out),
+        Command::Tsa(a) => tsa::run(*a, cli.format, out),
+        Command::Indicators(a) => indicators::run(*a, cli.format, out),
     }
 }
 

@@ -1,9 +1,5 @@
 //! `gearscope tsa FILE`: time-synchronous average of one shaft, with its regular / residual /
 //! difference signals.
-//!
-//! NOT WIRED on the `tsa` branch: it needs `gearscope::order` (`detect_pulses`, `ShaftAngle`,
-//! `resample_to_angle`), which arrives with the `order` branch; the integrator adds the `mod`
-//! line, the enum variant and the match arm in `cli/mod.rs`.
 
 use super::common::{emit_json, rpm_to_hz, write_columns, ChannelArgs};
 use super::Format;
@@ -11,7 +7,7 @@ use clap::Args;
 use gearscope::gearbox::{load, Kinematics};
 use gearscope::io::ChannelSelector;
 use gearscope::order::{
-    detect_pulses, resample_to_angle, AngleSignal, ResampleOptions, ShaftAngle, TachOptions,
+    process_tach, resample_to_angle, AngleSignal, ResampleOptions, ShaftAngle, TachParams,
 };
 use gearscope::tsa::{gear_signals, time_synchronous_average, GearSignalParams, Tsa};
 use gearscope::Error;
@@ -26,8 +22,8 @@ pub struct AngleArgs {
     #[arg(long, conflicts_with = "rpm")]
     pub tach_channel: Option<String>,
     /// Tach pulses per revolution.
-    #[arg(long, default_value_t = 1.0)]
-    pub ppr: f64,
+    #[arg(long, default_value_t = 1)]
+    pub ppr: usize,
     /// Constant input-shaft speed, r/min, when there is no tach.
     #[arg(long)]
     pub rpm: Option<f64>,
@@ -51,8 +47,11 @@ impl AngleArgs {
                 let rec = input.read.read(&input.file)?;
                 let sel: ChannelSelector = ch.parse()?;
                 let tach = rec.signal(&sel)?;
-                let pulses = detect_pulses(&tach, &TachOptions::default())?;
-                ShaftAngle::from_pulses(&pulses.times_s, self.ppr)?
+                let params = TachParams {
+                    pulses_per_rev: self.ppr,
+                    ..TachParams::default()
+                };
+                process_tach(&tach, &params)?.angle()?
             }
             (None, Some(rpm)) => ShaftAngle::constant(rpm_to_hz(rpm)?, sig.duration())?,
             (None, None) => {
@@ -61,16 +60,28 @@ impl AngleArgs {
         };
         let ratio = match &self.gearbox {
             None if self.shaft == 0 => 1.0,
-            None => return Err(Error::invalid("--shaft", "a shaft other than 0 needs --gearbox").into()),
+            None => {
+                return Err(
+                    Error::invalid("--shaft", "a shaft other than 0 needs --gearbox").into(),
+                )
+            }
             Some(g) => {
                 let kin = Kinematics::compute(&load(g)?, 1.0)?;
                 let s = kin.shafts.get(self.shaft).ok_or_else(|| {
-                    Error::invalid("--shaft", format!("gearbox has {} shafts", kin.shafts.len()))
+                    Error::invalid(
+                        "--shaft",
+                        format!("gearbox has {} shafts", kin.shafts.len()),
+                    )
                 })?;
                 s.hz / kin.input_hz
             }
         };
-        let x = resample_to_angle(&sig, &angle, self.resample_per_rev, &ResampleOptions::default())?;
+        let x = resample_to_angle(
+            &sig,
+            &angle,
+            self.resample_per_rev,
+            &ResampleOptions::default(),
+        )?;
         Ok((x, ratio))
     }
 }
@@ -114,7 +125,11 @@ pub fn run(a: TsaArgs, format: Format, out: &mut dyn Write) -> anyhow::Result<()
         .map(|z| {
             gear_signals(
                 &t.average,
-                &GearSignalParams { mesh_teeth: z, shaft_orders: a.shaft_orders, sidebands: a.sidebands },
+                &GearSignalParams {
+                    mesh_teeth: z,
+                    shaft_orders: a.shaft_orders,
+                    sidebands: a.sidebands,
+                },
             )
         })
         .transpose()?;
@@ -135,8 +150,16 @@ pub fn run(a: TsaArgs, format: Format, out: &mut dyn Write) -> anyhow::Result<()
         Format::Json => emit_json(out, &Report { ratio, tsa: &t }),
         Format::Text => {
             writeln!(out, "shaft ratio {ratio:.6} to the tach shaft")?;
-            writeln!(out, "revolutions averaged {} (from {})", t.revolutions, t.first_rev)?;
-            writeln!(out, "samples per rev {} (interpolated at {})", t.samples_per_rev, t.interp_samples_per_rev)?;
+            writeln!(
+                out,
+                "revolutions averaged {} (from {})",
+                t.revolutions, t.first_rev
+            )?;
+            writeln!(
+                out,
+                "samples per rev {} (interpolated at {})",
+                t.samples_per_rev, t.interp_samples_per_rev
+            )?;
             if let Some(n) = t.noise_rms {
                 writeln!(out, "residual noise (RMS) {n:.4e} {}", t.unit)?;
             }

@@ -1,17 +1,6 @@
-//! Order tracking: tach pulses, shaft angle, resampling to uniform angle.
-//!
-//! On this branch only [`AngleSignal`], the type the time-synchronous average consumes, is
-//! defined; the tach processing and the resampler arrive with the `order` branch.
-//!
-//! | file | concept |
-//! |---|---|
-//! | `angle_signal.rs` | [`AngleSignal`]: a signal uniformly sampled in shaft angle |
-
-mod angle_signal;
-
-pub use angle_signal::AngleSignal;
 //! Speed and computed order tracking: tach processing, speed without a tach, shaft angle,
 //! resampling to uniform angle, order spectrum and RPM–order map.
+//!
 //! ## Pipeline
 //! ```text
 //! tach channel ──process_tach──▶ PulseTrain ──.angle()──▶ ShaftAngle ─┐
@@ -20,6 +9,7 @@ pub use angle_signal::AngleSignal;
 //! vibration ───────────────────────────────resample_to_angle──▶ AngleSignal
 //!                                            order_spectrum / rpm_order_map ◀┘
 //! ```
+//!
 //! ## Conventions
 //! * Time is seconds from the first sample of the signal; angles are in **revolutions** of
 //!   the reference shaft (the shaft the tach is on, or the shaft whose order was tracked);
@@ -28,7 +18,9 @@ pub use angle_signal::AngleSignal;
 //! * Speeds are Hz (rev/s) in the library; [`SpeedProfile::rpm`] and the CLI give r/min.
 //! * Order spectra are [`crate::spectral::Spectrum`]s whose `frequencies` are orders
 //!   (cycles/rev) and whose `fs` is samples per revolution.
+//!
 //! ## For MATLAB / scipy users
+//!
 //! | MATLAB | gearscope | difference |
 //! |---|---|---|
 //! | `statelevels` | [`state_levels`] | histogram mode method only |
@@ -36,10 +28,15 @@ pub use angle_signal::AngleSignal;
 //! | `orderwaveform`/`ordertrack` | [`resample_to_angle`] + [`order_spectrum`] | computed order tracking (angle-domain resampling) |
 //! | `rpmordermap` | [`rpm_order_map`] | windows of whole revolutions |
 //! | `tfridge` | [`estimate_speed`] | harmonic-sum ridge, Viterbi continuity, phase refinement |
+//!
 //! scipy has no order-tracking functions; the usual scipy recipe (`np.interp` or
 //! `interp1d(kind='linear')` at the times of uniform angle) is what
 //! [`Interpolation::Linear`] reproduces, for comparison only.
+//!
 //! ## Contents
+//!
+//! | file | concept |
+//! |---|---|
 //! | `angle.rs` | [`ShaftAngle`]: θ(t) from pulses (PCHIP), a speed profile or a constant speed |
 //! | `tach.rs` | [`state_levels`], [`process_tach`], [`repair_pulses`], [`PulseTrain`], [`SpeedProfile`] |
 //! | `tachless.rs` | [`estimate_speed`], [`TachlessParams`], [`TachlessEstimate`] |
