@@ -26,12 +26,20 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("simulate_xiao2020_1s_51k2");
     g.sample_size(10);
     let fast = config(2.0);
-    g.bench_function("default_step", |b| b.iter(|| simulate(black_box(&fast), &mut |_| {}).unwrap()));
+    g.bench_function("default_step", |b| {
+        b.iter(|| simulate(black_box(&fast), &mut |_| {}).unwrap())
+    });
     // ω_max·h ≤ 0.5 gives 4 steps per output sample here: h = 1/204 800 s.
     let fine = config(0.5);
     let sim = simulate(&fine, &mut |_| {}).unwrap();
-    assert!((sim.truth.step_s * 204_800.0 - 1.0).abs() < 1e-9, "step {}", sim.truth.step_s);
-    g.bench_function("step_1_204800", |b| b.iter(|| simulate(black_box(&fine), &mut |_| {}).unwrap()));
+    assert!(
+        (sim.truth.step_s * 204_800.0 - 1.0).abs() < 1e-9,
+        "step {}",
+        sim.truth.step_s
+    );
+    g.bench_function("step_1_204800", |b| {
+        b.iter(|| simulate(black_box(&fine), &mut |_| {}).unwrap())
+    });
     g.finish();
 }
 

@@ -293,3 +293,24 @@ fn bad_fault_specs_are_rejected_naming_the_key() {
         assert!(e.contains(key), "`{spec}`: `{e}` should name `{key}`");
     }
 }
+
+/// DIGEST §2 (DDS rig): with the two parallel stages simulated by the fixed-axis pair model,
+/// the housing spectrum carries f1 = 29·40 = 1160 Hz, f2 = 417.6 Hz and 2·f2 = 835.2 Hz (the
+/// paper's healthy spectra show f1, f2, 2f2 and f3), each well above its local floor.
+#[test]
+fn dds_parallel_stages_contribute_their_mesh_lines() {
+    let sim = run("dds", 2400.0, 5.0, 2.0, &[], &[]);
+    assert_eq!(sim.truth.simulated_stages, vec![1, 2, 3]);
+    let s = spectrum(&sim.channels[0], 20_480.0);
+    for f in [1160.0, 417.6, 835.2, 101.5] {
+        let a = line(&s, f, 0.6);
+        let (_, v) = s.band(f - 30.0, f + 30.0);
+        let mut floor: Vec<f64> = v.to_vec();
+        floor.sort_by(|x, y| x.total_cmp(y));
+        let median = floor[floor.len() / 2];
+        assert!(
+            a > 100.0 * median,
+            "{f} Hz: line {a:e}, median floor {median:e}"
+        );
+    }
+}

@@ -312,6 +312,9 @@ pub struct GroundTruth {
     pub step_s: f64,
     /// Mean contact force of every sun mesh then ring mesh over the record, N.
     pub mean_mesh_force_n: Vec<f64>,
+    /// Stages (1-based) whose dynamics were simulated: the planetary stage and every parallel
+    /// stage that gives `module_mm` (a parallel stage without a module is left out).
+    pub simulated_stages: Vec<usize>,
     /// gearscope version.
     pub version: String,
 }
@@ -650,6 +653,34 @@ pub fn simulate(cfg: &SimulationConfig, progress: &mut dyn FnMut(f64)) -> Result
             *d += cfg.sensor.window(th) * (f - mean) / m_h;
         }
     }
+    // Parallel stages: each pair integrated on its own (stages are coupled only through the
+    // nominal speed and torque; documented simplification), its bearing forces to the housing.
+    let mut parallel_stages = Vec::new();
+    for (i, stage) in g.stages.iter().enumerate() {
+        let (Stage::Parallel(p), StageKinematics::Parallel(k)) = (stage, &kin.stages[i]) else {
+            continue;
+        };
+        let Some(module_mm) = p.module_mm else {
+            continue;
+        };
+        let torque = cfg.torque_nm * kin.input_hz / k.driver_hz.abs();
+        let contribution = simulate_pair(
+            cfg,
+            g,
+            i + 1,
+            p,
+            module_mm * 1e-3,
+            k.mesh_hz,
+            torque,
+            n_warm,
+            recorded,
+            m_h,
+        )?;
+        for (d, c) in direct.iter_mut().zip(&contribution) {
+            *d += c;
+        }
+        parallel_stages.push(i + 1);
+    }
     let res_hz = cfg.sensor.resonance_hz.min(0.4 * cfg.fs);
     Biquad::transmissibility(res_hz, cfg.sensor.resonance_damping, cfg.fs).filter(&mut direct);
     let mut rng = Rng::new(cfg.seed);
@@ -696,7 +727,76 @@ pub fn simulate(cfg: &SimulationConfig, progress: &mut dyn FnMut(f64)) -> Result
         kinematics: kin,
         step_s: h,
         mean_mesh_force_n,
+        simulated_stages: {
+            let mut v = parallel_stages;
+            v.push(stage_index + 1);
+            v.sort_unstable();
+            v
+        },
         version: env!("CARGO_PKG_VERSION").into(),
     };
     Ok(Simulation { channels, truth })
+}
+
+/// Integrates one parallel pair over the run and returns its housing acceleration at the
+/// recorded samples, m/s² (bearing forces along the line of action over the housing mass).
+#[allow(clippy::too_many_arguments)]
+fn simulate_pair(
+    cfg: &SimulationConfig,
+    g: &Gearbox,
+    stage: usize,
+    p: &crate::gearbox::ParallelStage,
+    module_m: f64,
+    mesh_hz: f64,
+    pinion_torque: f64,
+    n_warm: usize,
+    recorded: usize,
+    housing_mass: f64,
+) -> Result<Vec<f64>> {
+    use super::dynamics::{ParallelModel, ParallelSpec};
+    let alpha = p.pressure_angle_deg.unwrap_or(20.0).to_radians();
+    let width = p.face_width_mm.map(|b| b * 1e-3).unwrap_or(10.0 * module_m);
+    let pair = GearPair::from_gearbox(g, stage, MeshKind::Pair, width)?;
+    let table = mesh_stiffness(&pair, &[], cfg.samples_per_mesh)?
+        .band_limited(0.45 * cfg.fs / mesh_hz, 8192);
+    // Steel discs of the pitch diameter: m = ρπr²b, I/r_b² = m/(2cos²α).
+    let disc = |z: u32| {
+        let r = module_m * z as f64 / 2.0;
+        let m = 7850.0 * PI * r * r * width;
+        (m, m / (2.0 * alpha.cos().powi(2)))
+    };
+    let r_bp = module_m * p.driver as f64 / 2.0 * alpha.cos();
+    let mut model = ParallelModel::new(&ParallelSpec {
+        pinion: disc(p.driver),
+        gear: disc(p.driven),
+        bearing_n_per_m: 5e8,
+        load_n_per_m: 1e8,
+        mesh_force_n: pinion_torque / r_bp,
+        curve: StiffnessCurve::Table(Arc::new(table)),
+        mesh_hz,
+        backlash_m: 0.04 * module_m,
+        mesh_damping_ratio: 0.05,
+        bearing_damping_ratio: 0.02,
+    })?;
+    let dt_out = 1.0 / cfg.fs;
+    let sub = ((dt_out * model.omega_max() / cfg.max_omega_h).ceil() as usize).max(1);
+    let h = dt_out / sub as f64;
+    let mut y = model.static_equilibrium();
+    let mut rk = Rk4::new(8);
+    let mut out = Vec::with_capacity(recorded);
+    let mut t = 0.0;
+    for i in 0..n_warm + recorded {
+        for _ in 0..sub {
+            rk.step(&mut model, t, h, &mut y);
+            t += h;
+        }
+        t = (i + 1) as f64 * dt_out;
+        if i >= n_warm {
+            out.push(model.housing_force(&y) / housing_mass);
+        }
+    }
+    // Only the dynamic part reaches the accelerometer.
+    let mean = out.iter().sum::<f64>() / out.len().max(1) as f64;
+    out.iter_mut().for_each(|v| *v -= mean);
+    Ok(out)
 }
