@@ -220,6 +220,54 @@ struct PlanetarySet {
 }
 
 impl PlanetarySet {
+    /// The set of a planetary or double-planet stage (`None`-free: callers pass only those).
+    fn of(st: &Stage) -> PlanetarySet {
+        let (willis, rows, chain, sun, ring, planets, angles, fixed, input) = match st {
+            Stage::DoublePlanetary(p) => {
+                let (zs, zr) = (p.sun as f64, p.ring as f64);
+                (
+                    (-zs, zr, zr - zs),
+                    vec![(p.planet_inner, -1.0), (p.planet_outer, 1.0)],
+                    vec![p.sun, p.planet_inner, p.planet_outer, p.ring],
+                    p.sun,
+                    p.ring,
+                    p.planets,
+                    &p.planet_angles_deg,
+                    p.fixed,
+                    p.input,
+                )
+            }
+            Stage::Planetary(p) => {
+                let (zs, zr) = (p.sun as f64, p.ring as f64);
+                (
+                    (zs, zr, zs + zr),
+                    vec![(p.planet, -1.0)],
+                    vec![p.sun, p.planet, p.ring],
+                    p.sun,
+                    p.ring,
+                    p.planets,
+                    &p.planet_angles_deg,
+                    p.fixed,
+                    p.input,
+                )
+            }
+            Stage::Parallel(_) => {
+                unreachable!("PlanetarySet::of is called for planetary stages only")
+            }
+        };
+        PlanetarySet {
+            willis,
+            rows,
+            chain,
+            sun,
+            ring,
+            planets,
+            unequal: angles.is_some(),
+            fixed,
+            input,
+        }
+    }
+
     fn solve(&self, stage: usize, w_in: f64) -> (ShaftSpeed, PlanetaryKinematics) {
         let (a, b, c) = self.willis;
         let (s, cr, r) = willis(a, b, c, self.fixed, self.input, w_in);
@@ -329,37 +377,8 @@ impl Kinematics {
                         hunting_tooth_hz: hunting(fm, p.driver, p.driven),
                     }));
                 }
-                Stage::Planetary(p) => {
-                    let (zs, zr) = (p.sun as f64, p.ring as f64);
-                    let set = PlanetarySet {
-                        willis: (zs, zr, zs + zr),
-                        rows: vec![(p.planet, -1.0)],
-                        chain: vec![p.sun, p.planet, p.ring],
-                        sun: p.sun,
-                        ring: p.ring,
-                        planets: p.planets,
-                        unequal: p.planet_angles_deg.is_some(),
-                        fixed: p.fixed,
-                        input: p.input,
-                    };
-                    let (shaft, k) = set.solve(stage, w_in);
-                    shafts.push(shaft);
-                    stages.push(StageKinematics::Planetary(k));
-                }
-                Stage::DoublePlanetary(p) => {
-                    let (zs, zr) = (p.sun as f64, p.ring as f64);
-                    let set = PlanetarySet {
-                        willis: (-zs, zr, zr - zs),
-                        rows: vec![(p.planet_inner, -1.0), (p.planet_outer, 1.0)],
-                        chain: vec![p.sun, p.planet_inner, p.planet_outer, p.ring],
-                        sun: p.sun,
-                        ring: p.ring,
-                        planets: p.planets,
-                        unequal: p.planet_angles_deg.is_some(),
-                        fixed: p.fixed,
-                        input: p.input,
-                    };
-                    let (shaft, k) = set.solve(stage, w_in);
+                Stage::Planetary(_) | Stage::DoublePlanetary(_) => {
+                    let (shaft, k) = PlanetarySet::of(st).solve(stage, w_in);
                     shafts.push(shaft);
                     stages.push(StageKinematics::Planetary(k));
                 }

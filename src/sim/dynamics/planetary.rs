@@ -397,32 +397,39 @@ impl PlanetaryModel {
         let m_s = params.sun.inertia_kg;
         let m_r = params.ring.inertia_kg;
         let m_p = params.planet.inertia_kg;
+        let no_modulation = vec![MeshModulation::default(); n];
         let mut meshes = Vec::with_capacity(2 * n);
-        for (k, v) in mats.sun_mesh_vectors().iter().enumerate() {
-            let kbar = spec.sun_curves[k].mean();
-            meshes.push(Mesh {
-                v: *v,
-                curve: spec.sun_curves[k].clone(),
-                phase0: spec.sun_phase0[k],
-                mesh_hz: spec.mesh_hz,
-                damping: 2.0 * spec.mesh_damping_ratio * (kbar * meq(m_s, m_p)).sqrt(),
-                backlash: spec.backlash_m + spec.sun_curves[k].mean_error(),
-                modulation: spec.sun_modulation[k],
-                worn: spec.sun_curves[k].mean_error() > 0.0,
-            });
-        }
-        for (k, v) in mats.ring_mesh_vectors().iter().enumerate() {
-            let kbar = spec.ring_curves[k].mean();
-            meshes.push(Mesh {
-                v: *v,
-                curve: spec.ring_curves[k].clone(),
-                phase0: spec.ring_phase0[k],
-                mesh_hz: spec.mesh_hz,
-                damping: 2.0 * spec.mesh_damping_ratio * (kbar * meq(m_r, m_p)).sqrt(),
-                backlash: spec.backlash_m + spec.ring_curves[k].mean_error(),
-                modulation: MeshModulation::default(),
-                worn: spec.ring_curves[k].mean_error() > 0.0,
-            });
+        for (vectors, curves, phases, modulation, m_central) in [
+            (
+                mats.sun_mesh_vectors(),
+                &spec.sun_curves,
+                &spec.sun_phase0,
+                &spec.sun_modulation,
+                m_s,
+            ),
+            (
+                mats.ring_mesh_vectors(),
+                &spec.ring_curves,
+                &spec.ring_phase0,
+                &no_modulation,
+                m_r,
+            ),
+        ] {
+            for (k, v) in vectors.iter().enumerate() {
+                let curve = &curves[k];
+                meshes.push(Mesh {
+                    v: *v,
+                    curve: curve.clone(),
+                    phase0: phases[k],
+                    mesh_hz: spec.mesh_hz,
+                    damping: 2.0
+                        * spec.mesh_damping_ratio
+                        * (curve.mean() * meq(m_central, m_p)).sqrt(),
+                    backlash: spec.backlash_m + curve.mean_error(),
+                    modulation: modulation[k],
+                    worn: curve.mean_error() > 0.0,
+                });
+            }
         }
         if meshes.iter().any(|m| m.v.idx.iter().any(|&i| i >= dof)) {
             return Err(Error::Internal("mesh vector index out of range".into()));
