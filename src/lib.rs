@@ -26,7 +26,7 @@
 //! | [`random`] | [`random::Rng`]: seeded xoshiro256++ with uniform and normal draws | foundation |
 //! | [`sim`] | lumped-parameter simulator: planetary model and modes ([`sim::planetary`]), mesh stiffness ([`sim::stiffness`]); bearings, dynamics to come | in progress (issue 3) |
 //! | `order`, `tsa`, `indicators` | tach, order tracking, time-synchronous averaging, FM4/NA4… | planned (issue 4) |
-//! | `sideband` | sideband families, planetary line model, SER | planned (issue 5) |
+//! | [`sideband`] | sideband families with significance, planetary expected-line model (B3), SER | issue 5 |
 //! | [`order`] | tach pulses and repair, speed without a tach, shaft angle, resampling to angle, order spectrum, RPM–order map | issue 4 |
 //! | [`random`] | [`random::Rng`]: seeded xoshiro256** with normals, for simulations and tests | foundation |
 //! | `tsa`, `indicators` | time-synchronous averaging, FM4/NA4… | planned (issue 4) |
@@ -58,6 +58,7 @@ pub mod io;
 pub mod linalg;
 pub mod order;
 pub mod random;
+pub mod sideband;
 pub mod signal;
 pub mod sim;
 pub mod spectral;

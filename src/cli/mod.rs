@@ -14,6 +14,7 @@ mod info;
 mod kinematics;
 mod modes;
 mod order;
+mod sidebands;
 mod simulate;
 mod spectrum;
 mod speed;
@@ -76,6 +77,8 @@ enum Command {
     Tsa(Box<tsa::TsaArgs>),
     /// Gear condition indicators (RMS, crest, kurtosis, FM0, FM4, M6A, M8A, NA4, NB4, ER).
     Indicators(Box<indicators::IndicatorsArgs>),
+    /// Sideband families around the mesh harmonics, planetary line model, SER.
+    Sidebands(Box<sidebands::SidebandsArgs>),
 }
 
 /// Runs a parsed command, writing its report to `out`.
@@ -95,6 +98,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Command::Order(a) => order::run(*a, cli.format, out),
         Command::Tsa(a) => tsa::run(*a, cli.format, out),
         Command::Indicators(a) => indicators::run(*a, cli.format, out),
+        Command::Sidebands(a) => sidebands::run(*a, cli.format, out),
     }
 }
 

@@ -1,0 +1,108 @@
+//! Sideband energy ratio (SER), an open definition with a noise-floor correction.
+
+use serde::Serialize;
+
+use super::families::measure_line;
+use crate::spectral::Spectrum;
+use crate::{Error, Result};
+
+/// A sideband energy ratio and its parts.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Ser {
+    /// Noise-corrected SER (see [`sideband_energy_ratio`]).
+    pub ratio: f64,
+    /// The same ratio without the noise-floor correction.
+    pub uncorrected: f64,
+    /// Corrected mesh amplitude A₀ (spectrum units).
+    pub mesh_amplitude: f64,
+    /// Corrected sideband amplitudes `(n, A_n)`, n = −N…−1, 1…N.
+    pub sidebands: Vec<(i32, f64)>,
+}
+
+/// Sideband energy ratio of the mesh line at `fm` with sidebands every `spacing`:
+///
+/// ```text
+/// SER = Σ_{n=1..N} (Â_{+n} + Â_{−n}) / Â₀,    N = n_sidebands (default 6)
+/// A_n   = window-corrected peak amplitude (find_peaks) within ±1 bin of fm + n·spacing
+///         (the bin value itself when there is no local maximum)
+/// Â_n   = √max(A_n² − σ_n², 0),  σ_n = m_n/√ln2 = RMS noise amplitude of a bin, from the
+///         median m_n of the 100 bins each side (Rayleigh noise: median = σ√ln2, E|X|² = σ²)
+/// ```
+///
+/// The noise correction removes the expected noise power of each bin in quadrature (an
+/// unbiased power estimate for a sine in Gaussian noise); `uncorrected` uses `A_n`. Peak
+/// and RMS amplitude spectra give the same ratio. Lines beyond the spectrum count as 0.
+///
+/// # Errors
+/// [`Error::InvalidParameter`](crate::Error) naming `fm`, `spacing` or `n_sidebands`;
+/// [`Error::Numerical`](crate::Error) when the mesh line is zero after correction.
+///
+/// ```
+/// use gearscope::sideband::sideband_energy_ratio;
+/// use gearscope::spectral::{amplitude_spectrum, AmplitudeScaling, Window};
+/// use std::f64::consts::PI;
+/// let fs = 1000.0;
+/// let x: Vec<f64> = (0..10_000).map(|i| {
+///     let t = i as f64 / fs;
+///     (1.0 + 0.4 * (2.0 * PI * 10.0 * t).cos()) * (2.0 * PI * 200.0 * t).cos()
+/// }).collect();
+/// let s = amplitude_spectrum(&x, fs, Window::Hann, AmplitudeScaling::Peak).unwrap();
+/// let ser = sideband_energy_ratio(&s, 200.0, 10.0, 6).unwrap();
+/// assert!((ser.ratio - 0.4).abs() < 0.004);
+/// ```
+pub fn sideband_energy_ratio(
+    spectrum: &Spectrum,
+    fm: f64,
+    spacing: f64,
+    n_sidebands: usize,
+) -> Result<Ser> {
+    if !(fm.is_finite() && fm > 0.0) {
+        return Err(Error::invalid("fm", format!("must be > 0, got {fm}")));
+    }
+    if !(spacing.is_finite() && spacing > 0.0) {
+        return Err(Error::invalid(
+            "spacing",
+            format!("must be > 0, got {spacing}"),
+        ));
+    }
+    if n_sidebands == 0 || n_sidebands > 1000 {
+        return Err(Error::invalid(
+            "n_sidebands",
+            format!("must be in 1..=1000, got {n_sidebands}"),
+        ));
+    }
+    let tol = spectrum.resolution;
+    let corr = |f: f64| -> (f64, f64) {
+        match measure_line(spectrum, f, tol, 100) {
+            Some(m) => {
+                let sigma2 = m.floor * m.floor / std::f64::consts::LN_2;
+                (m.amplitude, (m.amplitude.powi(2) - sigma2).max(0.0).sqrt())
+            }
+            None => (0.0, 0.0),
+        }
+    };
+    let (a0_raw, a0) = corr(fm);
+    if !(a0.is_finite() && a0 > 0.0) {
+        return Err(Error::Numerical {
+            what: "sideband_energy_ratio".into(),
+            reason: format!("no mesh line above the noise floor at {fm}"),
+        });
+    }
+    let mut raw = 0.0;
+    let mut sum = 0.0;
+    let mut sidebands = Vec::with_capacity(2 * n_sidebands);
+    for n in (1..=n_sidebands as i32).flat_map(|n| [-n, n]) {
+        let f = fm + n as f64 * spacing;
+        let (r, c) = if f > 0.0 { corr(f) } else { (0.0, 0.0) };
+        raw += r;
+        sum += c;
+        sidebands.push((n, c));
+    }
+    sidebands.sort_by_key(|s| s.0);
+    Ok(Ser {
+        ratio: sum / a0,
+        uncorrected: raw / a0_raw,
+        mesh_amplitude: a0,
+        sidebands,
+    })
+}
