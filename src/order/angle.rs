@@ -133,7 +133,7 @@ impl ShaftAngle {
         })
     }
 
-    /// The angle from a speed profile `hz(t)` (rev/s at times `t_s`), θ(t_s[0]) = 0 and
+    /// The angle from a speed profile `hz(t)` (rev/s at times `t_s`), `θ(t_s[0]) = 0` and
     /// θ = ∫ f dt by the trapezoid rule (exact for f linear between samples).
     ///
     /// # Errors
