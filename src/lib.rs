@@ -16,7 +16,7 @@
 //! | [`spectral`] | windows, FFT planner, amplitude spectrum, PSD, `welch`, `csd`, `coherence`, zoom spectrum, peaks | 2 |
 //! | [`random`] | deterministic seeded generator ([`random::Rng`]: xoshiro256**, normals) | 2 |
 //! | [`linalg`] | dense linear algebra (generalized symmetric eigenproblem, least squares) over nalgebra | 2, 3, 6 |
-//! | [`sim`] | simulator: mesh stiffness, bearing stiffness, planetary model and modes, RK4 dynamics, fixed sensor, [`sim::simulate`] | 3 |
+//! | [`sim`] | simulator: mesh stiffness, bearing stiffness, planetary model and modes, RK4 dynamics, fixed sensor, [`sim::simulate()`] | 3 |
 //! | [`order`] | tach pulses and repair, speed without a tach, shaft angle, resampling to angle, order spectrum, RPM–order map | 4 |
 //! | [`tsa`] | time-synchronous average of any shaft, regular / residual / difference signals, planetary vibration separation | 4 |
 //! | [`indicators`] | RMS, crest factor, kurtosis, FM0, FM4, M6A, M8A, NA4, NB4, energy ratio | 4 |

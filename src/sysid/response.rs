@@ -335,7 +335,7 @@ pub struct Contributions {
     pub frequencies: Vec<f64>,
     /// `per_path[i][k] = |Hᵢ(f_k)|² S_uᵢuᵢ(f_k)`, output unit²/Hz (Welch density scaling).
     pub per_path: Vec<Vec<f64>>,
-    /// Σᵢ per_path[i]: the output PSD the paths explain (for uncorrelated inputs).
+    /// `Σᵢ per_path[i]`: the output PSD the paths explain (for uncorrelated inputs).
     pub total: Vec<f64>,
     /// The measured output PSD S_yy, when the output was given.
     pub output: Option<Vec<f64>>,
