@@ -6,7 +6,7 @@
 //! | [`planetary`] | translational–torsional planetary model: parameters, matrices, modes |
 //! | [`dynamics`] | time integration (RK4) of the planetary model |
 //! | [`sensor`] | the fixed housing accelerometer: planet-pass window, structural resonance, noise, tach |
-//! | [`simulate`] | a simulated recording with its ground truth |
+//! | [`simulate`](mod@simulate) | a simulated recording with its ground truth |
 //! | [`stiffness`] | time-varying mesh stiffness: potential-energy method, root crack, wear, Fourier and rectangular-wave stiffness |
 
 pub mod bearing;
