@@ -456,6 +456,44 @@ fn check_pressure_angle(stage: usize, v: Option<f64>) -> Result<()> {
     }
 }
 
+/// Checks shared by simple and double-planet sets: sun/ring teeth, planet count, ring > sun,
+/// fixed ≠ input, planet angles, and the equal-spacing condition `spacing.0 / N` integer
+/// (oracles.md B1; `spacing.1` names the quotient, `spacing.2` the planets in messages).
+fn check_set(
+    s: usize,
+    (sun, ring, planets): (u32, u32, u32),
+    (fixed, input): (Member, Member),
+    angles: &Option<Vec<f64>>,
+    spacing: (u32, &str, &str),
+) -> Result<()> {
+    check_teeth(s, "sun", sun)?;
+    check_teeth(s, "ring", ring)?;
+    need(
+        planets >= 1,
+        format!("stage {s} `planets`"),
+        format!("needs at least 1 of the {}", spacing.2),
+    )?;
+    need(
+        ring > sun,
+        format!("stage {s} `ring`"),
+        format!("ring ({ring}) must have more teeth than the sun ({sun})"),
+    )?;
+    check_members(s, fixed, input)?;
+    check_angles(s, planets, angles)?;
+    if angles.is_none() {
+        need(
+            spacing.0.is_multiple_of(planets),
+            format!("stage {s} `planets`"),
+            format!(
+                "{planets} {} cannot be equally spaced: {} = {}/{planets} is not an integer \
+                 (oracles.md B1); give planet_angles_deg for unequal spacing",
+                spacing.2, spacing.1, spacing.0
+            ),
+        )?;
+    }
+    Ok(())
+}
+
 impl Gearbox {
     /// Parses and validates a TOML description.
     ///
@@ -520,37 +558,14 @@ impl Gearbox {
                     check_pressure_angle(s, p.pressure_angle_deg)?;
                 }
                 Stage::Planetary(p) => {
-                    check_teeth(s, "sun", p.sun)?;
                     check_teeth(s, "planet", p.planet)?;
-                    check_teeth(s, "ring", p.ring)?;
-                    need(
-                        p.planets >= 1,
-                        format!("stage {s} `planets`"),
-                        "needs at least 1 planet",
+                    check_set(
+                        s,
+                        (p.sun, p.ring, p.planets),
+                        (p.fixed, p.input),
+                        &p.planet_angles_deg,
+                        (p.sun + p.ring, "(sun + ring)/N", "planets"),
                     )?;
-                    need(
-                        p.ring > p.sun,
-                        format!("stage {s} `ring`"),
-                        format!(
-                            "ring ({}) must have more teeth than the sun ({})",
-                            p.ring, p.sun
-                        ),
-                    )?;
-                    check_members(s, p.fixed, p.input)?;
-                    check_angles(s, p.planets, &p.planet_angles_deg)?;
-                    if p.planet_angles_deg.is_none() {
-                        need(
-                            (p.sun + p.ring).is_multiple_of(p.planets),
-                            format!("stage {s} `planets`"),
-                            format!(
-                                "{} planets cannot be equally spaced: (sun + ring)/N = {}/{} is not an integer \
-                                 (oracles.md B1); give planet_angles_deg for unequal spacing",
-                                p.planets,
-                                p.sun + p.ring,
-                                p.planets
-                            ),
-                        )?;
-                    }
                     check_positive(s, "module_mm", p.module_mm)?;
                     check_positive(s, "face_width_mm", p.face_width_mm)?;
                     check_pressure_angle(s, p.pressure_angle_deg)?;
@@ -569,37 +584,19 @@ impl Gearbox {
                     }
                 }
                 Stage::DoublePlanetary(p) => {
-                    check_teeth(s, "sun", p.sun)?;
                     check_teeth(s, "planet_inner", p.planet_inner)?;
                     check_teeth(s, "planet_outer", p.planet_outer)?;
-                    check_teeth(s, "ring", p.ring)?;
-                    need(
-                        p.planets >= 1,
-                        format!("stage {s} `planets`"),
-                        "needs at least 1 planet pair",
-                    )?;
-                    need(
-                        p.ring > p.sun,
-                        format!("stage {s} `ring`"),
-                        format!(
-                            "ring ({}) must have more teeth than the sun ({})",
-                            p.ring, p.sun
+                    check_set(
+                        s,
+                        (p.sun, p.ring, p.planets),
+                        (p.fixed, p.input),
+                        &p.planet_angles_deg,
+                        (
+                            p.ring.saturating_sub(p.sun),
+                            "(ring - sun)/N",
+                            "planet pairs",
                         ),
                     )?;
-                    check_members(s, p.fixed, p.input)?;
-                    check_angles(s, p.planets, &p.planet_angles_deg)?;
-                    if p.planet_angles_deg.is_none() {
-                        need(
-                            (p.ring - p.sun).is_multiple_of(p.planets),
-                            format!("stage {s} `planets`"),
-                            format!(
-                                "{} planet pairs cannot be equally spaced: (ring - sun)/N = {}/{} is not an integer",
-                                p.planets,
-                                p.ring - p.sun,
-                                p.planets
-                            ),
-                        )?;
-                    }
                     check_positive(s, "module_mm", p.module_mm)?;
                     check_pressure_angle(s, p.pressure_angle_deg)?;
                 }
