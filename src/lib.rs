@@ -38,6 +38,7 @@
 #![deny(missing_docs)]
 #![doc(test(attr(deny(warnings))))]
 
+pub mod diagnose;
 pub mod envelope;
 pub mod error;
 pub mod filter;

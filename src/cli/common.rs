@@ -133,6 +133,23 @@ pub fn parse_band(name: &str, s: &str) -> anyhow::Result<(f64, f64)> {
     Ok((lo, hi))
 }
 
+/// Parses `lo:hi` (any finite numbers, lo ≤ hi), e.g. an SNR range in dB.
+pub fn parse_range(name: &str, s: &str) -> anyhow::Result<(f64, f64)> {
+    let bad = || {
+        Error::invalid(
+            name.to_string(),
+            format!("expected LO:HI with LO <= HI, got `{s}`"),
+        )
+    };
+    let (a, b) = s.split_once(':').ok_or_else(bad)?;
+    let lo: f64 = a.trim().parse().map_err(|_| bad())?;
+    let hi: f64 = b.trim().parse().map_err(|_| bad())?;
+    if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+        return Err(bad().into());
+    }
+    Ok((lo, hi))
+}
+
 /// Parses `--rpm` into the input-shaft frequency in Hz.
 pub fn rpm_to_hz(rpm: f64) -> anyhow::Result<f64> {
     if rpm.is_finite() && rpm > 0.0 {

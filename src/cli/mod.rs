@@ -7,6 +7,7 @@
 mod arx;
 mod bearing_stiffness;
 mod common;
+mod diagnose;
 mod envelope;
 mod gearbox;
 mod indicators;
@@ -20,6 +21,7 @@ mod spectrum;
 mod speed;
 mod stiffness;
 mod tsa;
+mod validate;
 
 use clap::{Parser, Subcommand};
 use std::io::Write;
@@ -79,6 +81,12 @@ enum Command {
     Indicators(Box<indicators::IndicatorsArgs>),
     /// Sideband families around the mesh harmonics, planetary line model, SER.
     Sidebands(Box<sidebands::SidebandsArgs>),
+    /// Label recordings healthy / cracked / worn, with the evidence (batch, parallel).
+    Diagnose(Box<diagnose::DiagnoseArgs>),
+    /// Validation harness: simulated healthy / cracked / worn cases, confusion matrix, ROC AUC.
+    Validate(validate::ValidateArgs),
+    /// Generate the simulator calibration file (healthy-feature statistics).
+    Calibrate(validate::CalibrateArgs),
 }
 
 /// Runs a parsed command, writing its report to `out`.
@@ -99,6 +107,9 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Command::Tsa(a) => tsa::run(*a, cli.format, out),
         Command::Indicators(a) => indicators::run(*a, cli.format, out),
         Command::Sidebands(a) => sidebands::run(*a, cli.format, out),
+        Command::Diagnose(a) => diagnose::run(*a, cli.format, out),
+        Command::Validate(a) => validate::run(a, cli.format, out),
+        Command::Calibrate(a) => validate::run_calibrate(a, cli.format, out),
     }
 }
 

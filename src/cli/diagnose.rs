@@ -1,0 +1,283 @@
+//! `gearscope diagnose FILE…`: label each recording healthy / cracked / worn with evidence.
+//! Files are processed in parallel; a bad file reports its error and the rest go on; the exit
+//! status is 2 when any file failed.
+
+use super::common::{emit_json, Format, ReadArgs};
+use anyhow::Context;
+use clap::Args;
+use gearscope::diagnose::{
+    baseline_reference, calibration, diagnose_with, self_description, setup, Diagnosis, Reference,
+    Setup, Speed,
+};
+use gearscope::gearbox::{load, Gearbox};
+use gearscope::io::ChannelSelector;
+use gearscope::spectral::Planner;
+use gearscope::{Error, Signal};
+use serde::Serialize;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// Arguments of `gearscope diagnose`.
+#[derive(Debug, Args)]
+pub struct DiagnoseArgs {
+    /// Recordings (WAV, CSV/TSV, .mat) or directories of them.
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    /// Gearbox preset or TOML file (default: the file's sidecar; none: blind mode).
+    #[arg(long)]
+    pub gearbox: Option<String>,
+    /// Constant input-shaft speed, r/min (default: the sidecar or file metadata).
+    #[arg(long, conflicts_with = "tach_channel")]
+    pub rpm: Option<f64>,
+    /// Channel of the input-shaft tach (index or name).
+    #[arg(long)]
+    pub tach_channel: Option<String>,
+    /// Tach pulses per revolution.
+    #[arg(long, default_value_t = 1)]
+    pub ppr: usize,
+    /// Vibration channel (index or name).
+    #[arg(long, short = 'c', default_value = "0")]
+    pub channel: String,
+    /// Healthy recordings of the same machine: thresholds from their statistics.
+    #[arg(long, num_args = 1..)]
+    pub baseline: Vec<PathBuf>,
+    /// Segments each baseline recording is split into (reference sample size).
+    #[arg(long, default_value_t = 4)]
+    pub segments: usize,
+    /// Worker threads (default: available cores).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    #[command(flatten)]
+    pub read: ReadArgs,
+}
+
+/// One file's result.
+#[derive(Debug, Serialize)]
+struct FileReport {
+    file: String,
+    #[serde(flatten)]
+    diagnosis: Option<Diagnosis>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    error: Option<String>,
+}
+
+fn expand(files: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
+    let mut out = Vec::new();
+    for f in files {
+        if f.is_dir() {
+            let mut v: Vec<PathBuf> = std::fs::read_dir(f)
+                .with_context(|| format!("reading directory {}", f.display()))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| {
+                    matches!(
+                        p.extension().and_then(|e| e.to_str()),
+                        Some("wav" | "csv" | "tsv" | "txt" | "mat")
+                    )
+                })
+                .collect();
+            v.sort();
+            out.extend(v);
+        } else {
+            out.push(f.clone());
+        }
+    }
+    Ok(out)
+}
+
+struct Ctx<'a> {
+    args: &'a DiagnoseArgs,
+    gearbox: Option<Gearbox>,
+}
+
+impl Ctx<'_> {
+    /// Reads `path`: the vibration signal, and the setup (gearbox/speed from args, else the
+    /// file's own description, else blind mode).
+    fn prepare(
+        &self,
+        planner: &mut Planner,
+        path: &Path,
+        blind_teeth: Option<u32>,
+    ) -> anyhow::Result<(Signal, Setup)> {
+        let mut rec = self.args.read.read(path)?;
+        let desc = self_description(path, &rec);
+        let gearbox = self.gearbox.clone().or(desc.gearbox.clone());
+        if rec.fs.is_none() && gearbox.is_none() {
+            // Blind mode works in cycles per sample when no rate is known.
+            rec.fs = Some(1.0);
+        }
+        let sel: ChannelSelector = self.args.channel.parse()?;
+        let sig = rec.signal(&sel)?;
+        let speed = match (&self.args.tach_channel, self.args.rpm.or(desc.rpm)) {
+            (Some(ch), _) => Some(Speed::Tach {
+                signal: rec.signal(&ch.parse()?)?,
+                pulses_per_rev: self.args.ppr,
+            }),
+            (None, Some(r)) => Some(Speed::Rpm(r)),
+            (None, None) => None,
+        };
+        let mut st = setup(planner, &sig, gearbox.as_ref(), speed.as_ref(), blind_teeth)?;
+        if sig.fs() == 1.0 && gearbox.is_none() {
+            st.notes
+                .push("sample rate unknown: frequencies in cycles per sample".into());
+        }
+        st.notes.extend(desc.notes);
+        Ok((sig, st))
+    }
+}
+
+/// Runs `gearscope diagnose`.
+pub fn run(a: DiagnoseArgs, format: Format, out: &mut dyn Write) -> anyhow::Result<()> {
+    let gearbox = a.gearbox.as_deref().map(load).transpose()?;
+    if let Some(r) = a.rpm {
+        super::common::rpm_to_hz(r)?;
+    }
+    let files = expand(&a.files)?;
+    if files.is_empty() {
+        return Err(Error::invalid("FILE", "no recording found").into());
+    }
+    let ctx = Ctx { args: &a, gearbox };
+    // Reference: the baseline's statistics, else the simulator calibration.
+    let mut planner = Planner::new();
+    let (reference, segment, blind_teeth) = if a.baseline.is_empty() {
+        (calibration()?, None, None)
+    } else {
+        let mut base = Vec::new();
+        let mut teeth = None;
+        for b in &a.baseline {
+            let (s, st) = ctx
+                .prepare(&mut planner, b, teeth)
+                .with_context(|| format!("baseline {}", b.display()))?;
+            teeth = teeth.or(st.blind_teeth);
+            base.push((b.display().to_string(), s, st));
+        }
+        let (r, seg) = baseline_reference(&mut planner, &base, a.segments)?;
+        (r, Some(seg), teeth)
+    };
+    let jobs = a
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .clamp(1, files.len());
+    let next = Mutex::new(0usize);
+    let results: Mutex<Vec<Option<FileReport>>> =
+        Mutex::new((0..files.len()).map(|_| None).collect());
+    std::thread::scope(|s| {
+        for _ in 0..jobs {
+            s.spawn(|| {
+                let mut planner = Planner::new();
+                loop {
+                    let i = {
+                        let mut n = next.lock().expect("queue lock");
+                        let i = *n;
+                        *n += 1;
+                        i
+                    };
+                    let Some(path) = files.get(i) else { break };
+                    let r = ctx
+                        .prepare(&mut planner, path, blind_teeth)
+                        .and_then(|(sig, st)| {
+                            Ok(diagnose_with(&mut planner, &sig, &st, &reference, segment)?)
+                        });
+                    let report = match r {
+                        Ok(d) => FileReport {
+                            file: path.display().to_string(),
+                            diagnosis: Some(d),
+                            error: None,
+                        },
+                        Err(e) => FileReport {
+                            file: path.display().to_string(),
+                            diagnosis: None,
+                            error: Some(format!("{e:#}")),
+                        },
+                    };
+                    results.lock().expect("results lock")[i] = Some(report);
+                }
+            });
+        }
+    });
+    let reports: Vec<FileReport> = results
+        .into_inner()
+        .expect("results")
+        .into_iter()
+        .flatten()
+        .collect();
+    let failed = reports.iter().filter(|r| r.error.is_some()).count();
+    match format {
+        Format::Json => emit_json(out, &reports)?,
+        Format::Text => write_text(&reports, &reference, out)?,
+    }
+    if failed > 0 {
+        return Err(Error::invalid(
+            "FILE",
+            format!(
+                "{failed} of {} recordings could not be diagnosed",
+                reports.len()
+            ),
+        )
+        .into());
+    }
+    Ok(())
+}
+
+fn write_text(
+    reports: &[FileReport],
+    reference: &Reference,
+    out: &mut dyn Write,
+) -> anyhow::Result<()> {
+    writeln!(out, "reference: {}", reference.source)?;
+    for r in reports {
+        let Some(d) = &r.diagnosis else {
+            writeln!(
+                out,
+                "\n{}: ERROR {}",
+                r.file,
+                r.error.as_deref().unwrap_or("")
+            )?;
+            continue;
+        };
+        writeln!(
+            out,
+            "\n{}: {}  confidence {:.3}  member {}",
+            r.file,
+            d.label.to_uppercase(),
+            d.confidence,
+            if d.member.is_empty() { "-" } else { &d.member }
+        )?;
+        for n in &d.notes {
+            writeln!(out, "  note: {n}")?;
+        }
+        writeln!(
+            out,
+            "  local-fault p {:.2e}, wear p {:.2e} (Bonferroni; flagged below {})",
+            d.local_p,
+            d.wear_p,
+            gearscope::diagnose::ALPHA
+        )?;
+        if !d.evidence.is_empty() {
+            writeln!(
+                out,
+                "  {:<16} {:<15} {:>10} {:>10} {:>10} {:>9}  points to",
+                "owner", "feature", "value", "reference", "threshold", "p"
+            )?;
+            for e in d.evidence.iter().take(6) {
+                writeln!(
+                    out,
+                    "  {:<16} {:<15} {:>10.4} {:>10.4} {:>10.4} {:>9.2e}  {}",
+                    e.owner, e.feature, e.value, e.reference, e.threshold, e.p_value, e.points_to
+                )?;
+            }
+        }
+        for f in &d.findings {
+            writeln!(
+                out,
+                "  finding: {} — {}: expected {:.3}, found {}, p {:.2e}",
+                f.kind,
+                f.what,
+                f.expected,
+                f.found.map_or("-".into(), |x| format!("{x:.3}")),
+                f.p_value
+            )?;
+        }
+    }
+    Ok(())
+}

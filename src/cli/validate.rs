@@ -1,0 +1,118 @@
+//! `gearscope validate`: the simulated-case validation harness; `gearscope calibrate`: the
+//! simulator calibration file.
+
+use super::common::{emit_json, parse_range, Format};
+use clap::Args;
+use gearscope::diagnose::{calibrate, calibration, validate, GeometryPool, LABELS};
+use gearscope::gearbox::load;
+use std::io::Write;
+use std::path::PathBuf;
+
+/// Arguments of `gearscope validate`.
+#[derive(Debug, Args)]
+pub struct ValidateArgs {
+    /// Number of cases (labels cycle healthy, cracked, worn).
+    #[arg(long, default_value_t = 30)]
+    pub cases: usize,
+    /// Seed of the run.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// SNR range LO:HI, dB (may be negative).
+    #[arg(long, default_value = "-5:20", allow_hyphen_values = true)]
+    pub snr: String,
+    /// Only this gearbox (default: presets and random planetary sets).
+    #[arg(long)]
+    pub gearbox: Option<String>,
+    /// Worker threads (default: available cores).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Print every case (text format).
+    #[arg(long)]
+    pub verbose: bool,
+}
+
+/// Runs `gearscope validate`.
+pub fn run(a: ValidateArgs, format: Format, out: &mut dyn Write) -> anyhow::Result<()> {
+    let snr = parse_range("--snr", &a.snr)?;
+    let pool = match &a.gearbox {
+        Some(g) => GeometryPool::Fixed(load(g)?),
+        None => GeometryPool::Mixed,
+    };
+    let jobs = a
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let r = validate(a.cases, a.seed, snr, &pool, &calibration()?, jobs)?;
+    if format == Format::Json {
+        return emit_json(out, &r);
+    }
+    writeln!(
+        out,
+        "{} cases, seed {}, SNR {}…{} dB; reference: {}",
+        a.cases, a.seed, snr.0, snr.1, r.reference
+    )?;
+    writeln!(out, "\nconfusion (rows truth, columns predicted)")?;
+    writeln!(
+        out,
+        "  {:<9} {:>8} {:>8} {:>8}",
+        "", LABELS[0], LABELS[1], LABELS[2]
+    )?;
+    for (i, row) in r.confusion.iter().enumerate() {
+        writeln!(
+            out,
+            "  {:<9} {:>8} {:>8} {:>8}",
+            LABELS[i], row[0], row[1], row[2]
+        )?;
+    }
+    writeln!(
+        out,
+        "\naccuracy {:.3}; ROC AUC crack {:.3}, wear {:.3}; errors {}",
+        r.accuracy, r.auc_crack, r.auc_wear, r.errors
+    )?;
+    writeln!(out, "\naccuracy by SNR")?;
+    for b in &r.by_snr {
+        writeln!(
+            out,
+            "  {:>5.1}…{:>5.1} dB  {:>4} cases  {:.3}",
+            b.lo_db, b.hi_db, b.cases, b.accuracy
+        )?;
+    }
+    if a.verbose {
+        writeln!(out, "\ncases")?;
+        for c in &r.cases {
+            writeln!(
+                out,
+                "  {:>4} {:<24} {:>6.0} r/min {:>6.1} dB  truth {:<8} {:<7} → {:<8} {:<7} local {:>6.2} wear {:>6.2} {}",
+                c.truth.index, c.truth.gearbox, c.truth.rpm, c.truth.snr_db, c.truth.label, c.truth.member,
+                c.label, c.member, c.local_score, c.wear_score, c.error.as_deref().unwrap_or("")
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// Arguments of `gearscope calibrate`.
+#[derive(Debug, Args)]
+pub struct CalibrateArgs {
+    /// Number of simulated healthy cases.
+    #[arg(long, default_value_t = 60)]
+    pub cases: usize,
+    /// Seed.
+    #[arg(long, default_value_t = 2026)]
+    pub seed: u64,
+    /// SNR range LO:HI, dB.
+    #[arg(long, default_value = "-5:20", allow_hyphen_values = true)]
+    pub snr: String,
+    /// Output JSON file (written atomically).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Runs `gearscope calibrate`.
+pub fn run_calibrate(a: CalibrateArgs, _format: Format, out: &mut dyn Write) -> anyhow::Result<()> {
+    let snr = parse_range("--snr", &a.snr)?;
+    let r = calibrate(a.cases, a.seed, snr)?;
+    let text = serde_json::to_string_pretty(&r)? + "\n";
+    gearscope::io::write_atomic(&a.out, |w| w.write_all(text.as_bytes()))?;
+    writeln!(out, "wrote {} ({})", a.out.display(), r.source)?;
+    Ok(())
+}

@@ -1,0 +1,80 @@
+//! Bearing findings: envelope analysis of the band chosen by the fast kurtogram, with the
+//! bearing fault families of the gearbox's `[[bearing]]` entries.
+//!
+//! Rule (Randall & Antoni, "Rolling element bearing diagnostics — a tutorial", MSSP 25, 2011,
+//! §4–5; Smith & Randall 2015 on the CWRU data): fast kurtogram (Antoni 2007) with
+//! nlevel = min(log₂ N − 7, 7) → 4th-order Butterworth band-pass of its best band → envelope
+//! spectrum (Hann) → [`crate::envelope::fault_evidence`] with its defaults (±1 % search,
+//! median floor of 100 bins each side, shaft harmonics masked, α = 0.01 Bonferroni over the
+//! families). A flagged family is a finding on that race.
+
+use super::decide::Finding;
+use crate::envelope::{
+    bearing_fault_families, envelope_spectrum_with, fast_kurtogram, fault_evidence, shaft_rates,
+    EnvelopeParams, EvidenceParams,
+};
+use crate::gearbox::Kinematics;
+use crate::spectral::Planner;
+use crate::{Result, Signal};
+
+/// Bearing findings of `signal` for the bearings of `kin` (none when it has no bearings or
+/// the record is too short for a 1-level kurtogram, N < 2⁸).
+///
+/// # Errors
+/// Errors of the envelope and evidence functions (e.g. NaN samples).
+pub fn bearing_findings(
+    planner: &mut Planner,
+    signal: &Signal,
+    kin: &Kinematics,
+) -> Result<Vec<Finding>> {
+    let families = bearing_fault_families(kin);
+    if families.is_empty() {
+        return Ok(Vec::new());
+    }
+    let x = signal.samples();
+    let fs = signal.fs();
+    let max_level = ((x.len().max(2) as f64).log2().floor() as usize).saturating_sub(7);
+    if max_level < 1 {
+        return Ok(Vec::new());
+    }
+    let kg = fast_kurtogram(x, fs, max_level.min(7))?;
+    let params = EnvelopeParams {
+        band: Some(kg.best_band()),
+        ..EnvelopeParams::default()
+    };
+    let spec = envelope_spectrum_with(planner, x, fs, &params)?;
+    let ev = fault_evidence(
+        &spec,
+        &families,
+        &shaft_rates(kin),
+        &EvidenceParams::default(),
+    )?;
+    let (lo, hi) = kg.best_band();
+    Ok(ev
+        .into_iter()
+        .filter(|e| e.flagged)
+        .map(|e| Finding {
+            kind: "bearing".into(),
+            what: format!(
+                "{} ({}) on bearing {}; envelope band {:.0}–{:.0} Hz (kurtogram)",
+                race(e.kind.name()),
+                e.kind.name(),
+                e.bearing,
+                lo,
+                hi
+            ),
+            expected: e.expected_hz,
+            found: e.found_hz,
+            p_value: e.p_value,
+        })
+        .collect())
+}
+
+fn race(kind: &str) -> &'static str {
+    match kind {
+        "BPFO" => "outer race",
+        "BPFI" => "inner race",
+        "BSF" => "rolling element",
+        _ => "cage",
+    }
+}

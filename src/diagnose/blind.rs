@@ -1,0 +1,181 @@
+//! Blind mode: when the gearbox is not known, find the structure the signal itself shows — the
+//! dominant mesh-like line, the shaft it belongs to, its tooth count — and describe it as one
+//! gear member so the usual features apply.
+//!
+//! Rule (physical basis: a gear mesh produces a line at fm = Z·f_shaft with harmonics, and a
+//! local fault on that gear repeats once per shaft turn, giving lines at multiples of f_shaft in
+//! the envelope and sidebands fm ± k·f_shaft; McFadden & Smith 1985, Randall 1982):
+//!
+//! 1. fm: of the 8 largest spectrum peaks above 50 bins whose 2nd and 3rd harmonics both stand
+//!    ≥ 3× above their local median floor (a mesh has harmonics; a resonance or an electrical
+//!    line usually not), the one whose series A(f) + A(2f) + A(3f) + A(4f) is largest (a
+//!    harmonic of the mesh has a poorer series); the largest peak if none is mesh-like.
+//! 2. f_shaft: candidates are the 12 largest peaks of the envelope spectrum (whole band) and of
+//!    the spectrum below fm/6, and the spacings of the 6 largest peaks within ±fm/6 of fm; a
+//!    candidate c is kept when fm/c is within 0.5 % of an integer Z with 8 ≤ Z ≤ 400. Among
+//!    those with ≥ 20 periods in the record, the **longest period** whose harmonics k·c,
+//!    k = 1…10, are well present in the envelope spectrum (≥ 7 of 10 above 3× their floor) wins:
+//!    the TSA then averages over a true common period of the mesh and of the other lines (a
+//!    false sub-multiple has only every other harmonic present); if none reaches 7, the best
+//!    score.
+//! 3. f_shaft := fm / Z (exact tooth relation), member `gear` with Z teeth averaged over one
+//!    shaft turn.
+//!
+//! Without a sample rate, frequencies are in cycles per sample (fs = 1) and say so.
+
+use super::members::GearMember;
+use crate::envelope::envelope_spectrum_with;
+use crate::envelope::EnvelopeParams;
+use crate::spectral::Spectrum;
+use crate::spectral::{amplitude_spectrum_with, find_peaks, AmplitudeScaling, Planner, Window};
+use crate::{Error, Result, Signal};
+
+/// The structure found in a signal.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BlindStructure {
+    /// Mesh-like line, Hz (cycles/sample when fs was unknown).
+    pub mesh_hz: f64,
+    /// Shaft rate, Hz, = mesh_hz / teeth.
+    pub shaft_hz: f64,
+    /// Teeth.
+    pub teeth: u32,
+    /// The member to analyse (orders of the found shaft).
+    pub member: GearMember,
+    /// What was found, for the evidence notes.
+    pub notes: Vec<String>,
+}
+
+fn line_amplitude(s: &Spectrum, f: f64) -> f64 {
+    let (lo, hi) = s.band_indices(f - 2.0 * s.resolution, f + 2.0 * s.resolution);
+    s.values[lo..hi.max(lo)].iter().copied().fold(0.0, f64::max)
+}
+
+fn local_ratio(s: &Spectrum, f: f64) -> f64 {
+    let res = s.resolution;
+    let (lo, hi) = s.band_indices(f - 2.0 * res, f + 2.0 * res);
+    if hi <= lo {
+        return 0.0;
+    }
+    let peak = s.values[lo..hi].iter().copied().fold(0.0, f64::max);
+    let (flo, _) = s.band_indices(f - 60.0 * res, f);
+    let (_, fhi) = s.band_indices(f, f + 60.0 * res);
+    let mut fl: Vec<f64> = s.values[flo..fhi].to_vec();
+    if fl.len() < 10 {
+        return 0.0;
+    }
+    fl.sort_by(f64::total_cmp);
+    peak / fl[fl.len() / 2].max(f64::MIN_POSITIVE)
+}
+
+/// Step 1 of the rule: the dominant mesh-like line, and the spectrum it was found in.
+///
+/// # Errors
+/// As [`discover`].
+pub fn mesh_line(planner: &mut Planner, signal: &Signal) -> Result<(f64, Spectrum)> {
+    signal.require_len(4096, "blind structure discovery")?;
+    let spec = amplitude_spectrum_with(
+        planner,
+        signal.samples(),
+        signal.fs(),
+        Window::Hann,
+        AmplitudeScaling::Peak,
+    )?;
+    let res = spec.resolution;
+    let peaks = find_peaks(&spec, 8, Some((50.0 * res, signal.fs() / 6.0)));
+    // Mesh-like: 2nd and 3rd harmonics both ≥ 3× their local floor. Of those, the one whose
+    // harmonic series k·f, k = 1…4, carries the most amplitude (a harmonic 2f of the mesh has
+    // a poorer series: 3f, 5f… are missing from it).
+    let mesh_like =
+        |f: f64| local_ratio(&spec, 2.0 * f) >= 3.0 && local_ratio(&spec, 3.0 * f) >= 3.0;
+    let series = |f: f64| -> f64 { (1..=4).map(|k| line_amplitude(&spec, k as f64 * f)).sum() };
+    let fm = peaks
+        .iter()
+        .filter(|p| mesh_like(p.frequency))
+        .max_by(|a, b| series(a.frequency).total_cmp(&series(b.frequency)))
+        .or_else(|| {
+            peaks
+                .iter()
+                .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
+        })
+        .map(|p| p.frequency)
+        .ok_or_else(|| Error::invalid("signal", "no spectral peak to take as a mesh line"))?;
+    Ok((fm, spec))
+}
+
+/// Finds the mesh line, the shaft and its tooth count in `signal` (rules in the module docs).
+///
+/// # Errors
+/// [`Error::TooShort`] below 4096 samples; [`Error::InvalidParameter`] naming `signal` when
+/// no mesh-like line with a consistent shaft is found.
+pub fn discover(planner: &mut Planner, signal: &Signal) -> Result<BlindStructure> {
+    let (fm, spec) = mesh_line(planner, signal)?;
+    let (x, fs, res) = (signal.samples(), signal.fs(), spec.resolution);
+    let env = envelope_spectrum_with(planner, x, fs, &EnvelopeParams::default())?;
+    let mut cands: Vec<f64> = find_peaks(&env, 12, Some((10.0 * env.resolution, fm / 6.0)))
+        .iter()
+        .map(|p| p.frequency)
+        .collect();
+    cands.extend(
+        find_peaks(&spec, 12, Some((10.0 * res, fm / 6.0)))
+            .iter()
+            .map(|p| p.frequency),
+    );
+    cands.extend(
+        find_peaks(&spec, 7, Some((fm * 5.0 / 6.0, fm * 7.0 / 6.0)))
+            .iter()
+            .map(|p| (p.frequency - fm).abs())
+            .filter(|d| *d > 3.0 * res),
+    );
+    let mut best: Option<(usize, f64, u32)> = None;
+    for c in cands {
+        let z = fm / c;
+        let zr = z.round();
+        if !(8.0..=400.0).contains(&zr) || (z - zr).abs() > 0.005 * zr {
+            continue;
+        }
+        let shaft = fm / zr;
+        if shaft * x.len() as f64 / fs < 20.0 {
+            continue; // fewer than 20 periods in the record: too few to average
+        }
+        let score = (1..=10)
+            .filter(|&k| local_ratio(&env, k as f64 * shaft) > 3.0)
+            .count();
+        // The longest period whose harmonics are well present (≥ 7 of 10); else the best.
+        let better = match best {
+            None => true,
+            Some((s, f, _)) => (score >= 7 && (s < 7 || shaft < f / 1.001)) || (s < 7 && score > s),
+        };
+        if better {
+            best = Some((score, shaft, zr as u32));
+        }
+    }
+    let (score, shaft, teeth) = best.ok_or_else(|| {
+        Error::invalid(
+            "signal",
+            format!("no shaft rate found whose multiple is the mesh-like line at {fm:.6}"),
+        )
+    })?;
+    let unit = if fs == 1.0 { "cycles/sample" } else { "Hz" };
+    let notes = vec![
+        format!(
+            "blind mode (no gearbox given): dominant mesh-like line {fm:.6} {unit} (harmonics 2, 3 present)"
+        ),
+        format!(
+            "shaft {shaft:.7} {unit} = mesh / {teeth} teeth ({score} of 10 shaft harmonics in the envelope); one member `gear` averaged per shaft turn"
+        ),
+    ];
+    Ok(BlindStructure {
+        mesh_hz: fm,
+        shaft_hz: shaft,
+        teeth,
+        member: GearMember {
+            stage: 0,
+            member: "gear".into(),
+            teeth,
+            period_order: 1.0,
+            fault_order: 1.0,
+            mesh_order: teeth as f64,
+        },
+        notes,
+    })
+}

@@ -1,0 +1,195 @@
+//! From features and a healthy reference to a label, a confidence, a member and the evidence.
+
+use serde::Serialize;
+
+use super::features::Features;
+use super::reference::{member_value, stage_value, Reference, MEMBER_FEATURES, STAGE_FEATURES};
+
+/// One piece of evidence: a feature of a member or stage against its healthy reference.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Evidence {
+    /// Member label or `stage<k>`.
+    pub owner: String,
+    /// Feature name (see [`super::reference::MEMBER_FEATURES`]).
+    pub feature: String,
+    /// Value on the feature's natural scale (moment, ratio, or −log₁₀ p).
+    pub value: f64,
+    /// Healthy reference mean on the natural scale.
+    pub reference: f64,
+    /// The value at which this single feature would be flagged (natural scale), i.e. the
+    /// reference quantile at the Bonferroni-corrected level.
+    pub threshold: f64,
+    /// One-sided p-value against the reference.
+    pub p_value: f64,
+    /// What the feature points to: `local fault` or `wear`.
+    pub points_to: String,
+}
+
+/// A finding beyond the three labels (a bearing race fault, a misalignment).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Finding {
+    /// `bearing` or `misalignment`.
+    pub kind: String,
+    /// What was found, e.g. `inner race (BPFI) on bearing 6205`.
+    pub what: String,
+    /// Expected and found frequency, Hz (or orders in blind mode).
+    pub expected: f64,
+    /// Found frequency.
+    pub found: Option<f64>,
+    /// p-value of the evidence.
+    pub p_value: f64,
+}
+
+/// The diagnosis of one recording.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Diagnosis {
+    /// `healthy`, `cracked` (any local tooth fault: crack, broken or chipped tooth) or `worn`.
+    pub label: String,
+    /// Confidence in the label, 0…1 (see [`decide`]).
+    pub confidence: f64,
+    /// Most likely affected member (`sun`, `planet`, `ring`, `pinion`, `gear`, `bearing`), or
+    /// empty when healthy without findings.
+    pub member: String,
+    /// Bonferroni-adjusted p-value of the strongest local-fault evidence.
+    pub local_p: f64,
+    /// Bonferroni-adjusted p-value of the strongest wear evidence.
+    pub wear_p: f64,
+    /// Evidence, strongest first (every feature compared, flagged or not).
+    pub evidence: Vec<Evidence>,
+    /// Findings beyond the labels.
+    pub findings: Vec<Finding>,
+    /// How the analysis was set up (speed source, reference, blind-mode structure).
+    pub notes: Vec<String>,
+}
+
+/// Family-wise significance level of the decision.
+pub const ALPHA: f64 = 0.01;
+
+fn natural(feature: &str, transformed: f64) -> f64 {
+    match feature {
+        "sideband" | "fault_lines" => transformed,
+        _ => transformed.exp(),
+    }
+}
+
+/// Applies the rules (module docs of [`crate::diagnose`]) to `features` against `reference`.
+///
+/// Every feature gets a one-sided p-value against its healthy reference
+/// ([`super::reference::Stat::p_upper`]). Local-fault features (`fm4`, `na4`, `m6a`,
+/// `sideband`, `fault_lines`) are Bonferroni-combined over members × features into `local_p`;
+/// wear features (`harmonic_ratio`, `floor_ratio`, `subharmonic`) over stages × features into
+/// `wear_p`. Then, at family-wise level [`ALPHA`]:
+///
+/// * `local_p < α` → `cracked`, member = owner of the strongest local evidence, confidence
+///   1 − local_p;
+/// * else `wear_p < α` → `worn`, member = the stage's member whose FM4 is lowest relative to
+///   its reference (wear smooths, it does not add impulses) — reported, with low certainty;
+///   confidence 1 − wear_p;
+/// * else `healthy`, confidence = min(local_p, wear_p) clipped to [0, 1] (how unremarkable
+///   the strongest evidence is).
+pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
+    let mut ev: Vec<Evidence> = Vec::new();
+    let n_local = (features.members.len() * MEMBER_FEATURES.len()).max(1) as f64;
+    let n_wear = (features.stages.len() * STAGE_FEATURES.len()).max(1) as f64;
+    let push = |ev: &mut Vec<Evidence>, owner: &str, name: &str, x: f64, m: f64, to: &str| {
+        let Some(s) = reference.get(owner, name) else {
+            return;
+        };
+        let p = s.p_upper(x);
+        // threshold: the transformed value whose p is α/m (normal approximation of t).
+        let z = normal_quantile_upper(ALPHA / m);
+        let thr = s.mean
+            + z * s.sd.max(super::reference::MIN_SD) * (1.0 + 1.0 / s.n.max(1) as f64).sqrt();
+        ev.push(Evidence {
+            owner: owner.to_string(),
+            feature: name.to_string(),
+            value: natural(name, x),
+            reference: natural(name, s.mean),
+            threshold: natural(name, thr),
+            p_value: p,
+            points_to: to.to_string(),
+        });
+    };
+    for f in &features.members {
+        for name in MEMBER_FEATURES {
+            push(
+                &mut ev,
+                &f.member,
+                name,
+                member_value(f, name),
+                n_local,
+                "local fault",
+            );
+        }
+    }
+    for s in &features.stages {
+        let owner = format!("stage{}", s.stage + 1);
+        for name in STAGE_FEATURES {
+            push(&mut ev, &owner, name, stage_value(s, name), n_wear, "wear");
+        }
+    }
+    ev.sort_by(|a, b| a.p_value.total_cmp(&b.p_value));
+    let best = |to: &str, m: f64| {
+        ev.iter()
+            .find(|e| e.points_to == to)
+            .map(|e| ((e.p_value * m).min(1.0), e.owner.clone()))
+            .unwrap_or((1.0, String::new()))
+    };
+    let (local_p, local_owner) = best("local fault", n_local);
+    let (wear_p, wear_owner) = best("wear", n_wear);
+    let (label, confidence, member) = if local_p < ALPHA {
+        ("cracked", 1.0 - local_p, short_member(&local_owner))
+    } else if wear_p < ALPHA {
+        let stage = wear_owner
+            .trim_start_matches("stage")
+            .parse::<usize>()
+            .unwrap_or(1)
+            - 1;
+        let member = features
+            .members
+            .iter()
+            .filter(|m| m.stage == stage)
+            .min_by(|a, b| {
+                let t = |m: &super::MemberFeatures| {
+                    reference
+                        .get(&m.member, "fm4")
+                        .map(|s| s.t(member_value(m, "fm4")))
+                        .unwrap_or(0.0)
+                };
+                t(a).total_cmp(&t(b))
+            })
+            .map(|m| short_member(&m.member))
+            .unwrap_or_default();
+        ("worn", 1.0 - wear_p, member)
+    } else {
+        (
+            "healthy",
+            local_p.min(wear_p).clamp(0.0, 1.0),
+            String::new(),
+        )
+    };
+    Diagnosis {
+        label: label.into(),
+        confidence,
+        member,
+        local_p,
+        wear_p,
+        evidence: ev,
+        findings: Vec::new(),
+        notes: vec![format!("reference: {}", reference.source)],
+    }
+}
+
+/// `stage2.pinion` → `pinion`.
+fn short_member(label: &str) -> String {
+    label.rsplit('.').next().unwrap_or(label).to_string()
+}
+
+/// Upper-tail standard normal quantile z with P(Z > z) = p (Acklam's rational approximation,
+/// |error| < 1.2e-9 in p; via statrs' inverse CDF).
+fn normal_quantile_upper(p: f64) -> f64 {
+    use statrs::distribution::{ContinuousCDF, Normal};
+    Normal::new(0.0, 1.0)
+        .map(|n| n.inverse_cdf(1.0 - p.clamp(1e-300, 0.5)))
+        .unwrap_or(3.0)
+}

@@ -1,0 +1,356 @@
+//! Condition features of one recording: per gear member, the TSA indicators of its averaging
+//! period and the sideband family at its fault rate; per stage, the mesh-harmonic structure.
+//!
+//! Everything is computed in the **angle domain of the input shaft** (computed order
+//! tracking), so a recording with a tach, at constant speed, or of unknown sample rate (blind
+//! mode: orders of the dominant shaft) is treated alike, and the features are scale-free:
+//! kurtosis-type moments, ratios of amplitudes, p-values. Overall level is deliberately not a
+//! feature (it depends on sensor, mounting and session; ../shared/data/README.md shows a case
+//! where it points the wrong way).
+
+use serde::Serialize;
+
+use super::members::GearMember;
+use crate::indicators::{fm0, fm4, kurtosis, m6a};
+use crate::order::{order_spectrum_with, resample_to_angle_with, AngleSignal};
+use crate::order::{ResampleOptions, ShaftAngle};
+use crate::sideband::{sideband_families, Family, SidebandParams};
+use crate::spectral::{AmplitudeScaling, Planner, Spectrum, Window};
+use crate::tsa::{gear_signals_with, time_synchronous_average_with, GearSignalParams};
+use crate::{Error, Result, Signal};
+
+/// Features of one gear member.
+///
+/// `fm4`, `m6a` are of the TSA difference signal, `na4` the kurtosis of the residual (NA4 of a
+/// one-record ensemble), `fm0` and `energy_ratio` of the TSA (definitions in
+/// [`crate::indicators`]). `sideband_log10_p` is log₁₀ of the Fisher-combined p-value of the
+/// sidebands l·fm ± n·f_fault, l = 1…3, n = 1…6 ([`crate::sideband::sideband_families`]);
+/// 0 when the family could not be searched.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MemberFeatures {
+    /// Display name of the member (`sun`, `stage2.pinion`, …).
+    pub member: String,
+    /// Stage index, 0-based.
+    pub stage: usize,
+    /// Teeth of the member.
+    pub teeth: u32,
+    /// Whole averaging periods in the TSA.
+    pub revolutions: usize,
+    /// FM4 (kurtosis of the difference signal; 3 for Gaussian).
+    pub fm4: f64,
+    /// M6A (6th normalised moment of the difference signal; 15 for Gaussian).
+    pub m6a: f64,
+    /// Kurtosis of the residual signal (NA4 of a one-record ensemble).
+    pub na4: f64,
+    /// FM0 of the TSA.
+    pub fm0: f64,
+    /// Energy ratio RMS(difference)/RMS(regular).
+    pub energy_ratio: f64,
+    /// log₁₀ of the Fisher p-value of the fault-rate sideband family (≤ 0).
+    pub sideband_log10_p: f64,
+    /// Significant lines of that family.
+    pub sideband_lines: usize,
+    /// Synchronous excess: power of the TSA difference signal over the power that noise alone
+    /// leaves there, `mean(d²) / (σ²_avg · f_kept)`, σ_avg the TSA's noise RMS estimated from
+    /// the revolution-to-revolution scatter ([`crate::tsa::Tsa::noise_rms`]) and f_kept the
+    /// fraction of orders the difference signal keeps. ≈ 1 when the member has no periodic
+    /// non-mesh component; a local fault repeating once per period raises it. NaN with fewer
+    /// than 2 revolutions.
+    pub sync_excess: f64,
+    /// log₁₀ of the Fisher p-value of the direct fault-rate harmonics k·f_fault, k = 1…10
+    /// (lines within the search tolerance of a harmonic of another member's period or of the
+    /// input shaft left out), ≤ 0.
+    pub fault_lines_log10_p: f64,
+}
+
+/// Features of one stage's mesh.
+///
+/// `harmonic_ratio` = (A₂ + A₃)/A₁ of the mesh harmonics l·fm in the order spectrum (Hann,
+/// peak scaling, scallop-corrected by taking the largest bin within ±1.5 bins);
+/// `floor_ratio` = median amplitude of the bins within ±`n_side` sideband spacings of
+/// fm (lines of the expected families removed by the median) over A₁;
+/// `subharmonic_ratio` = max amplitude near fm/2 and fm/3 over the local median floor.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StageFeatures {
+    /// Stage index, 0-based.
+    pub stage: usize,
+    /// Mesh order of the stage (orders of the input shaft).
+    pub mesh_order: f64,
+    /// Mesh fundamental amplitude (signal unit).
+    pub mesh_amplitude: f64,
+    /// (A₂ + A₃)/A₁.
+    pub harmonic_ratio: f64,
+    /// Median floor about fm over A₁.
+    pub floor_ratio: f64,
+    /// Sub-harmonic line over its floor (fm/2, fm/3).
+    pub subharmonic_ratio: f64,
+}
+
+/// All features of a recording.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Features {
+    /// Input-shaft revolutions analysed.
+    pub revolutions: f64,
+    /// Per member.
+    pub members: Vec<MemberFeatures>,
+    /// Per stage.
+    pub stages: Vec<StageFeatures>,
+}
+
+/// Samples per input revolution used for order tracking: the power of two at or above
+/// fs / f_max (no information lost at the highest speed), at least 64, at most 2¹⁶.
+pub fn samples_per_rev(fs: f64, max_hz: f64) -> usize {
+    ((fs / max_hz).ceil() as usize)
+        .next_power_of_two()
+        .clamp(64, 1 << 16)
+}
+
+/// Computes [`Features`] of `signal` for `members`, with `angle` the input shaft's angle.
+///
+/// # Errors
+/// [`Error::TooShort`] when a member has fewer than 2 whole averaging periods;
+/// [`Error::InvalidParameter`] for an empty member list; errors of the order tracking, TSA
+/// and sideband search.
+pub fn compute_features(
+    planner: &mut Planner,
+    signal: &Signal,
+    angle: &ShaftAngle,
+    members: &[GearMember],
+) -> Result<Features> {
+    if members.is_empty() {
+        return Err(Error::invalid("members", "no toothed member to analyse"));
+    }
+    let (s0, s1) = angle.span();
+    let t1 = s1.min((signal.len().saturating_sub(1)) as f64 / signal.fs());
+    let spr = samples_per_rev(signal.fs(), angle.max_hz(s0.max(0.0), t1.max(s0)));
+    let x = resample_to_angle_with(planner, signal, angle, spr, &ResampleOptions::default())?;
+    features_of_angle_signal(planner, &x, members)
+}
+
+/// [`compute_features`] on a signal already sampled in input-shaft angle.
+///
+/// # Errors
+/// As [`compute_features`].
+pub fn features_of_angle_signal(
+    planner: &mut Planner,
+    x: &AngleSignal,
+    members: &[GearMember],
+) -> Result<Features> {
+    let spectrum = order_spectrum_with(planner, x, Window::Hann, AmplitudeScaling::Peak)?;
+    let stages_n = members.iter().map(|m| m.stage).max().unwrap_or(0) + 1;
+    // Lines every healthy gearbox has: harmonics of each member's period and of the input.
+    let mut known: Vec<f64> = members.iter().map(|m| m.period_order).collect();
+    known.push(1.0);
+    let mut out = Vec::with_capacity(members.len());
+    for m in members {
+        let mut f = member_features(planner, x, &spectrum, m, stages_n)?;
+        let others: Vec<f64> = known
+            .iter()
+            .copied()
+            .filter(|&k| {
+                (k - m.fault_order).abs() > 1e-9 * k && (k - m.period_order).abs() > 1e-9 * k
+            })
+            .collect();
+        f.fault_lines_log10_p = harmonic_family_log10_p(&spectrum, m.fault_order, 10, &others);
+        out.push(f);
+    }
+    let mut stages: Vec<StageFeatures> = Vec::new();
+    for m in members {
+        if stages.iter().any(|s| s.stage == m.stage) {
+            continue;
+        }
+        let spacing = members
+            .iter()
+            .filter(|o| o.stage == m.stage)
+            .map(|o| o.period_order)
+            .fold(f64::INFINITY, f64::min);
+        stages.push(stage_features(&spectrum, m.stage, m.mesh_order, spacing));
+    }
+    Ok(Features {
+        revolutions: x.revolutions(),
+        members: out,
+        stages,
+    })
+}
+
+fn member_features(
+    planner: &mut Planner,
+    x: &AngleSignal,
+    spectrum: &Spectrum,
+    m: &GearMember,
+    stages: usize,
+) -> Result<MemberFeatures> {
+    // Output density: enough for the TSA to hold every order of the input (no decimation),
+    // at least 8 samples per tooth.
+    let spr_out = ((x.samples_per_rev as f64 / m.period_order).ceil() as usize)
+        .next_power_of_two()
+        .max((8 * m.teeth as usize).next_power_of_two())
+        .min(1 << 16);
+    let tsa = time_synchronous_average_with(planner, x, m.period_order, spr_out)?;
+    if tsa.revolutions < 2 {
+        return Err(Error::TooShort {
+            analysis: format!("time-synchronous average of the {}", m.member),
+            needed: 2,
+            got: tsa.revolutions,
+        });
+    }
+    let gp = GearSignalParams::new(m.teeth);
+    let g = gear_signals_with(planner, &tsa.average, &gp)?;
+    let sync_excess = match tsa.noise_rms {
+        Some(nr) if nr > 0.0 => {
+            let half = tsa.samples_per_rev / 2;
+            let harmonics = half / m.teeth as usize;
+            let removed = gp.shaft_orders + harmonics * (1 + 2 * gp.sidebands);
+            let kept = half.saturating_sub(removed).max(1) as f64 / half as f64;
+            let p = g.difference.iter().map(|d| d * d).sum::<f64>() / g.difference.len() as f64;
+            p / (nr * nr * kept)
+        }
+        _ => f64::NAN,
+    };
+    let safe = |r: Result<f64>| r.unwrap_or(f64::NAN);
+    let fam = Family {
+        name: format!("{}-fault", m.member),
+        spacing_hz: m.fault_order,
+    };
+    let params = SidebandParams {
+        speed_tol_rel: 0.002,
+        ..SidebandParams::default()
+    };
+    let (p, lines) = match sideband_families(spectrum, m.mesh_order, &[fam], None, &params) {
+        Ok(r) => {
+            let mut lp = 0.0f64;
+            let mut n = 0;
+            // Fisher-combine over harmonics: the minimum p over l with Bonferroni.
+            for h in &r.harmonics {
+                if let Some(f) = h.families.first() {
+                    lp = lp.min((f.fisher_p * r.harmonics.len() as f64).min(1.0).log10());
+                    n += f.n_significant;
+                }
+            }
+            (lp.max(-300.0), n)
+        }
+        Err(_) => (0.0, 0),
+    };
+    Ok(MemberFeatures {
+        member: m.label(stages),
+        stage: m.stage,
+        teeth: m.teeth,
+        revolutions: tsa.revolutions,
+        fm4: safe(fm4(&g.difference)),
+        m6a: safe(m6a(&g.difference)),
+        na4: safe(kurtosis(&g.residual)),
+        fm0: safe(fm0(&tsa.average, &g.mesh_amplitudes)),
+        energy_ratio: {
+            let d = crate::indicators::rms(&g.difference).unwrap_or(f64::NAN);
+            let y = crate::indicators::rms(&g.regular).unwrap_or(f64::NAN);
+            d / y
+        },
+        sideband_log10_p: p,
+        sideband_lines: lines,
+        sync_excess,
+        fault_lines_log10_p: 0.0,
+    })
+}
+
+/// log₁₀ of the Fisher-combined p-value of the lines k·`base`, k = 1…`kmax`, in an amplitude
+/// spectrum. Each line: the largest bin within ±max(1.5 bins, 0.2 % of k·base); its noise
+/// model is that of [`crate::sideband`] (white Gaussian noise in one periodogram:
+/// P(A > a) = 2^−(a/m)², m the median of 50 bins each side, Bonferroni over the bins searched).
+/// Lines within the search width of a multiple of any `known` rate (shaft harmonics every
+/// gearbox has) are skipped. Fisher: −2 Σ ln pₖ ~ χ²(2K) (R. A. Fisher, Statistical Methods for
+/// Research Workers, 1925, §21.1).
+pub(crate) fn harmonic_family_log10_p(
+    spectrum: &Spectrum,
+    base: f64,
+    kmax: usize,
+    known: &[f64],
+) -> f64 {
+    use statrs::distribution::{ChiSquared, ContinuousCDF};
+    let res = spectrum.resolution;
+    let nyq = spectrum.frequencies.last().copied().unwrap_or(0.0);
+    let mut ln_sum = 0.0;
+    let mut k_used = 0usize;
+    for k in 1..=kmax {
+        let f = k as f64 * base;
+        let tol = (1.5 * res).max(0.002 * f);
+        if f + 60.0 * res > nyq || f < 60.0 * res {
+            continue;
+        }
+        let near_known = known.iter().any(|&q| {
+            let j = (f / q).round();
+            j >= 1.0 && (f - j * q).abs() <= tol + 1.5 * res
+        });
+        if near_known {
+            continue;
+        }
+        let (lo, hi) = spectrum.band_indices(f - tol, f + tol);
+        if hi <= lo {
+            continue;
+        }
+        let peak = spectrum.values[lo..hi].iter().copied().fold(0.0, f64::max);
+        let (flo, _) = spectrum.band_indices(f - tol - 50.0 * res, f - tol);
+        let (_, fhi) = spectrum.band_indices(f + tol, f + tol + 50.0 * res);
+        let mut floor: Vec<f64> = spectrum.values[flo..lo]
+            .iter()
+            .chain(&spectrum.values[hi..fhi])
+            .copied()
+            .collect();
+        if floor.len() < 20 {
+            continue;
+        }
+        let m = median(std::mem::take(&mut floor)).max(f64::MIN_POSITIVE);
+        let bins = (hi - lo) as f64;
+        let p_bin = (-(peak / m).powi(2) * std::f64::consts::LN_2).exp();
+        // 1 − (1 − p)^bins without cancellation.
+        let p = -(bins * (-p_bin).ln_1p()).exp_m1();
+        ln_sum += p.max(1e-300).ln();
+        k_used += 1;
+    }
+    if k_used == 0 {
+        return 0.0;
+    }
+    let stat = -2.0 * ln_sum;
+    let chi = ChiSquared::new(2.0 * k_used as f64).expect("dof > 0");
+    chi.sf(stat).max(1e-300).log10()
+}
+
+/// Largest bin value within ±`half` orders of `order` (scallop-safe line amplitude).
+fn line(spectrum: &Spectrum, order: f64, half: f64) -> f64 {
+    let (_, v) = spectrum.band(order - half, order + half);
+    v.iter().copied().fold(0.0, f64::max)
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn stage_features(spectrum: &Spectrum, stage: usize, fm: f64, spacing: f64) -> StageFeatures {
+    let half = 1.5 * spectrum.resolution;
+    let a: Vec<f64> = (1..=3)
+        .map(|l| line(spectrum, l as f64 * fm, half))
+        .collect();
+    let a1 = a[0].max(f64::MIN_POSITIVE);
+    let n_side = 6.0;
+    let (_, band) = spectrum.band(fm - n_side * spacing, fm + n_side * spacing);
+    let floor = median(band.to_vec());
+    let sub = [fm / 2.0, fm / 3.0]
+        .iter()
+        .map(|&f| {
+            let (_, b) = spectrum.band(f - 0.5 * spacing, f + 0.5 * spacing);
+            let fl = median(b.to_vec()).max(f64::MIN_POSITIVE);
+            line(spectrum, f, half) / fl
+        })
+        .fold(0.0, f64::max);
+    StageFeatures {
+        stage,
+        mesh_order: fm,
+        mesh_amplitude: a[0],
+        harmonic_ratio: (a[1] + a[2]) / a1,
+        floor_ratio: floor / a1,
+        subharmonic_ratio: sub,
+    }
+}

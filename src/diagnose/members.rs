@@ -1,0 +1,128 @@
+//! The gears of a gearbox that can carry a tooth fault, with the periods and rates, in orders
+//! of the input shaft, at which a fault on each shows itself.
+
+use serde::Serialize;
+
+use crate::gearbox::{Gearbox, Kinematics, StageKinematics};
+use crate::Result;
+
+/// One toothed member and where its faults appear, in **orders of the input shaft** (cycles
+/// per input revolution), so the same description holds at any speed.
+///
+/// | member | `teeth` Z | `period_order` (averaging period) | `fault_order` (local-fault impacts, fixed frame) |
+/// |---|---|---|---|
+/// | sun | Zs | \|fs − fc\| | N·\|fs − fc\| (meets N planets per relative turn) |
+/// | planet | Zp | \|fp − fc\| (planet relative to its carrier) | 2·\|fp − fc\| (one tooth meets sun and ring) |
+/// | ring | Zr | \|fr − fc\| | N·\|fr − fc\| |
+/// | pinion, gear | Z | shaft rate f | f |
+///
+/// In one averaging period each member meshes `teeth` times, so its mesh order in the TSA is
+/// Z (DIGEST §1, oracles.md F1/F2; McFadden & Smith 1985 for the planetary rates).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GearMember {
+    /// Stage index (0-based, in the gearbox's power-flow order).
+    pub stage: usize,
+    /// `sun`, `planet`, `ring`, `pinion` (driver) or `gear` (driven).
+    pub member: String,
+    /// Teeth.
+    pub teeth: u32,
+    /// Rate of the averaging period, orders of the input shaft.
+    pub period_order: f64,
+    /// Rate of a local fault's impacts in the fixed frame, orders of the input shaft.
+    pub fault_order: f64,
+    /// Mesh frequency of the stage, orders of the input shaft.
+    pub mesh_order: f64,
+}
+
+impl GearMember {
+    /// Display name: `sun`, or `stage2.pinion` when the gearbox has more than one stage.
+    pub fn label(&self, stages: usize) -> String {
+        if stages > 1 {
+            format!("stage{}.{}", self.stage + 1, self.member)
+        } else {
+            self.member.clone()
+        }
+    }
+}
+
+/// Every toothed member of `g` (a planetary stage gives sun, planet, ring; a parallel stage
+/// pinion and gear; a double-planet stage sun and ring). A fixed ring is included (its teeth
+/// pass the planets at N·fc).
+///
+/// # Errors
+/// Those of [`Kinematics::compute`] (an invalid gearbox).
+///
+/// ```
+/// use gearscope::diagnose::gear_members;
+/// use gearscope::gearbox::preset;
+/// let m = gear_members(&preset("xiao2020").unwrap()).unwrap();
+/// let sun = m.iter().find(|m| m.member == "sun").unwrap();
+/// // Zs = 28, Zr = 71, ring fixed: fc = 28/99 of the input, sun relative rate 71/99.
+/// assert!((sun.period_order - 71.0 / 99.0).abs() < 1e-12);
+/// assert!((sun.mesh_order / sun.period_order - 28.0).abs() < 1e-9);
+/// ```
+pub fn gear_members(g: &Gearbox) -> Result<Vec<GearMember>> {
+    let k = Kinematics::compute(g, 1.0)?;
+    let mut out = Vec::new();
+    for st in &k.stages {
+        match st {
+            StageKinematics::Parallel(p) => {
+                let stage = p.stage.saturating_sub(1);
+                for (member, f) in [("pinion", p.driver_hz), ("gear", p.driven_hz)] {
+                    let f = f.abs();
+                    out.push(GearMember {
+                        stage,
+                        member: member.into(),
+                        teeth: (p.mesh_hz / f).round() as u32,
+                        period_order: f,
+                        fault_order: f,
+                        mesh_order: p.mesh_hz,
+                    });
+                }
+            }
+            StageKinematics::Planetary(p) => {
+                let stage = p.stage.saturating_sub(1);
+                let n = p.planets as f64;
+                let sun_rel = (p.sun_hz - p.carrier_hz).abs();
+                let ring_rel = (p.ring_hz - p.carrier_hz).abs();
+                let mut push = |member: &str, rel: f64, fault: f64| {
+                    if rel > 0.0 && rel.is_finite() {
+                        out.push(GearMember {
+                            stage,
+                            member: member.into(),
+                            teeth: (p.mesh_hz / rel).round() as u32,
+                            period_order: rel,
+                            fault_order: fault,
+                            mesh_order: p.mesh_hz,
+                        });
+                    }
+                };
+                push("sun", sun_rel, n * sun_rel);
+                if p.planet_rows.len() == 1 {
+                    let rel = p.planet_rows[0].relative_hz.abs();
+                    push("planet", rel, 2.0 * rel);
+                }
+                push("ring", ring_rel, n * ring_rel);
+            }
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gearbox::preset;
+
+    #[test]
+    fn dds_members_have_integer_mesh_orders() {
+        // oracles.md F1 (dds at 2400 r/min): fm = 101.5 Hz for the planetary stage, 40 Hz input.
+        let m = gear_members(&preset("dds").unwrap()).unwrap();
+        for g in &m {
+            let z = g.mesh_order / g.period_order;
+            assert!((z - g.teeth as f64).abs() < 1e-6, "{g:?}");
+        }
+        let ring = m.iter().find(|g| g.member == "ring").unwrap();
+        assert!((ring.mesh_order * 40.0 - 101.5).abs() < 1e-3);
+    }
+}

@@ -1,0 +1,332 @@
+//! The diagnosis of one recording: set up the members and the shaft angle, compute features
+//! (whole record, or segments matched to a baseline), compare with the reference, add bearing
+//! findings.
+
+use super::bearing::bearing_findings;
+use super::blind::{discover, mesh_line};
+use super::decide::{decide, Diagnosis};
+use super::features::{compute_features, Features, MemberFeatures, StageFeatures};
+use super::members::{gear_members, GearMember};
+use super::reference::Reference;
+use crate::gearbox::{Gearbox, Kinematics};
+use crate::order::{process_tach, ShaftAngle, TachParams};
+use crate::spectral::Planner;
+use crate::{Error, Result, Signal};
+
+/// How the input-shaft speed is known.
+#[derive(Debug, Clone)]
+pub enum Speed {
+    /// Constant input speed, r/min.
+    Rpm(f64),
+    /// A tach signal of the input shaft with `pulses_per_rev` pulses per turn.
+    Tach {
+        /// The tach channel (same time base as the vibration).
+        signal: Signal,
+        /// Pulses per revolution.
+        pulses_per_rev: usize,
+    },
+}
+
+/// What is analysed: the members, the input-shaft angle, the kinematics (for bearings).
+#[derive(Debug, Clone)]
+pub struct Setup {
+    /// Toothed members.
+    pub members: Vec<GearMember>,
+    /// Input-shaft angle over the record.
+    pub angle: ShaftAngle,
+    /// Kinematics at the mean speed (`None` in blind mode).
+    pub kinematics: Option<Kinematics>,
+    /// Teeth of the blind-mode member (to match a baseline's structure).
+    pub blind_teeth: Option<u32>,
+    /// How the setup was obtained.
+    pub notes: Vec<String>,
+}
+
+/// Builds the [`Setup`] of `signal`.
+///
+/// * gearbox known: its members; speed from `speed` (required);
+/// * gearbox unknown: blind mode ([`super::blind::discover`]); with `blind_teeth` given (a
+///   baseline's structure), the shaft is taken as the mesh line / that tooth count.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] naming `speed` when a gearbox is given without a speed, or
+/// `gearbox` for a gearbox without toothed members and without bearings; errors of tach
+/// processing and blind discovery.
+pub fn setup(
+    planner: &mut Planner,
+    signal: &Signal,
+    gearbox: Option<&Gearbox>,
+    speed: Option<&Speed>,
+    blind_teeth: Option<u32>,
+) -> Result<Setup> {
+    let duration = signal.duration();
+    match gearbox {
+        Some(g) => {
+            let (angle, note) =
+                match speed {
+                    Some(Speed::Rpm(rpm)) => {
+                        if !(rpm.is_finite() && *rpm > 0.0) {
+                            return Err(Error::invalid("rpm", format!("must be > 0, got {rpm}")));
+                        }
+                        (
+                            ShaftAngle::constant(rpm / 60.0, duration)?,
+                            format!("speed: constant {rpm:.1} r/min"),
+                        )
+                    }
+                    Some(Speed::Tach {
+                        signal: tach,
+                        pulses_per_rev,
+                    }) => {
+                        let params = TachParams {
+                            pulses_per_rev: *pulses_per_rev,
+                            ..TachParams::default()
+                        };
+                        let a = process_tach(tach, &params)?.angle()?;
+                        let (t0, t1) = a.span();
+                        let mean = (a.revolutions_at(t1) - a.revolutions_at(t0)) / (t1 - t0);
+                        (a, format!("speed: tach, mean {:.1} r/min", mean * 60.0))
+                    }
+                    None => return Err(Error::invalid(
+                        "speed",
+                        "a gearbox needs the input speed (--rpm, --tach-channel or the sidecar)",
+                    )),
+                };
+            let (t0, t1) = angle.span();
+            let mean_hz = (angle.revolutions_at(t1) - angle.revolutions_at(t0)) / (t1 - t0);
+            let kin = Kinematics::compute(g, mean_hz)?;
+            let members = gear_members(g)?;
+            if members.is_empty() && kin.bearings.is_empty() {
+                return Err(Error::invalid(
+                    "gearbox",
+                    format!("`{}` has neither gears nor bearings to diagnose", g.name),
+                ));
+            }
+            Ok(Setup {
+                members,
+                angle,
+                kinematics: Some(kin),
+                blind_teeth: None,
+                notes: vec![format!("gearbox: {}", g.name), note],
+            })
+        }
+        None => {
+            let (member, shaft, notes) = match blind_teeth {
+                None => {
+                    let b = discover(planner, signal)?;
+                    (b.member, b.shaft_hz, b.notes)
+                }
+                Some(z) => {
+                    let (fm, _) = mesh_line(planner, signal)?;
+                    let b = GearMember {
+                        stage: 0,
+                        member: "gear".into(),
+                        teeth: z,
+                        period_order: 1.0,
+                        fault_order: 1.0,
+                        mesh_order: z as f64,
+                    };
+                    (
+                        b,
+                        fm / z as f64,
+                        vec![format!(
+                            "blind mode, baseline structure: mesh line {fm:.6}, shaft = mesh / {z}"
+                        )],
+                    )
+                }
+            };
+            let teeth = member.teeth;
+            Ok(Setup {
+                members: vec![member],
+                angle: ShaftAngle::constant(shaft, duration)?,
+                kinematics: None,
+                blind_teeth: Some(teeth),
+                notes,
+            })
+        }
+    }
+}
+
+/// Features of `signal` over consecutive segments of `segment_samples` (the whole record
+/// when `None` or longer than the record). Each segment gets its own [`Setup`] speed
+/// (constant-speed and blind setups are re-derived on the segment; a tach angle is shared).
+///
+/// # Errors
+/// Those of [`compute_features`].
+pub fn segment_features(
+    planner: &mut Planner,
+    signal: &Signal,
+    setup: &Setup,
+    segment_samples: Option<usize>,
+) -> Result<Vec<Features>> {
+    let n = signal.len();
+    let seg = segment_samples.unwrap_or(n).clamp(1, n);
+    let count = (n / seg).max(1);
+    let mut out = Vec::with_capacity(count);
+    for i in 0..count {
+        let (a, b) = (i * seg, if i + 1 == count { n } else { (i + 1) * seg });
+        let part = Signal::named(
+            signal.name(),
+            signal.samples()[a..b].to_vec(),
+            signal.fs(),
+            signal.unit(),
+        )?;
+        let t0 = a as f64 / signal.fs();
+        let angle = shifted(&setup.angle, t0, part.duration())?;
+        out.push(compute_features(planner, &part, &angle, &setup.members)?);
+    }
+    Ok(out)
+}
+
+/// The angle of a segment starting at `t0` (s), re-based to start at time 0.
+fn shifted(a: &ShaftAngle, t0: f64, duration: f64) -> Result<ShaftAngle> {
+    let n = 256.max((duration * 50.0) as usize);
+    let t: Vec<f64> = (0..=n).map(|i| duration * i as f64 / n as f64).collect();
+    let hz: Vec<f64> = t.iter().map(|&ti| a.hz_at(ti + t0)).collect();
+    if hz.iter().all(|h| (h - hz[0]).abs() <= 1e-12 * hz[0].abs()) {
+        return ShaftAngle::constant(hz[0], duration);
+    }
+    ShaftAngle::from_speed_profile(&t, &hz)
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.retain(|x| x.is_finite());
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    let m = v.len();
+    if m % 2 == 1 {
+        v[m / 2]
+    } else {
+        0.5 * (v[m / 2 - 1] + v[m / 2])
+    }
+}
+
+/// Feature-wise median of several segments' features (same members and stages).
+pub fn median_features(parts: &[Features]) -> Features {
+    let first = &parts[0];
+    let med = |f: &dyn Fn(&Features) -> f64| median(parts.iter().map(f).collect());
+    let members = (0..first.members.len())
+        .map(|i| {
+            let g = |f: &dyn Fn(&MemberFeatures) -> f64| med(&|p: &Features| f(&p.members[i]));
+            MemberFeatures {
+                member: first.members[i].member.clone(),
+                stage: first.members[i].stage,
+                teeth: first.members[i].teeth,
+                revolutions: first.members[i].revolutions,
+                fm4: g(&|m| m.fm4),
+                m6a: g(&|m| m.m6a),
+                na4: g(&|m| m.na4),
+                fm0: g(&|m| m.fm0),
+                energy_ratio: g(&|m| m.energy_ratio),
+                sideband_log10_p: g(&|m| m.sideband_log10_p),
+                sideband_lines: first.members[i].sideband_lines,
+                sync_excess: g(&|m| m.sync_excess),
+                fault_lines_log10_p: g(&|m| m.fault_lines_log10_p),
+            }
+        })
+        .collect();
+    let stages = (0..first.stages.len())
+        .map(|i| {
+            let g = |f: &dyn Fn(&StageFeatures) -> f64| med(&|p: &Features| f(&p.stages[i]));
+            StageFeatures {
+                stage: first.stages[i].stage,
+                mesh_order: first.stages[i].mesh_order,
+                mesh_amplitude: g(&|s| s.mesh_amplitude),
+                harmonic_ratio: g(&|s| s.harmonic_ratio),
+                floor_ratio: g(&|s| s.floor_ratio),
+                subharmonic_ratio: g(&|s| s.subharmonic_ratio),
+            }
+        })
+        .collect();
+    Features {
+        revolutions: med(&|p: &Features| p.revolutions),
+        members,
+        stages,
+    }
+}
+
+/// Diagnoses `signal` with `setup` against `reference`. With `segment_samples` (a baseline
+/// reference built from segments of that length), the record is analysed in segments of the
+/// same length and the feature-wise median is compared, so that record and reference average
+/// the same number of revolutions.
+///
+/// # Errors
+/// Those of [`segment_features`] and of the bearing analysis.
+pub fn diagnose_with(
+    planner: &mut Planner,
+    signal: &Signal,
+    setup: &Setup,
+    reference: &Reference,
+    segment_samples: Option<usize>,
+) -> Result<Diagnosis> {
+    let mut d = if setup.members.is_empty() {
+        Diagnosis {
+            label: "healthy".into(),
+            confidence: 1.0,
+            member: String::new(),
+            local_p: 1.0,
+            wear_p: 1.0,
+            evidence: Vec::new(),
+            findings: Vec::new(),
+            notes: vec!["no toothed member: bearing analysis only".into()],
+        }
+    } else {
+        let parts = segment_features(planner, signal, setup, segment_samples)?;
+        let f = if parts.len() == 1 {
+            parts.into_iter().next().expect("one part")
+        } else {
+            median_features(&parts)
+        };
+        decide(&f, reference)
+    };
+    let mut notes = setup.notes.clone();
+    notes.append(&mut d.notes);
+    d.notes = notes;
+    if let Some(k) = &setup.kinematics {
+        let findings = bearing_findings(planner, signal, k)?;
+        if !findings.is_empty() && d.label == "healthy" {
+            d.member = "bearing".into();
+        }
+        d.findings = findings;
+    }
+    Ok(d)
+}
+
+/// A machine baseline from healthy recordings, each split into `segments` parts; returns the
+/// reference and the segment length used (samples, the shortest baseline's part).
+///
+/// # Errors
+/// [`Error::InvalidParameter`] naming `baseline` for an empty list or `segments` = 0; errors
+/// of the feature computation.
+pub fn baseline_reference(
+    planner: &mut Planner,
+    baselines: &[(String, Signal, Setup)],
+    segments: usize,
+) -> Result<(Reference, usize)> {
+    if baselines.is_empty() {
+        return Err(Error::invalid("baseline", "no baseline recording"));
+    }
+    if segments == 0 {
+        return Err(Error::invalid("segments", "must be ≥ 1"));
+    }
+    let seg = baselines
+        .iter()
+        .map(|(_, s, _)| s.len() / segments)
+        .min()
+        .unwrap_or(0);
+    let mut all = Vec::new();
+    for (_, s, st) in baselines {
+        all.extend(segment_features(planner, s, st, Some(seg))?);
+    }
+    let names: Vec<&str> = baselines.iter().map(|(n, _, _)| n.as_str()).collect();
+    let r = Reference::from_baseline(
+        format!(
+            "baseline {} ({} segments of {seg} samples)",
+            names.join(", "),
+            all.len()
+        ),
+        &all,
+    );
+    Ok((r, seg))
+}

@@ -1,0 +1,225 @@
+//! Reference statistics of healthy features — from baseline recordings of the same machine, or
+//! from the simulator calibration — and the p-value of a new value against them.
+//!
+//! Each feature is compared on a transformed scale where healthy values are roughly normal:
+//! natural log for positive moment and amplitude-ratio features, −log₁₀ p for p-value
+//! features. With n reference values of mean μ and standard deviation s, a new healthy value
+//! x is a draw from the same population, so
+//!
+//! ```text
+//! t = (x − μ) / (s_eff · √(1 + 1/n)),   s_eff = max(s, s_min),   p = P(T_{n−1} > t)
+//! ```
+//!
+//! (the one-sided prediction-interval test; e.g. Hahn & Meeker, *Statistical Intervals*, 1991,
+//! §4.6). `s_min` = 0.05 on the transformed scale (5 % in a log feature) keeps a handful of
+//! nearly identical baseline segments from declaring every small change significant. For
+//! n < 2 no p-value is possible and 1 is returned.
+
+use serde::{Deserialize, Serialize};
+use statrs::distribution::{ContinuousCDF, StudentsT};
+
+use super::features::Features;
+
+/// Minimum standard deviation on the transformed scale.
+pub const MIN_SD: f64 = 0.05;
+
+/// Healthy statistics of one feature on its transformed scale.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Stat {
+    /// Reference values.
+    pub n: usize,
+    /// Mean.
+    pub mean: f64,
+    /// Standard deviation (n − 1 denominator).
+    pub sd: f64,
+}
+
+impl Stat {
+    /// Mean and standard deviation of `values` (non-finite values skipped).
+    pub fn of(values: &[f64]) -> Stat {
+        let v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
+        let n = v.len();
+        if n == 0 {
+            return Stat {
+                n: 0,
+                mean: f64::NAN,
+                sd: f64::NAN,
+            };
+        }
+        let mean = v.iter().sum::<f64>() / n as f64;
+        let sd = if n > 1 {
+            (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt()
+        } else {
+            0.0
+        };
+        Stat { n, mean, sd }
+    }
+
+    /// Standardised distance t of `x` (transformed) from the reference (see module docs).
+    pub fn t(&self, x: f64) -> f64 {
+        if self.n == 0 || !x.is_finite() {
+            return 0.0;
+        }
+        let s = self.sd.max(MIN_SD) * (1.0 + 1.0 / self.n as f64).sqrt();
+        (x - self.mean) / s
+    }
+
+    /// One-sided upper-tail p-value of `x` (transformed); 1 when n < 2.
+    pub fn p_upper(&self, x: f64) -> f64 {
+        if self.n < 2 || !x.is_finite() {
+            return 1.0;
+        }
+        let t = self.t(x);
+        match StudentsT::new(0.0, 1.0, (self.n - 1) as f64) {
+            Ok(d) => d.sf(t).clamp(1e-300, 1.0),
+            Err(_) => 1.0,
+        }
+    }
+}
+
+/// The features compared against the reference, with their transform.
+///
+/// | name | from | transform | points to |
+/// |---|---|---|---|
+/// | `fm4` | member TSA difference signal | ln | local fault (impulsiveness) |
+/// | `na4` | member TSA residual kurtosis | ln | local fault |
+/// | `m6a` | member TSA difference signal | ln | local fault |
+/// | `sync_excess` | member TSA difference-signal power / noise power left by averaging | ln | local fault (periodic, non-mesh) |
+/// | `sideband` | fault-rate sidebands l·fm ± n·f_fault | −log₁₀ p | local fault |
+/// | `fault_lines` | fault-rate harmonics k·f_fault | −log₁₀ p | local fault |
+/// | `harmonic_ratio` | stage (A₂ + A₃)/A₁ | ln | wear (profile change) |
+/// | `floor_ratio` | stage floor about fm / A₁ | ln | wear (broadened sidebands, raised floor) |
+/// | `subharmonic` | stage fm/2, fm/3 line / floor | ln | wear (backlash growth, DIGEST §2) |
+pub const MEMBER_FEATURES: [&str; 6] = [
+    "fm4",
+    "na4",
+    "m6a",
+    "sync_excess",
+    "sideband",
+    "fault_lines",
+];
+/// Stage features (see [`MEMBER_FEATURES`]).
+pub const STAGE_FEATURES: [&str; 3] = ["harmonic_ratio", "floor_ratio", "subharmonic"];
+
+/// Transformed value of member feature `name`.
+pub fn member_value(f: &super::MemberFeatures, name: &str) -> f64 {
+    let ln = |x: f64| if x > 0.0 { x.ln() } else { f64::NAN };
+    match name {
+        "fm4" => ln(f.fm4),
+        "na4" => ln(f.na4),
+        "m6a" => ln(f.m6a),
+        "sync_excess" => ln(f.sync_excess),
+        "sideband" => -f.sideband_log10_p,
+        "fault_lines" => -f.fault_lines_log10_p,
+        _ => f64::NAN,
+    }
+}
+
+/// Transformed value of stage feature `name`.
+pub fn stage_value(f: &super::StageFeatures, name: &str) -> f64 {
+    let ln = |x: f64| if x > 0.0 { x.ln() } else { f64::NAN };
+    match name {
+        "harmonic_ratio" => ln(f.harmonic_ratio),
+        "floor_ratio" => ln(f.floor_ratio),
+        "subharmonic" => ln(f.subharmonic_ratio),
+        _ => f64::NAN,
+    }
+}
+
+/// Healthy reference: per feature (and, for a baseline, per member or stage) statistics.
+///
+/// `key` is `"<member>/<feature>"` or `"stage<k>/<feature>"` for a machine baseline, and
+/// `"*/<feature>"` for the geometry-independent simulator calibration; lookups try the
+/// specific key first, then the generic one.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+pub struct Reference {
+    /// Where the statistics come from (`baseline: files…` or `calibration vN`).
+    pub source: String,
+    /// Statistics by key.
+    pub stats: Vec<(String, Stat)>,
+}
+
+impl Reference {
+    /// Statistics of `feature` for `owner` (a member label or `stage<k>`), if any.
+    pub fn get(&self, owner: &str, feature: &str) -> Option<&Stat> {
+        let specific = format!("{owner}/{feature}");
+        let generic = format!("*/{feature}");
+        self.stats
+            .iter()
+            .find(|(k, _)| *k == specific)
+            .or_else(|| self.stats.iter().find(|(k, _)| *k == generic))
+            .map(|(_, s)| s)
+    }
+
+    /// A machine baseline from the features of healthy records (each record, or each segment
+    /// of one, is one reference value): per member and per stage statistics.
+    pub fn from_baseline(source: impl Into<String>, records: &[Features]) -> Reference {
+        let mut stats = Vec::new();
+        if let Some(first) = records.first() {
+            for (i, m) in first.members.iter().enumerate() {
+                for name in MEMBER_FEATURES {
+                    let v: Vec<f64> = records
+                        .iter()
+                        .filter_map(|r| r.members.get(i))
+                        .map(|f| member_value(f, name))
+                        .collect();
+                    stats.push((format!("{}/{name}", m.member), Stat::of(&v)));
+                }
+            }
+            for (i, s) in first.stages.iter().enumerate() {
+                for name in STAGE_FEATURES {
+                    let v: Vec<f64> = records
+                        .iter()
+                        .filter_map(|r| r.stages.get(i))
+                        .map(|f| stage_value(f, name))
+                        .collect();
+                    stats.push((format!("stage{}/{name}", s.stage + 1), Stat::of(&v)));
+                }
+            }
+        }
+        Reference {
+            source: source.into(),
+            stats,
+        }
+    }
+
+    /// A geometry-independent reference pooling every member's and stage's features of
+    /// healthy records (the simulator calibration).
+    pub fn pooled(source: impl Into<String>, records: &[Features]) -> Reference {
+        let mut stats = Vec::new();
+        for name in MEMBER_FEATURES {
+            let v: Vec<f64> = records
+                .iter()
+                .flat_map(|r| r.members.iter().map(move |f| member_value(f, name)))
+                .collect();
+            stats.push((format!("*/{name}"), Stat::of(&v)));
+        }
+        for name in STAGE_FEATURES {
+            let v: Vec<f64> = records
+                .iter()
+                .flat_map(|r| r.stages.iter().map(move |f| stage_value(f, name)))
+                .collect();
+            stats.push((format!("*/{name}"), Stat::of(&v)));
+        }
+        Reference {
+            source: source.into(),
+            stats,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn prediction_p_value_matches_student_t_by_hand() {
+        // n = 5 values 1..5: mean 3, sd √2.5; x = 3 + 2·√2.5·√1.2 → t = 2, dof 4.
+        let s = Stat::of(&[1.0, 2.0, 3.0, 4.0, 5.0]);
+        assert!((s.mean - 3.0).abs() < 1e-12 && (s.sd - 2.5f64.sqrt()).abs() < 1e-12);
+        let x = 3.0 + 2.0 * 2.5f64.sqrt() * 1.2f64.sqrt();
+        // P(T_4 > 2) = 0.058058 (tables; scipy.stats.t.sf(2, 4) = 0.0580582).
+        assert!((s.p_upper(x) - 0.0580582).abs() < 1e-6, "{}", s.p_upper(x));
+        assert_eq!(Stat::of(&[1.0]).p_upper(9.0), 1.0);
+    }
+}

@@ -1,0 +1,257 @@
+//! The validation harness: simulated healthy / cracked / worn cases, diagnosed without being
+//! told their label, scored as a confusion matrix, accuracy per SNR band and ROC AUC.
+
+use serde::Serialize;
+
+use super::calibration::simulate_features;
+use super::cases::{draw_case, CaseTruth, GeometryPool};
+use super::decide::{decide, Diagnosis};
+use super::reference::Reference;
+use crate::spectral::Planner;
+use crate::Result;
+
+/// The labels, in confusion-matrix order.
+pub const LABELS: [&str; 3] = ["healthy", "cracked", "worn"];
+
+/// One case's outcome.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CaseResult {
+    /// Truth.
+    pub truth: CaseTruth,
+    /// Predicted label (empty on error).
+    pub label: String,
+    /// Predicted member.
+    pub member: String,
+    /// Confidence.
+    pub confidence: f64,
+    /// Local-fault score −log₁₀(min p) over local evidence (ROC score for `cracked`).
+    pub local_score: f64,
+    /// Wear score −log₁₀(min p) over wear evidence (ROC score for `worn`).
+    pub wear_score: f64,
+    /// Error text when the case could not be simulated or diagnosed.
+    pub error: Option<String>,
+}
+
+/// Accuracy in one SNR band.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SnrBand {
+    /// Lower edge, dB.
+    pub lo_db: f64,
+    /// Upper edge, dB.
+    pub hi_db: f64,
+    /// Cases in the band.
+    pub cases: usize,
+    /// Fraction labelled correctly.
+    pub accuracy: f64,
+}
+
+/// The harness report.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ValidationReport {
+    /// Seed of the run.
+    pub seed: u64,
+    /// Reference used.
+    pub reference: String,
+    /// Confusion matrix, rows = truth, columns = prediction, in [`LABELS`] order.
+    pub confusion: [[usize; 3]; 3],
+    /// Overall accuracy.
+    pub accuracy: f64,
+    /// Accuracy per 5 dB SNR band.
+    pub by_snr: Vec<SnrBand>,
+    /// ROC AUC of `local_score` for cracked vs the rest.
+    pub auc_crack: f64,
+    /// ROC AUC of `wear_score` for worn vs healthy.
+    pub auc_wear: f64,
+    /// Cases that failed to simulate or diagnose.
+    pub errors: usize,
+    /// Every case.
+    pub cases: Vec<CaseResult>,
+}
+
+/// ROC AUC by the Mann–Whitney statistic: P(score₊ > score₋) + ½ P(tie) (Hanley & McNeil,
+/// Radiology 143, 1982). NaN when a class is empty.
+///
+/// ```
+/// use gearscope::diagnose::roc_auc;
+/// assert_eq!(roc_auc(&[3.0, 4.0], &[1.0, 2.0]), 1.0);
+/// assert_eq!(roc_auc(&[1.0], &[1.0]), 0.5);
+/// assert!((roc_auc(&[2.0, 0.5], &[1.0, 3.0]) - 0.25).abs() < 1e-12);
+/// ```
+pub fn roc_auc(positives: &[f64], negatives: &[f64]) -> f64 {
+    if positives.is_empty() || negatives.is_empty() {
+        return f64::NAN;
+    }
+    let mut s = 0.0;
+    for &p in positives {
+        for &n in negatives {
+            s += if p > n {
+                1.0
+            } else if p == n {
+                0.5
+            } else {
+                0.0
+            };
+        }
+    }
+    s / (positives.len() * negatives.len()) as f64
+}
+
+fn score(d: &Diagnosis, to: &str) -> f64 {
+    d.evidence
+        .iter()
+        .filter(|e| e.points_to == to)
+        .map(|e| -e.p_value.max(1e-300).log10())
+        .fold(0.0, f64::max)
+}
+
+fn run_case(
+    planner: &mut Planner,
+    seed: u64,
+    index: usize,
+    snr: (f64, f64),
+    pool: &GeometryPool,
+    reference: &Reference,
+) -> CaseResult {
+    let mut truth = None;
+    let r: Result<Diagnosis> = (|| {
+        let (cfg, t) = draw_case(seed, index, snr, pool)?;
+        truth = Some(t);
+        let (_, f) = simulate_features(planner, &cfg)?;
+        Ok(decide(&f, reference))
+    })();
+    let truth = truth.unwrap_or(CaseTruth {
+        index,
+        seed,
+        gearbox: String::new(),
+        label: String::new(),
+        member: String::new(),
+        fault: String::new(),
+        rpm: f64::NAN,
+        torque_nm: f64::NAN,
+        snr_db: f64::NAN,
+    });
+    match r {
+        Ok(d) => CaseResult {
+            truth,
+            label: d.label.clone(),
+            member: d.member.clone(),
+            confidence: d.confidence,
+            local_score: score(&d, "local fault"),
+            wear_score: score(&d, "wear"),
+            error: None,
+        },
+        Err(e) => CaseResult {
+            truth,
+            label: String::new(),
+            member: String::new(),
+            confidence: 0.0,
+            local_score: 0.0,
+            wear_score: 0.0,
+            error: Some(e.to_string()),
+        },
+    }
+}
+
+/// Runs `cases` simulated cases of run `seed` (SNR uniform in `snr_db`, geometry from
+/// `pool`), diagnosed against `reference`, on `jobs` threads. The result does not depend
+/// on `jobs`.
+///
+/// # Errors
+/// [`crate::Error::InvalidParameter`] naming `snr` for a bad range (checked on case 0).
+pub fn validate(
+    cases: usize,
+    seed: u64,
+    snr_db: (f64, f64),
+    pool: &GeometryPool,
+    reference: &Reference,
+    jobs: usize,
+) -> Result<ValidationReport> {
+    draw_case(seed, 0, snr_db, pool)?;
+    let next = std::sync::Mutex::new(0usize);
+    let out = std::sync::Mutex::new(vec![None; cases]);
+    std::thread::scope(|s| {
+        for _ in 0..jobs.clamp(1, cases.max(1)) {
+            s.spawn(|| {
+                let mut planner = Planner::new();
+                loop {
+                    let i = {
+                        let mut n = next.lock().expect("lock");
+                        *n += 1;
+                        *n - 1
+                    };
+                    if i >= cases {
+                        break;
+                    }
+                    let r = run_case(&mut planner, seed, i, snr_db, pool, reference);
+                    out.lock().expect("lock")[i] = Some(r);
+                }
+            });
+        }
+    });
+    let results: Vec<CaseResult> = out
+        .into_inner()
+        .expect("lock")
+        .into_iter()
+        .flatten()
+        .collect();
+    let idx = |l: &str| LABELS.iter().position(|x| *x == l);
+    let mut confusion = [[0usize; 3]; 3];
+    let mut correct = 0;
+    let mut errors = 0;
+    for r in &results {
+        match (idx(&r.truth.label), idx(&r.label)) {
+            (Some(t), Some(p)) => {
+                confusion[t][p] += 1;
+                correct += usize::from(t == p);
+            }
+            _ => errors += 1,
+        }
+    }
+    let scored = results.len() - errors;
+    let mut by_snr = Vec::new();
+    let mut lo = (snr_db.0 / 5.0).floor() * 5.0;
+    while lo < snr_db.1 || (lo == snr_db.0 && lo == snr_db.1) {
+        let hi = lo + 5.0;
+        let inb: Vec<&CaseResult> = results
+            .iter()
+            .filter(|r| r.error.is_none() && r.truth.snr_db >= lo && r.truth.snr_db < hi)
+            .collect();
+        if !inb.is_empty() {
+            by_snr.push(SnrBand {
+                lo_db: lo,
+                hi_db: hi,
+                cases: inb.len(),
+                accuracy: inb.iter().filter(|r| r.label == r.truth.label).count() as f64
+                    / inb.len() as f64,
+            });
+        }
+        lo = hi;
+    }
+    let ok: Vec<&CaseResult> = results.iter().filter(|r| r.error.is_none()).collect();
+    let pick = |cond: &dyn Fn(&CaseResult) -> bool, s: &dyn Fn(&CaseResult) -> f64| -> Vec<f64> {
+        ok.iter().filter(|r| cond(r)).map(|r| s(r)).collect()
+    };
+    let auc_crack = roc_auc(
+        &pick(&|r| r.truth.label == "cracked", &|r| r.local_score),
+        &pick(&|r| r.truth.label != "cracked", &|r| r.local_score),
+    );
+    let auc_wear = roc_auc(
+        &pick(&|r| r.truth.label == "worn", &|r| r.wear_score),
+        &pick(&|r| r.truth.label == "healthy", &|r| r.wear_score),
+    );
+    Ok(ValidationReport {
+        seed,
+        reference: reference.source.clone(),
+        confusion,
+        accuracy: if scored > 0 {
+            correct as f64 / scored as f64
+        } else {
+            f64::NAN
+        },
+        by_snr,
+        auc_crack,
+        auc_wear,
+        errors,
+        cases: results,
+    })
+}
