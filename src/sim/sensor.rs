@@ -38,7 +38,13 @@ pub struct SensorSpec {
 impl SensorSpec {
     /// The transfer-path window w(φ).
     pub fn window(&self, phi: f64) -> f64 {
-        let w = 0.5 * (1.0 + phi.cos());
+        self.window_cos(phi.cos())
+    }
+
+    /// The transfer-path window from cos φ: ((1 + cos φ)/2)^p (as [`SensorSpec::window`],
+    /// for callers that already have cos φ).
+    pub fn window_cos(&self, cos_phi: f64) -> f64 {
+        let w = 0.5 * (1.0 + cos_phi);
         let p = self.window_exponent;
         if p.fract() == 0.0 && p.abs() < 64.0 {
             w.powi(p as i32)

@@ -485,8 +485,11 @@ pub fn simulate(cfg: &SimulationConfig, progress: &mut dyn FnMut(f64)) -> Result
             &ring_pair
         };
         // Anti-aliasing at the source: no stiffness content above 0.45·fs (see band_limited).
+        // A curve without a crack repeats every mesh cycle: its one-cycle table is the same
+        // function, with small FFTs and a cache-resident table (see shortest_period).
         let t = Arc::new(
             mesh_stiffness(pair, faults, cfg.samples_per_mesh)?
+                .shortest_period()
                 .band_limited(0.45 * cfg.fs / fm, 8192),
         );
         cache.push((kind, key, t.clone()));
@@ -593,6 +596,9 @@ pub fn simulate(cfg: &SimulationConfig, progress: &mut dyn FnMut(f64)) -> Result
         params.ring.mass_kg
     };
     let omega_c = params.carrier_speed;
+    let (nx, ny) = (cfg.sensor.angle_rad.cos(), cfg.sensor.angle_rad.sin());
+    // cos θc(t) and sin θc(t) at every recorded sample (reused by the window below).
+    let mut carrier_cs: Vec<(f64, f64)> = Vec::with_capacity(n_out);
     let total = n_warm + n_out;
     let mut t = 0.0;
     model.rhs(t, &y, &mut dy);
@@ -627,6 +633,7 @@ pub fn simulate(cfg: &SimulationConfig, progress: &mut dyn FnMut(f64)) -> Result
         // Ring motion and bearing forces, rotated into the housing frame.
         let th = omega_c * t;
         let (sn, cs) = th.sin_cos();
+        carrier_cs.push((cs, sn));
         let ax = qdd[r] - 2.0 * omega_c * qd[r + 1] - omega_c * omega_c * q[r];
         let ay = qdd[r + 1] + 2.0 * omega_c * qd[r] - omega_c * omega_c * q[r + 1];
         let bx = (ks * q[s] + kc * q[c]) / m_h;
@@ -635,7 +642,6 @@ pub fn simulate(cfg: &SimulationConfig, progress: &mut dyn FnMut(f64)) -> Result
             cs * (ax + bx) - sn * (ay + by),
             sn * (ax + bx) + cs * (ay + by),
         );
-        let (nx, ny) = (cfg.sensor.angle_rad.cos(), cfg.sensor.angle_rad.sin());
         direct.push(gx * nx + gy * ny);
         for (d, &j) in comp_data.iter_mut().zip(&comps) {
             d.push(qd[j]);
@@ -645,12 +651,12 @@ pub fn simulate(cfg: &SimulationConfig, progress: &mut dyn FnMut(f64)) -> Result
     let recorded = direct.len();
     let mean_mesh_force_n: Vec<f64> = force_sum.iter().map(|f| f / recorded as f64).collect();
     // Planet-pass path: windowed dynamic ring-mesh forces.
+    // w(θc + ψk − θs) with cos(θc + a) = cos θc cos a − sin θc sin a, a = ψk − θs.
     for k in 0..n {
         let mean = mean_mesh_force_n[n + k];
-        for (j, (d, f)) in direct.iter_mut().zip(&ring_force[k]).enumerate() {
-            let tj = (n_warm + j + 1) as f64 * dt_out;
-            let th = 2.0 * PI * fc * tj + psi[k] - cfg.sensor.angle_rad;
-            *d += cfg.sensor.window(th) * (f - mean) / m_h;
+        let (sa, ca) = (psi[k] - cfg.sensor.angle_rad).sin_cos();
+        for ((d, f), &(cs, sn)) in direct.iter_mut().zip(&ring_force[k]).zip(&carrier_cs) {
+            *d += cfg.sensor.window_cos(cs * ca - sn * sa) * (f - mean) / m_h;
         }
     }
     // Parallel stages: each pair integrated on its own (stages are coupled only through the
@@ -758,6 +764,7 @@ fn simulate_pair(
     let width = p.face_width_mm.map(|b| b * 1e-3).unwrap_or(10.0 * module_m);
     let pair = GearPair::from_gearbox(g, stage, MeshKind::Pair, width)?;
     let table = mesh_stiffness(&pair, &[], cfg.samples_per_mesh)?
+        .shortest_period()
         .band_limited(0.45 * cfg.fs / mesh_hz, 8192);
     // Steel discs of the pitch diameter: m = ρπr²b, I/r_b² = m/(2cos²α).
     let disc = |z: u32| {

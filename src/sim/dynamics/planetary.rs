@@ -209,10 +209,90 @@ struct LinearOperator {
     gyro: Vec<(u32, u32, f64)>,
     /// Scratch for q + β q̇.
     z: Vec<f64>,
+    /// Structure-aware form of K_b, used instead of the CSR product when it reproduces K_b.
+    structured: Option<BearingStructure>,
+}
+
+/// K_b as the model builds it (module docs of [`crate::sim::planetary`]): a diagonal for the
+/// central supports plus, per planet n, the planet bearing k_p(r rᵀ + t tᵀ) with
+/// r = (cosψn, sinψn, 0 | −1, 0, 0) and t = (−sinψn, cosψn, 1 | 0, −1, 0) on
+/// (x_c, y_c, u_c | ζn, ηn, un). Applying it this way costs ≈ 12 flops per planet and no
+/// index loads, against ≈ 4N + 3 stored entries per carrier row in CSR form.
+#[derive(Debug, Clone)]
+struct BearingStructure {
+    /// Diagonal part (central supports; 0 on planet coordinates).
+    diag: Vec<f64>,
+    /// Planet-bearing stiffness k_p, N/m.
+    k_p: f64,
+    /// (cosψn, sinψn) per planet.
+    planets: Vec<(f64, f64)>,
+}
+
+impl BearingStructure {
+    /// out[i] = (K_b z)[i].
+    #[inline]
+    fn mul(&self, z: &[f64], out: &mut [f64]) {
+        let n = self.diag.len();
+        assert!(z.len() >= n && out.len() >= n && n == 9 + 3 * self.planets.len());
+        for ((o, d), zi) in out.iter_mut().zip(&self.diag).zip(z) {
+            *o = d * zi;
+        }
+        let (zx, zy, zu) = (z[0], z[1], z[2]);
+        let (mut fx, mut fy, mut fu) = (0.0, 0.0, 0.0);
+        for (k, &(c, s)) in self.planets.iter().enumerate() {
+            let o = 9 + 3 * k;
+            let kr = self.k_p * (c * zx + s * zy - z[o]);
+            let kt = self.k_p * (-s * zx + c * zy + zu - z[o + 1]);
+            fx += c * kr - s * kt;
+            fy += s * kr + c * kt;
+            fu += kt;
+            out[o] -= kr;
+            out[o + 1] -= kt;
+        }
+        out[0] += fx;
+        out[1] += fy;
+        out[2] += fu;
+    }
+
+    /// The structure for `params`, if it reproduces `kb` (every column, to 1e-12 of the
+    /// largest entry); `None` otherwise, and the CSR product is used.
+    fn for_params(params: &PlanetaryParams, kb: &DMatrix<f64>) -> Option<BearingStructure> {
+        let dof = kb.nrows();
+        if dof != 9 + 3 * params.planets() {
+            return None;
+        }
+        let mut diag = vec![0.0; dof];
+        for (o, b) in [(0, &params.carrier), (3, &params.ring), (6, &params.sun)] {
+            diag[o] = b.k_x;
+            diag[o + 1] = b.k_y;
+            diag[o + 2] = b.k_u;
+        }
+        let st = BearingStructure {
+            diag,
+            k_p: params.planet.k_p,
+            planets: params
+                .planet_angles
+                .iter()
+                .map(|p| (p.cos(), p.sin()))
+                .collect(),
+        };
+        let scale = kb.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let (mut e, mut col) = (vec![0.0; dof], vec![0.0; dof]);
+        for j in 0..dof {
+            e.iter_mut().for_each(|v| *v = 0.0);
+            e[j] = 1.0;
+            st.mul(&e, &mut col);
+            if (0..dof).any(|i| (col[i] - kb[(i, j)]).abs() > 1e-12 * scale) {
+                return None;
+            }
+        }
+        Some(st)
+    }
 }
 
 impl LinearOperator {
     fn new(
+        params: &PlanetaryParams,
         kb: &DMatrix<f64>,
         k_omega: &DMatrix<f64>,
         g: &DMatrix<f64>,
@@ -228,6 +308,7 @@ impl LinearOperator {
                 .map(|i| omega_c * omega_c * k_omega[(i, i)])
                 .collect(),
             z: vec![0.0; dof],
+            structured: BearingStructure::for_params(params, kb),
             ..Default::default()
         };
         for i in 0..dof {
@@ -262,6 +343,20 @@ impl LinearOperator {
         let (q, qd) = y.split_at(n);
         for ((z, a), b) in self.z.iter_mut().zip(q).zip(qd) {
             *z = a + self.beta * b;
+        }
+        if let Some(st) = &self.structured {
+            // out −= K_b z − Ωc² K_Ω q + Ωc G q̇ (z = q + β q̇), K_b z on the stack.
+            let mut kz = [0.0; 64];
+            if n <= kz.len() {
+                st.mul(&self.z, &mut kz[..n]);
+                for i in 0..n {
+                    out[i] -= kz[i] - self.centripetal[i] * q[i];
+                }
+                for &(i, j, v) in &self.gyro {
+                    out[i as usize] -= v * qd[j as usize];
+                }
+                return;
+            }
         }
         let z = &self.z;
         for (i, o) in out.iter_mut().enumerate().take(n) {
@@ -438,6 +533,7 @@ impl PlanetaryModel {
             dof,
             inv_mass,
             linear: LinearOperator::new(
+                &params,
                 mats.bearing_stiffness(),
                 mats.centripetal(),
                 mats.gyroscopic(),
@@ -559,6 +655,67 @@ impl OdeSystem for PlanetaryModel {
         }
         for i in 0..n {
             dqd[i] = f[i] * self.inv_mass[i];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gearbox::preset;
+    use crate::random::Rng;
+
+    /// The structure-aware K_b product against the dense matrices of [`PlanetaryMatrices`]
+    /// (an independent computation): out = F − (K_b − Ωc² K_Ω) q − (Ωc G + β K_b) q̇.
+    #[test]
+    fn structured_linear_operator_matches_the_dense_matrices() {
+        for (name, n) in [("xiao2020", 3usize), ("dds", 4)] {
+            let g = preset(name).unwrap();
+            let stage = g
+                .stages
+                .iter()
+                .position(|s| matches!(s, crate::gearbox::Stage::Planetary(_)))
+                .unwrap();
+            let mut p = PlanetaryParams::from_gearbox(&g, stage).unwrap();
+            p.carrier_speed = 17.0;
+            p.carrier.k_u = 1e8;
+            assert_eq!(p.planets(), n);
+            let m = PlanetaryMatrices::new(&p).unwrap();
+            let (beta, w) = (3e-5, p.carrier_speed);
+            let mut op = LinearOperator::new(
+                &p,
+                m.bearing_stiffness(),
+                m.centripetal(),
+                m.gyroscopic(),
+                w,
+                beta,
+            );
+            assert!(op.structured.is_some(), "{name}: structure not recognised");
+            let dof = m.dof();
+            let mut rng = Rng::new(5);
+            let y: Vec<f64> = (0..2 * dof).map(|_| rng.normal() * 1e-5).collect();
+            let q = crate::linalg::DVector::from_column_slice(&y[..dof]);
+            let qd = crate::linalg::DVector::from_column_slice(&y[dof..]);
+            let kb = m.bearing_stiffness();
+            let want =
+                -(kb - m.centripetal() * (w * w)) * &q - (m.gyroscopic() * w + kb * beta) * &qd;
+            let mut out = vec![0.0; dof];
+            op.sub_mul(&y, &mut out);
+            let scale = want.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            for i in 0..dof {
+                assert!(
+                    (out[i] - want[i]).abs() <= 1e-12 * scale,
+                    "{name} row {i}: {} vs {}",
+                    out[i],
+                    want[i]
+                );
+            }
+            // A K_b the structure does not describe falls back to CSR (same result).
+            let mut kb2 = kb.clone();
+            kb2[(3, 6)] += 1e6;
+            kb2[(6, 3)] += 1e6;
+            let op2 = LinearOperator::new(&p, &kb2, m.centripetal(), m.gyroscopic(), w, beta);
+            assert!(op2.structured.is_none());
         }
     }
 }

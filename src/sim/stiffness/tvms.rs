@@ -74,7 +74,13 @@ impl MeshStiffness {
             i -= 1; // floor for negative x
         }
         let f = x - i as f64;
-        let i0 = i.rem_euclid(n) as usize;
+        // Power-of-two tables (a one-cycle band-limited table has 8192 samples): a mask
+        // instead of a 64-bit division.
+        let i0 = if n & (n - 1) == 0 {
+            (i & (n - 1)) as usize
+        } else {
+            i.rem_euclid(n) as usize
+        };
         if f < 1e-9 {
             // On a sample (up to rounding of the phase): return it exactly.
             return v[i0];
@@ -145,6 +151,67 @@ impl MeshStiffness {
         out.min = out.k.iter().cloned().fold(f64::INFINITY, f64::min);
         out.max = out.k.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
         out.mean = out.k.iter().sum::<f64>() / n_out as f64;
+        out
+    }
+
+    /// The same curve over its shortest exact period: the smallest divisor d of
+    /// `span_mesh_cycles` such that every per-sample table (`k`, `wear_separation_m`,
+    /// `pairs_in_contact`, `cracked_in_contact`) repeats bit for bit after d mesh cycles.
+    ///
+    /// A curve without a crack is periodic in one mesh cycle (distributed wear is the same on
+    /// every tooth, so every tooth pair gives the same compliance at the same contact
+    /// position), while [`mesh_stiffness`] spans a full revolution of gear 1. The shorter table
+    /// describes the same function of the mesh angle: [`MeshStiffness::k_at`] is unchanged at
+    /// every angle, and [`MeshStiffness::band_limited`] keeps the same harmonics (a curve with
+    /// period d has DFT lines only at multiples of span/d), with d·spm-point instead of
+    /// span·spm-point transforms and a table that stays in cache during the time integration.
+    /// `mean`, `min` and `max` are recomputed from the shorter table (equal up to summation
+    /// rounding).
+    ///
+    /// ```
+    /// use gearscope::sim::stiffness::{mesh_stiffness, Gear, GearPair};
+    /// let a = 20f64.to_radians();
+    /// let pair = GearPair::new(
+    ///     Gear::external("pinion", 19, 3.2e-3, a),
+    ///     Gear::external("gear", 48, 3.2e-3, a),
+    ///     0.016,
+    /// ).unwrap();
+    /// let k = mesh_stiffness(&pair, &[], 64).unwrap();
+    /// let p = k.shortest_period();
+    /// assert_eq!((k.span_mesh_cycles, p.span_mesh_cycles), (19, 1));
+    /// assert_eq!(p.k_at(7.3), k.k_at(7.3));
+    /// ```
+    pub fn shortest_period(&self) -> MeshStiffness {
+        let spm = self.samples_per_mesh;
+        let span = self.span_mesh_cycles;
+        let n = self.k.len();
+        if n != span * spm {
+            return self.clone();
+        }
+        let repeats = |d: usize| {
+            let p = d * spm;
+            (p..n).all(|i| {
+                self.k[i].to_bits() == self.k[i % p].to_bits()
+                    && self.wear_separation_m[i].to_bits()
+                        == self.wear_separation_m[i % p].to_bits()
+                    && self.pairs_in_contact[i] == self.pairs_in_contact[i % p]
+                    && self.cracked_in_contact[i] == self.cracked_in_contact[i % p]
+            })
+        };
+        let Some(d) = (1..span).find(|&d| span % d == 0 && repeats(d)) else {
+            return self.clone();
+        };
+        let p = d * spm;
+        let mut out = self.clone();
+        out.k.truncate(p);
+        out.wear_separation_m.truncate(p);
+        out.pairs_in_contact.truncate(p);
+        out.cracked_in_contact.truncate(p);
+        out.angle_mesh_cycles.truncate(p);
+        out.span_mesh_cycles = d;
+        out.min = out.k.iter().cloned().fold(f64::INFINITY, f64::min);
+        out.max = out.k.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        out.mean = out.k.iter().sum::<f64>() / p as f64;
         out
     }
 
