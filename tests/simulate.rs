@@ -314,3 +314,78 @@ fn dds_parallel_stages_contribute_their_mesh_lines() {
         );
     }
 }
+
+/// `--outputs mesh` (issue 6): every mesh contact force as a channel on the sample grid of
+/// `housing_accel`, named in the CSV header and the sidecar, in N. Static force balance gives
+/// the means: stage-1 pinion force T/r_bp = 5/(0.75e-3·29·cos 20°) = 244.6 N; ring-mesh force
+/// per planet T_sun/(N r_bs) with T_sun = T·f_in/f_sun = 5·40/4.64 N·m and
+/// r_bs = 0.75e-3·28·cos 20° m (dds, 2400 r/min, 5 N·m).
+#[test]
+fn cli_simulate_outputs_mesh_forces() {
+    let dir = std::env::temp_dir().join(format!("gearscope-mesh-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("m.csv");
+    let bin = env!("CARGO_BIN_EXE_gearscope");
+    let args = [
+        "simulate",
+        "--gearbox",
+        "dds",
+        "--rpm",
+        "2400",
+        "--torque",
+        "5",
+        "--duration",
+        "0.2",
+        "--fs",
+        "8192",
+    ];
+    let o = std::process::Command::new(bin)
+        .args(args)
+        .args(["--outputs", "sun,mesh", "--out", f.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&f).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').map(|s| s.trim()).collect();
+    let mut want = vec!["housing_accel", "sun.vx", "sun.vy", "sun.vu"];
+    want.extend(["mesh.sun1", "mesh.sun2", "mesh.sun3", "mesh.sun4"]);
+    want.extend(["mesh.ring1", "mesh.ring2", "mesh.ring3", "mesh.ring4"]);
+    want.extend(["mesh.stage1", "mesh.stage2", "tach"]);
+    // The CSV may lead with a time column.
+    let off = header.len() - want.len();
+    assert_eq!(&header[off..], &want[..], "{header:?}");
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.trim().parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), (0.2f64 * 8192.0).round() as usize);
+    let mean = |c: usize| rows.iter().map(|r| r[off + c]).sum::<f64>() / rows.len() as f64;
+    let cos20 = 20f64.to_radians().cos();
+    let stage1 = 5.0 / (0.75e-3 * 29.0 * cos20);
+    assert!(
+        (mean(12) / stage1 - 1.0).abs() < 0.01,
+        "{} vs {stage1}",
+        mean(12)
+    );
+    let ring = 5.0 * 40.0 / (40.0 * 29.0 / 100.0 * 36.0 / 90.0) / (4.0 * 0.75e-3 * 28.0 * cos20);
+    for c in 8..12 {
+        assert!((mean(c) / ring - 1.0).abs() < 0.01, "{} vs {ring}", mean(c));
+    }
+    let side: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(f.with_extension("json")).unwrap()).unwrap();
+    assert_eq!(side["channels"][4], "mesh.sun1");
+    assert_eq!(side["units"][4], "N");
+    // A bad output name exits 2 with a one-line cause naming it.
+    let o = std::process::Command::new(bin)
+        .args(args)
+        .args(["--outputs", "meshes", "--out", f.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("meshes") && e.trim_end().lines().count() == 1,
+        "{e}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

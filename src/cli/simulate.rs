@@ -38,7 +38,8 @@ pub struct SimulateArgs {
     /// Seed of every random draw (same seed, same bytes).
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Extra channels: component velocities, e.g. `sun,planet1,ring` (vx, vy, vu each, m/s).
+    /// Extra channels: component velocities, e.g. `sun,planet1,ring` (vx, vy, vu each, m/s);
+    /// `mesh` adds every mesh contact force (N): `mesh.sun1..N`, `mesh.ring1..N`, `mesh.stageK`.
     #[arg(long, value_delimiter = ',')]
     pub outputs: Vec<String>,
     /// Discarded start-up time, s.

@@ -235,7 +235,12 @@ pub struct SimulationConfig {
     pub snr_db: Option<f64>,
     /// Seed of every random draw.
     pub seed: u64,
-    /// Component outputs: `sun`, `ring`, `carrier`, `planetK` (velocities, carrier frame).
+    /// Component outputs: `sun`, `ring`, `carrier`, `planetK` (velocities, carrier frame,
+    /// channels `NAME.vx`, `.vy`, `.vu` in m/s), and `mesh`: the contact force of every mesh
+    /// (N, compression positive, including its mean), channels `mesh.sun1..N` and
+    /// `mesh.ring1..N` of the planetary stage, then `mesh.stageK` for every simulated
+    /// parallel stage K (1-based), on the sample grid of `housing_accel`. Mesh channels
+    /// follow the component channels, before the tach.
     pub outputs: Vec<String>,
     /// Discarded start-up time, s (default: 0.1 s or 30 carrier-frame transients, see docs).
     pub warmup_s: f64,
@@ -322,7 +327,8 @@ pub struct GroundTruth {
 /// A simulated recording.
 #[derive(Debug, Clone)]
 pub struct Simulation {
-    /// Channels: housing acceleration (m/s²), component velocities (m/s), tach (V).
+    /// Channels: housing acceleration (m/s²), component velocities (m/s), mesh forces (N, with
+    /// `mesh` in the outputs), tach (V); names in `truth.channels`.
     pub channels: Vec<Vec<f64>>,
     /// Ground truth and metadata.
     pub truth: GroundTruth,
@@ -541,7 +547,27 @@ pub fn simulate(cfg: &SimulationConfig, progress: &mut dyn FnMut(f64)) -> Result
     let mut names = vec!["housing_accel".to_string()];
     let mut units = vec!["m/s^2".to_string()];
     let mut comps: Vec<usize> = Vec::new();
-    for o in &cfg.outputs {
+    // Parallel stages whose dynamics are simulated (those that give a module).
+    let parallel: Vec<usize> = g
+        .stages
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| matches!(s, Stage::Parallel(p) if p.module_mm.is_some()))
+        .map(|(i, _)| i)
+        .collect();
+    let want_mesh = cfg.outputs.iter().any(|o| o == "mesh");
+    let mut mesh_names = Vec::new();
+    if want_mesh {
+        for side in ["sun", "ring"] {
+            for k in 1..=n {
+                mesh_names.push(format!("mesh.{side}{k}"));
+            }
+        }
+        for &i in &parallel {
+            mesh_names.push(format!("mesh.stage{}", i + 1));
+        }
+    }
+    for o in cfg.outputs.iter().filter(|o| *o != "mesh") {
         let body = match o.as_str() {
             "sun" => Body::Sun,
             "ring" => Body::Ring,
@@ -554,7 +580,7 @@ pub fn simulate(cfg: &SimulationConfig, progress: &mut dyn FnMut(f64)) -> Result
                 _ => {
                     return Err(Error::invalid(
                         "--outputs",
-                        format!("`{o}`: expected sun, ring, carrier or planet1..planet{n}"),
+                        format!("`{o}`: expected sun, ring, carrier, planet1..planet{n} or mesh"),
                     ))
                 }
             },
@@ -564,6 +590,10 @@ pub fn simulate(cfg: &SimulationConfig, progress: &mut dyn FnMut(f64)) -> Result
             units.push("m/s".into());
             comps.push(body.offset() + off);
         }
+    }
+    for m in &mesh_names {
+        names.push(m.clone());
+        units.push("N".into());
     }
     names.push("tach".into());
     units.push("V".into());
@@ -580,7 +610,8 @@ pub fn simulate(cfg: &SimulationConfig, progress: &mut dyn FnMut(f64)) -> Result
     let mut y = model.static_equilibrium()?;
     let mut rk = Rk4::new(2 * dof);
     let mut dy = vec![0.0; 2 * dof];
-    let mut ring_force: Vec<Vec<f64>> = vec![Vec::with_capacity(n_out); n];
+    // Contact force of every mesh (sun meshes, then ring meshes) at the recorded samples.
+    let mut mesh_force: Vec<Vec<f64>> = vec![Vec::with_capacity(n_out); 2 * n];
     let mut direct = Vec::with_capacity(n_out);
     let mut comp_data: Vec<Vec<f64>> = vec![Vec::with_capacity(n_out); comps.len()];
     let mut force_sum = vec![0.0; 2 * n];
@@ -627,8 +658,8 @@ pub fn simulate(cfg: &SimulationConfig, progress: &mut dyn FnMut(f64)) -> Result
         for (acc, f) in force_sum.iter_mut().zip(forces) {
             *acc += f;
         }
-        for k in 0..n {
-            ring_force[k].push(forces[n + k]);
+        for (rec, f) in mesh_force.iter_mut().zip(forces) {
+            rec.push(*f);
         }
         // Ring motion and bearing forces, rotated into the housing frame.
         let th = omega_c * t;
@@ -655,22 +686,23 @@ pub fn simulate(cfg: &SimulationConfig, progress: &mut dyn FnMut(f64)) -> Result
     for k in 0..n {
         let mean = mean_mesh_force_n[n + k];
         let (sa, ca) = (psi[k] - cfg.sensor.angle_rad).sin_cos();
-        for ((d, f), &(cs, sn)) in direct.iter_mut().zip(&ring_force[k]).zip(&carrier_cs) {
+        for ((d, f), &(cs, sn)) in direct.iter_mut().zip(&mesh_force[n + k]).zip(&carrier_cs) {
             *d += cfg.sensor.window_cos(cs * ca - sn * sa) * (f - mean) / m_h;
         }
     }
     // Parallel stages: each pair integrated on its own (stages are coupled only through the
     // nominal speed and torque; documented simplification), its bearing forces to the housing.
     let mut parallel_stages = Vec::new();
-    for (i, stage) in g.stages.iter().enumerate() {
-        let (Stage::Parallel(p), StageKinematics::Parallel(k)) = (stage, &kin.stages[i]) else {
+    for &i in &parallel {
+        let (Stage::Parallel(p), StageKinematics::Parallel(k)) = (&g.stages[i], &kin.stages[i])
+        else {
             continue;
         };
         let Some(module_mm) = p.module_mm else {
             continue;
         };
         let torque = cfg.torque_nm * kin.input_hz / k.driver_hz.abs();
-        let contribution = simulate_pair(
+        let (contribution, force) = simulate_pair(
             cfg,
             g,
             i + 1,
@@ -681,9 +713,13 @@ pub fn simulate(cfg: &SimulationConfig, progress: &mut dyn FnMut(f64)) -> Result
             n_warm,
             recorded,
             m_h,
+            want_mesh,
         )?;
         for (d, c) in direct.iter_mut().zip(&contribution) {
             *d += c;
+        }
+        if want_mesh {
+            mesh_force.push(force);
         }
         parallel_stages.push(i + 1);
     }
@@ -707,6 +743,9 @@ pub fn simulate(cfg: &SimulationConfig, progress: &mut dyn FnMut(f64)) -> Result
     );
     let mut channels = vec![direct];
     channels.extend(comp_data);
+    if want_mesh {
+        channels.extend(mesh_force);
+    }
     channels.push(tach_ch);
 
     let label = if cfg.faults.iter().any(|f| matches!(f, Fault::Crack { .. })) {
@@ -745,7 +784,8 @@ pub fn simulate(cfg: &SimulationConfig, progress: &mut dyn FnMut(f64)) -> Result
 }
 
 /// Integrates one parallel pair over the run and returns its housing acceleration at the
-/// recorded samples, m/s² (bearing forces along the line of action over the housing mass).
+/// recorded samples, m/s² (bearing forces along the line of action over the housing mass),
+/// and, if `record_mesh`, its mesh contact force at the same samples, N (else empty).
 #[allow(clippy::too_many_arguments)]
 fn simulate_pair(
     cfg: &SimulationConfig,
@@ -758,7 +798,8 @@ fn simulate_pair(
     n_warm: usize,
     recorded: usize,
     housing_mass: f64,
-) -> Result<Vec<f64>> {
+    record_mesh: bool,
+) -> Result<(Vec<f64>, Vec<f64>)> {
     use super::dynamics::{ParallelModel, ParallelSpec};
     let alpha = p.pressure_angle_deg.unwrap_or(20.0).to_radians();
     let width = p.face_width_mm.map(|b| b * 1e-3).unwrap_or(10.0 * module_m);
@@ -791,6 +832,8 @@ fn simulate_pair(
     let mut y = model.static_equilibrium();
     let mut rk = Rk4::new(8);
     let mut out = Vec::with_capacity(recorded);
+    let mut force = Vec::with_capacity(if record_mesh { recorded } else { 0 });
+    let mut dy = [0.0; 8];
     let mut t = 0.0;
     for i in 0..n_warm + recorded {
         for _ in 0..sub {
@@ -800,10 +843,15 @@ fn simulate_pair(
         t = (i + 1) as f64 * dt_out;
         if i >= n_warm {
             out.push(model.housing_force(&y) / housing_mass);
+            if record_mesh {
+                // The mesh force at the sample state (rhs has no side effect on the state).
+                model.rhs(t, &y, &mut dy);
+                force.push(model.last_mesh_force());
+            }
         }
     }
     // Only the dynamic part reaches the accelerometer.
     let mean = out.iter().sum::<f64>() / out.len().max(1) as f64;
     out.iter_mut().for_each(|v| *v -= mean);
-    Ok(out)
+    Ok((out, force))
 }
