@@ -198,7 +198,7 @@ impl MeshStiffness {
                     && self.cracked_in_contact[i] == self.cracked_in_contact[i % p]
             })
         };
-        let Some(d) = (1..span).find(|&d| span % d == 0 && repeats(d)) else {
+        let Some(d) = (1..span).find(|&d| span.is_multiple_of(d) && repeats(d)) else {
             return self.clone();
         };
         let p = d * spm;
