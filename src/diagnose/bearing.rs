@@ -6,7 +6,7 @@
 //! nlevel = min(log₂ N − 7, 7) → 4th-order Butterworth band-pass of its best band → envelope
 //! spectrum (Hann) → [`crate::envelope::fault_evidence`] with its defaults (±1 % search,
 //! median floor of 100 bins each side, shaft harmonics masked, α = 0.01 Bonferroni over the
-//! families). A flagged family is a finding on that race.
+//! families). The strongest flagged family of each bearing is the finding on that race.
 
 use super::decide::Finding;
 use crate::envelope::{
@@ -50,13 +50,23 @@ pub fn bearing_findings(
         &EvidenceParams::default(),
     )?;
     let (lo, hi) = kg.best_band();
+    // One localised defect gives one family; an impulsive signal lifts the others too. The
+    // finding per bearing is its strongest flagged family (`fault_evidence` orders by
+    // evidence, best first); the others are not reported as separate faults.
+    let mut seen: Vec<String> = Vec::new();
     Ok(ev
         .into_iter()
-        .filter(|e| e.flagged)
+        .filter(|e| {
+            let first = e.flagged && !seen.contains(&e.bearing);
+            if e.flagged {
+                seen.push(e.bearing.clone());
+            }
+            first
+        })
         .map(|e| Finding {
             kind: "bearing".into(),
             what: format!(
-                "{} ({}) on bearing {}; envelope band {:.0}–{:.0} Hz (kurtogram)",
+                "{} ({}) on `{}`; envelope band {:.0}–{:.0} Hz (kurtogram)",
                 race(e.kind.name()),
                 e.kind.name(),
                 e.bearing,

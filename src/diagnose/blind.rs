@@ -175,6 +175,7 @@ pub fn discover(planner: &mut Planner, signal: &Signal) -> Result<BlindStructure
             period_order: 1.0,
             fault_order: 1.0,
             mesh_order: teeth as f64,
+            modulation_order: None,
         },
         notes,
     })

@@ -57,7 +57,7 @@ pub struct MemberFeatures {
     /// non-mesh component; a local fault repeating once per period raises it. NaN with fewer
     /// than 2 revolutions.
     pub sync_excess: f64,
-    /// log₁₀ of the Fisher p-value of the direct fault-rate harmonics k·f_fault, k = 1…10
+    /// log₁₀ of the Fisher p-value of the direct fault lines k·f_fault ± j·f_mod, k = 1…8
     /// (lines within the search tolerance of a harmonic of another member's period or of the
     /// input shaft left out), ≤ 0.
     pub fault_lines_log10_p: f64,
@@ -151,7 +151,8 @@ pub fn features_of_angle_signal(
                 (k - m.fault_order).abs() > 1e-9 * k && (k - m.period_order).abs() > 1e-9 * k
             })
             .collect();
-        f.fault_lines_log10_p = harmonic_family_log10_p(&spectrum, m.fault_order, 10, &others);
+        f.fault_lines_log10_p =
+            harmonic_family_log10_p(&spectrum, m.fault_order, m.modulation_order, 8, &others);
         out.push(f);
     }
     let mut stages: Vec<StageFeatures> = Vec::new();
@@ -252,8 +253,8 @@ fn member_features(
     })
 }
 
-/// log₁₀ of the Fisher-combined p-value of the lines k·`base`, k = 1…`kmax`, in an amplitude
-/// spectrum. Each line: the largest bin within ±max(1.5 bins, 0.2 % of k·base); its noise
+/// log₁₀ of the Fisher-combined p-value of the lines k·`base` + j·`modulation`, k = 1…`kmax`,
+/// j = −3…3 (j = 0 only without modulation), in an amplitude spectrum. Each line: the largest bin within ±max(1.5 bins, 0.2 % of k·base); its noise
 /// model is that of [`crate::sideband`] (white Gaussian noise in one periodogram:
 /// P(A > a) = 2^−(a/m)², m the median of 50 bins each side, Bonferroni over the bins searched).
 /// Lines within the search width of a multiple of any `known` rate (shaft harmonics every
@@ -262,6 +263,7 @@ fn member_features(
 pub(crate) fn harmonic_family_log10_p(
     spectrum: &Spectrum,
     base: f64,
+    modulation: Option<f64>,
     kmax: usize,
     known: &[f64],
 ) -> f64 {
@@ -270,8 +272,13 @@ pub(crate) fn harmonic_family_log10_p(
     let nyq = spectrum.frequencies.last().copied().unwrap_or(0.0);
     let mut ln_sum = 0.0;
     let mut k_used = 0usize;
-    for k in 1..=kmax {
-        let f = k as f64 * base;
+    let js: Vec<i32> = match modulation {
+        Some(_) => (-3..=3).collect(),
+        None => vec![0],
+    };
+    let lines = (1..=kmax).flat_map(|k| js.iter().map(move |&j| (k, j)));
+    for (k, j) in lines {
+        let f = k as f64 * base + j as f64 * modulation.unwrap_or(0.0);
         let tol = (1.5 * res).max(0.002 * f);
         if f + 60.0 * res > nyq || f < 60.0 * res {
             continue;

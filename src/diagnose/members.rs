@@ -11,8 +11,8 @@ use crate::Result;
 ///
 /// | member | `teeth` Z | `period_order` (averaging period) | `fault_order` (local-fault impacts, fixed frame) |
 /// |---|---|---|---|
-/// | sun | Zs | \|fs − fc\| | N·\|fs − fc\| (meets N planets per relative turn) |
-/// | planet | Zp | \|fp − fc\| (planet relative to its carrier) | 2·\|fp − fc\| (one tooth meets sun and ring) |
+/// | sun | Zs | \|fs − fc\| | \|fs\|: the cracked tooth passes a fixed sensor once per absolute turn (sidebands fm ± n·fs, DIGEST §1; McFadden & Smith 1985), lines at k·fs ± j·fc |
+/// | planet | Zp | \|fp − fc\| (planet relative to its carrier) | 2·\|fp − fc\| (one tooth meets sun and ring), lines ± j·fc |
 /// | ring | Zr | \|fr − fc\| | N·\|fr − fc\| |
 /// | pinion, gear | Z | shaft rate f | f |
 ///
@@ -32,6 +32,10 @@ pub struct GearMember {
     pub fault_order: f64,
     /// Mesh frequency of the stage, orders of the input shaft.
     pub mesh_order: f64,
+    /// Amplitude modulation of a fault's lines seen by a fixed sensor, orders (the carrier
+    /// rate for sun and planet faults, which the planet-pass window modulates: lines at
+    /// k·fault ± j·fc; `None` otherwise).
+    pub modulation_order: Option<f64>,
 }
 
 impl GearMember {
@@ -77,6 +81,7 @@ pub fn gear_members(g: &Gearbox) -> Result<Vec<GearMember>> {
                         period_order: f,
                         fault_order: f,
                         mesh_order: p.mesh_hz,
+                        modulation_order: None,
                     });
                 }
             }
@@ -85,7 +90,8 @@ pub fn gear_members(g: &Gearbox) -> Result<Vec<GearMember>> {
                 let n = p.planets as f64;
                 let sun_rel = (p.sun_hz - p.carrier_hz).abs();
                 let ring_rel = (p.ring_hz - p.carrier_hz).abs();
-                let mut push = |member: &str, rel: f64, fault: f64| {
+                let fc = p.carrier_hz.abs();
+                let mut push = |member: &str, rel: f64, fault: f64, modulated: bool| {
                     if rel > 0.0 && rel.is_finite() {
                         out.push(GearMember {
                             stage,
@@ -94,15 +100,16 @@ pub fn gear_members(g: &Gearbox) -> Result<Vec<GearMember>> {
                             period_order: rel,
                             fault_order: fault,
                             mesh_order: p.mesh_hz,
+                            modulation_order: (modulated && fc > 0.0).then_some(fc),
                         });
                     }
                 };
-                push("sun", sun_rel, n * sun_rel);
+                push("sun", sun_rel, p.sun_hz.abs(), true);
                 if p.planet_rows.len() == 1 {
                     let rel = p.planet_rows[0].relative_hz.abs();
-                    push("planet", rel, 2.0 * rel);
+                    push("planet", rel, 2.0 * rel, true);
                 }
-                push("ring", ring_rel, n * ring_rel);
+                push("ring", ring_rel, n * ring_rel, false);
             }
         }
     }

@@ -124,6 +124,7 @@ pub fn setup(
                         period_order: 1.0,
                         fault_order: 1.0,
                         mesh_order: z as f64,
+                        modulation_order: None,
                     };
                     (
                         b,
