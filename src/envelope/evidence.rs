@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::fault_bands::{FaultFamily, FaultKind};
 use crate::gearbox::Kinematics;
-use crate::spectral::{find_peaks, Spectrum};
+use crate::spectral::{find_peaks, Peak, Spectrum};
 
 /// The rotation frequencies (Hz, positive) of every shaft of `k`: the lines whose harmonics
 /// [`fault_evidence`] masks.
@@ -161,6 +161,19 @@ pub fn line_evidence(
     floor_bins: usize,
     mask: Option<&[bool]>,
 ) -> Option<LineEvidence> {
+    line_evidence_peak(spectrum, label, expected_hz, tol_hz, floor_bins, mask).map(|(e, _)| e)
+}
+
+/// [`line_evidence`] and the refined [`Peak`] of its strongest bin when that bin is a local
+/// maximum (the peak behind `found_hz`), so callers need not refit it.
+pub(crate) fn line_evidence_peak(
+    spectrum: &Spectrum,
+    label: &str,
+    expected_hz: f64,
+    tol_hz: f64,
+    floor_bins: usize,
+    mask: Option<&[bool]>,
+) -> Option<(LineEvidence, Option<Peak>)> {
     let free = |k: usize| mask.is_none_or(|m| !m.get(k).copied().unwrap_or(false));
     let len = spectrum.len();
     if len < 3 || !(expected_hz.is_finite() && tol_hz >= 0.0) {
@@ -187,12 +200,15 @@ pub fn line_evidence(
     if floor.len() < 10 {
         return None;
     }
-    floor.sort_by(|x, y| x.total_cmp(y));
+    // Median by selection (O(m)): the upper middle element, and for even m the largest of
+    // the lower half.
     let m = floor.len();
+    let (lower, &mut upper, _) = floor.select_nth_unstable_by(m / 2, |x, y| x.total_cmp(y));
     let median = if m % 2 == 1 {
-        floor[m / 2]
+        upper
     } else {
-        0.5 * (floor[m / 2 - 1] + floor[m / 2])
+        let below = lower.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        0.5 * (below + upper)
     };
     let searched = (a..b).filter(|&k| free(k)).count();
     if searched == 0 {
@@ -208,21 +224,22 @@ pub fn line_evidence(
                 best
             }
         });
-    let found_hz = find_peaks(
+    let peak = find_peaks(
         spectrum,
         1,
         Some((spectrum.frequencies[a], spectrum.frequencies[b - 1])),
     )
     .first()
     .filter(|p| p.bin == kmax)
-    .map_or(spectrum.frequencies[kmax], |p| p.frequency);
+    .copied();
+    let found_hz = peak.map_or(spectrum.frequencies[kmax], |p| p.frequency);
     let ratio = if median > 0.0 {
         amp / median
     } else {
         f64::INFINITY
     };
     let ln_p1 = -std::f64::consts::LN_2 * ratio * ratio;
-    Some(LineEvidence {
+    let e = LineEvidence {
         label: label.to_string(),
         expected_hz,
         found_hz,
@@ -231,7 +248,8 @@ pub fn line_evidence(
         ratio,
         bins: searched,
         ln_p: ln_max_of_n(ln_p1, searched).min(0.0),
-    })
+    };
+    Some((e, peak))
 }
 
 /// A per-bin mask of `spectrum` around known lines (and their harmonics up to the end of the

@@ -67,11 +67,13 @@ pub(crate) fn quadrature(planner: &mut Planner, x: &[f64]) -> Result<Vec<f64>> {
     let fwd = planner.forward(n);
     let inv = planner.inverse(n);
     let mut buf = x.to_vec();
-    let mut spec = fwd.make_output_vec();
-    let mut scratch =
-        vec![Complex::new(0.0, 0.0); fwd.get_scratch_len().max(inv.get_scratch_len())];
-    fwd.process_with_scratch(&mut buf, &mut spec, &mut scratch)
-        .map_err(|e| Error::Internal(format!("real FFT: {e}")))?;
+    let mut spec = planner.complex_buffer(n / 2 + 1);
+    let mut scratch = planner.complex_buffer(fwd.get_scratch_len().max(inv.get_scratch_len()));
+    if let Err(e) = fwd.process_with_scratch(&mut buf, &mut spec, &mut scratch) {
+        planner.recycle_complex(spec);
+        planner.recycle_complex(scratch);
+        return Err(Error::Internal(format!("real FFT: {e}")));
+    }
     // Im z = IFFT(h·X) − x has spectrum (h[k] − 1)·X[k] / j over the full circle, i.e.
     // −j·X[k] for 0 < k < N/2 (and its conjugate image), 0 at DC and Nyquist.
     let scale = 1.0 / n as f64;
@@ -83,8 +85,10 @@ pub(crate) fn quadrature(planner: &mut Planner, x: &[f64]) -> Result<Vec<f64>> {
             *c = Complex::new(c.im * scale, -c.re * scale);
         }
     }
-    inv.process_with_scratch(&mut spec, &mut buf, &mut scratch)
-        .map_err(|e| Error::Internal(format!("inverse real FFT: {e}")))?;
+    let done = inv.process_with_scratch(&mut spec, &mut buf, &mut scratch);
+    planner.recycle_complex(spec);
+    planner.recycle_complex(scratch);
+    done.map_err(|e| Error::Internal(format!("inverse real FFT: {e}")))?;
     Ok(buf)
 }
 

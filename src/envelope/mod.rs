@@ -17,7 +17,7 @@ mod hilbert;
 mod kurtogram;
 mod spectrum;
 
-pub(crate) use evidence::ln_chi2_sf_even;
+pub(crate) use evidence::{line_evidence_peak, ln_chi2_sf_even};
 pub use evidence::{
     fault_evidence, line_evidence, line_mask, shaft_rates, EvidenceParams, FaultEvidence,
     LineEvidence,

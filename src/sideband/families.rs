@@ -3,7 +3,7 @@
 use serde::Serialize;
 
 use super::planetary_lines::PlanetaryLineModel;
-use crate::envelope::{line_evidence, ln_chi2_sf_even};
+use crate::envelope::{line_evidence_peak, ln_chi2_sf_even};
 use crate::gearbox::{Kinematics, StageKinematics};
 use crate::spectral::{find_peaks, Spectrum};
 use crate::{Error, Result};
@@ -17,16 +17,21 @@ pub(crate) struct Measured {
     pub ln_p: f64,
 }
 
-/// The strongest bin within `±tol` of `f` ([`line_evidence`]: median floor of `floor_bins`
+/// The strongest bin within `±tol` of `f` ([`line_evidence`](crate::envelope::line_evidence): median floor of `floor_bins`
 /// bins each side, Rayleigh p-value), its amplitude corrected for scalloping by
 /// [`find_peaks`] when that bin is a local maximum.
 pub(crate) fn measure_line(s: &Spectrum, f: f64, tol: f64, floor_bins: usize) -> Option<Measured> {
-    let e = line_evidence(s, "", f, tol, floor_bins, None)?;
+    let (e, peak) = line_evidence_peak(s, "", f, tol, floor_bins, None)?;
     let r = s.resolution;
-    let amplitude = find_peaks(s, 1, Some((e.found_hz - r, e.found_hz + r)))
-        .first()
-        .filter(|p| (p.frequency - e.found_hz).abs() <= r && p.raw >= e.amplitude * 0.999)
-        .map_or(e.amplitude, |p| p.amplitude);
+    // When the strongest bin is a local maximum, it is the only one within ±1 bin of its
+    // refined frequency, so the search below would refit the same peak: reuse it.
+    let amplitude = match peak {
+        Some(p) => p.amplitude,
+        None => find_peaks(s, 1, Some((e.found_hz - r, e.found_hz + r)))
+            .first()
+            .filter(|p| (p.frequency - e.found_hz).abs() <= r && p.raw >= e.amplitude * 0.999)
+            .map_or(e.amplitude, |p| p.amplitude),
+    };
     Some(Measured {
         found_hz: e.found_hz,
         amplitude,
@@ -217,7 +222,8 @@ the median of the floor bins; p = 1 − (1 − 2^{−(A/m)²})^{#bins searched}"
 /// With `model`, each line is classified by its nominal frequency: k = round((f − l·fm)/|fc|),
 /// expected iff f lies within half a bin of l·fm + k·|fc| and N | (l·Zr + k)
 /// ([`PlanetaryLineModel`]). Works on any amplitude spectrum, time (Hz) or order axis (pass
-/// `mesh_hz` and spacings in orders). Noise model and floor: [`line_evidence`].
+/// `mesh_hz` and spacings in orders). Noise model and floor:
+/// [`line_evidence`](crate::envelope::line_evidence).
 ///
 /// # Errors
 /// [`Error::InvalidParameter`](crate::Error) naming `mesh_hz`, `families` (a non-positive

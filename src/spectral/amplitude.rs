@@ -1,13 +1,12 @@
 //! Single-segment spectra: [`amplitude_spectrum`] (tone amplitudes) and [`periodogram`]
 //! (scipy.signal.periodogram).
 
-use realfft::num_complex::Complex;
 use serde::{Deserialize, Serialize};
 
 use super::detrend::Detrend;
 use super::plan::Planner;
 use super::spectrum::{Spectrum, SpectrumKind};
-use super::welch::{enbw_hz, one_sided_factor, welch_with, Average, Scaling, WelchParams};
+use super::welch::{one_sided_factor, welch_with, Average, Scaling, WelchParams};
 use super::window::Window;
 use crate::signal::{check_finite, check_fs};
 use crate::{Error, Result};
@@ -82,24 +81,35 @@ pub fn amplitude_spectrum_with(
     check_finite("x", x)?;
     let w = planner.window(window, n);
     let fft = planner.forward(n);
-    let mut input: Vec<f64> = x.iter().zip(w.iter()).map(|(v, w)| v * w).collect();
-    let mut out = vec![Complex::new(0.0, 0.0); n / 2 + 1];
-    let mut scratch = fft.make_scratch_vec();
-    fft.process_with_scratch(&mut input, &mut out, &mut scratch)
-        .map_err(|e| Error::Internal(format!("real FFT: {e}")))?;
-    let sum_w: f64 = w.iter().sum();
+    // One pass: windowed copy, Σw and Σw² (for the coherent gain and the ENBW).
+    let mut input = planner.real_buffer(n);
+    let (mut sum_w, mut sum_w2) = (0.0, 0.0);
+    for ((d, v), w) in input.iter_mut().zip(x).zip(w.iter()) {
+        *d = v * w;
+        sum_w += w;
+        sum_w2 += w * w;
+    }
+    let mut out = planner.complex_buffer(n / 2 + 1);
+    let mut scratch = planner.complex_buffer(fft.get_scratch_len());
+    let done = fft.process_with_scratch(&mut input, &mut out, &mut scratch);
+    planner.recycle_real(input);
+    planner.recycle_complex(scratch);
+    done.map_err(|e| Error::Internal(format!("real FFT: {e}")))?;
     let values = out
         .iter()
         .enumerate()
         .map(|(k, z)| {
             let c = one_sided_factor(k, n);
-            let a = c * z.norm() / sum_w;
+            // √(re² + im²) rather than `norm` (libm hypot, several times slower); the square
+            // overflows only for bins above ~1e154, i.e. samples far beyond any sensor range.
+            let a = c * (z.re * z.re + z.im * z.im).sqrt() / sum_w;
             match scaling {
                 AmplitudeScaling::Rms if c == 2.0 => a / std::f64::consts::SQRT_2,
                 _ => a,
             }
         })
         .collect::<Vec<_>>();
+    planner.recycle_complex(out);
     Ok(Spectrum {
         frequencies: (0..values.len())
             .map(|k| k as f64 * fs / n as f64)
@@ -111,7 +121,7 @@ pub fn amplitude_spectrum_with(
         },
         window,
         resolution: fs / n as f64,
-        enbw_hz: enbw_hz(&w, fs),
+        enbw_hz: fs * sum_w2 / (sum_w * sum_w),
         fs,
         nperseg: n,
     })

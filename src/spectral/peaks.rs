@@ -69,19 +69,23 @@ pub fn find_peaks(spectrum: &Spectrum, n: usize, band: Option<(f64, f64)>) -> Ve
         spectrum.kind,
         SpectrumKind::Psd | SpectrumKind::PowerSpectrum
     );
-    let mag: Vec<f64> = if power {
-        spectrum.values.iter().map(|v| v.max(0.0).sqrt()).collect()
-    } else {
-        spectrum.values.clone()
+    // Magnitudes are read on demand: a narrow band of a long spectrum touches only its bins.
+    let values = &spectrum.values;
+    let mag = |k: usize| -> f64 {
+        if power {
+            values[k].max(0.0).sqrt()
+        } else {
+            values[k]
+        }
     };
     let (a, b) = match band {
         Some((lo, hi)) => spectrum.band_indices(lo, hi),
         None => (0, len),
     };
     let mut maxima: Vec<usize> = (a..b)
-        .filter(|&k| (k == 0 || mag[k] > mag[k - 1]) && (k + 1 == len || mag[k] >= mag[k + 1]))
+        .filter(|&k| (k == 0 || mag(k) > mag(k - 1)) && (k + 1 == len || mag(k) >= mag(k + 1)))
         .collect();
-    maxima.sort_by(|&i, &j| mag[j].total_cmp(&mag[i]).then(i.cmp(&j)));
+    maxima.sort_by(|&i, &j| mag(j).total_cmp(&mag(i)).then(i.cmp(&j)));
 
     let scale = bins_per_window_bin(spectrum);
     let exclusion = spectrum.window.main_lobe_half_width() as f64 * scale;
@@ -103,9 +107,9 @@ pub fn find_peaks(spectrum: &Spectrum, n: usize, band: Option<(f64, f64)>) -> Ve
         .map(|k| {
             let (delta, amp) = if spectrum.kind == SpectrumKind::Coherence || k == 0 || k + 1 == len
             {
-                (0.0, mag[k])
+                (0.0, mag(k))
             } else {
-                refine(spectrum, [mag[k - 1], mag[k], mag[k + 1]], scale)
+                refine(spectrum, [mag(k - 1), mag(k), mag(k + 1)], scale)
             };
             let amplitude = match spectrum.kind {
                 SpectrumKind::PowerSpectrum => amp * amp,
@@ -151,16 +155,21 @@ fn refine(spectrum: &Spectrum, m: [f64; 3], scale: f64) -> (f64, f64) {
     // Coarse grid, then golden-section search in the bracket around the best grid point.
     const GRID: usize = 64;
     let step = 1.0 / GRID as f64;
+    // One fit per grid point (a comparator calling `fit` would evaluate each point twice).
     let best = (0..=GRID)
-        .map(|i| -0.5 + i as f64 * step)
-        .min_by(|&p, &q| fit(p).0.total_cmp(&fit(q).0))
-        .unwrap_or(0.0);
+        .map(|i| {
+            let d = -0.5 + i as f64 * step;
+            (fit(d).0, d)
+        })
+        .min_by(|p, q| p.0.total_cmp(&q.0))
+        .map_or(0.0, |p| p.1);
     let (mut lo, mut hi) = ((best - step).max(-0.5), (best + step).min(0.5));
     let g = (5f64.sqrt() - 1.0) / 2.0;
     let mut c = hi - g * (hi - lo);
     let mut d = lo + g * (hi - lo);
     let (mut fc, mut fd) = (fit(c).0, fit(d).0);
-    for _ in 0..80 {
+    // 60 steps shrink the 2/64-wide bracket by 0.618^60 ≈ 3e-13, to ~1e-14 bin.
+    for _ in 0..60 {
         if fc < fd {
             hi = d;
             d = c;

@@ -4,6 +4,7 @@ use std::collections::HashMap;
 use std::fmt;
 use std::sync::Arc;
 
+use realfft::num_complex::Complex;
 use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 use rustfft::{Fft, FftPlanner};
 
@@ -33,7 +34,12 @@ pub struct Planner {
     complex: FftPlanner<f64>,
     windows: HashMap<(Window, usize), Arc<[f64]>>,
     threads: usize,
+    real_pool: Vec<Vec<f64>>,
+    complex_pool: Vec<Vec<Complex<f64>>>,
 }
+
+/// Work buffers kept per kind: a large transform needs at most three at once.
+const POOL_MAX: usize = 3;
 
 impl Default for Planner {
     fn default() -> Self {
@@ -69,6 +75,8 @@ impl Planner {
             complex: FftPlanner::new(),
             windows: HashMap::new(),
             threads: threads.max(1),
+            real_pool: Vec::new(),
+            complex_pool: Vec::new(),
         }
     }
 
@@ -99,6 +107,36 @@ impl Planner {
         self.complex.plan_fft_inverse(n)
     }
 
+    /// A zeroed real work buffer of length `n`, reusing one returned by
+    /// [`Planner::recycle_real`] when possible. Large fresh allocations are mapped from the
+    /// OS and page-faulted on first touch on every call (about as costly as a long FFT's
+    /// arithmetic); reusing them avoids that. The planner keeps at most three buffers of
+    /// each kind between calls.
+    pub(crate) fn real_buffer(&mut self, n: usize) -> Vec<f64> {
+        let mut v = take(&mut self.real_pool, n);
+        v.clear();
+        v.resize(n, 0.0);
+        v
+    }
+
+    /// A zeroed complex work buffer of length `n` (see [`Planner::real_buffer`]).
+    pub(crate) fn complex_buffer(&mut self, n: usize) -> Vec<Complex<f64>> {
+        let mut v = take(&mut self.complex_pool, n);
+        v.clear();
+        v.resize(n, Complex::new(0.0, 0.0));
+        v
+    }
+
+    /// Returns a real work buffer for reuse.
+    pub(crate) fn recycle_real(&mut self, v: Vec<f64>) {
+        give(&mut self.real_pool, v);
+    }
+
+    /// Returns a complex work buffer for reuse.
+    pub(crate) fn recycle_complex(&mut self, v: Vec<Complex<f64>>) {
+        give(&mut self.complex_pool, v);
+    }
+
     /// The periodic coefficients of `window` with length `n` ([`Window::coefficients`]),
     /// computed once per `(window, n)`.
     pub fn window(&mut self, window: Window, n: usize) -> Arc<[f64]> {
@@ -106,5 +144,30 @@ impl Planner {
             .entry((window, n))
             .or_insert_with(|| window.coefficients(n).into())
             .clone()
+    }
+}
+
+/// The smallest pooled buffer with capacity ≥ `n`, else the largest (to be grown), else new.
+fn take<T>(pool: &mut Vec<Vec<T>>, n: usize) -> Vec<T> {
+    let best = (0..pool.len())
+        .filter(|&i| pool[i].capacity() >= n)
+        .min_by_key(|&i| pool[i].capacity())
+        .or_else(|| (0..pool.len()).max_by_key(|&i| pool[i].capacity()));
+    match best {
+        Some(i) => pool.swap_remove(i),
+        None => Vec::new(),
+    }
+}
+
+/// Keeps `v` in the pool, dropping the smallest buffer when the pool is full.
+fn give<T>(pool: &mut Vec<Vec<T>>, v: Vec<T>) {
+    if v.capacity() == 0 {
+        return;
+    }
+    pool.push(v);
+    if pool.len() > POOL_MAX {
+        if let Some(i) = (0..pool.len()).min_by_key(|&i| pool[i].capacity()) {
+            pool.swap_remove(i);
+        }
     }
 }

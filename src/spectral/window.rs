@@ -228,10 +228,28 @@ impl Window {
     /// ```
     pub fn kernel(&self, nu: f64) -> f64 {
         let a = self.cosine_terms();
-        let mut s = a[0] * sinc(nu);
+        // One sine for all terms: with m = round(ν) and r = ν − m (exact), sin π(ν ∓ k) =
+        // (−1)^(m∓k) sin πr, so sinc(ν ∓ k) = (−1)^(m+k) sin(πr) / (π(ν ∓ k)). Arguments within
+        // 1e-8 of zero use the series of [`sinc`].
+        if !nu.is_finite() {
+            return f64::NAN;
+        }
+        let m = nu.round();
+        let sr = (PI * (nu - m)).sin();
+        let sm = if (m as i64).rem_euclid(2) == 0 { sr } else { -sr };
+        let term = |x: f64, odd: bool| -> f64 {
+            if x.abs() < 1e-8 {
+                sinc(x)
+            } else {
+                let s = if odd { -sm } else { sm };
+                s / (PI * x)
+            }
+        };
+        let mut s = a[0] * term(nu, false);
         for (k, ak) in a.iter().enumerate().skip(1) {
+            let odd = k % 2 == 1;
             let k = k as f64;
-            s += ak * 0.5 * (sinc(nu - k) + sinc(nu + k));
+            s += ak * 0.5 * (term(nu - k, odd) + term(nu + k, odd));
         }
         s / a[0]
     }
@@ -311,6 +329,30 @@ mod tests {
         }
         assert_eq!(Window::Hann.coefficients(1), vec![1.0]);
         assert!(Window::Hann.coefficients(0).is_empty());
+    }
+
+    #[test]
+    fn kernel_matches_the_direct_sum_of_sincs() {
+        // Independent computation: the defining formula, one sine per sinc term.
+        let direct = |w: &Window, nu: f64| {
+            let a = w.cosine_terms();
+            let mut s = a[0] * sinc(nu);
+            for (k, ak) in a.iter().enumerate().skip(1) {
+                s += ak * 0.5 * (sinc(nu - k as f64) + sinc(nu + k as f64));
+            }
+            s / a[0]
+        };
+        for w in Window::ALL {
+            for i in -2000..=2000 {
+                let nu = i as f64 * 0.00731 + 1e-9 * (i % 3) as f64;
+                let (got, want) = (w.kernel(nu), direct(&w, nu));
+                assert!((got - want).abs() < 1e-13, "{w} at {nu}: {got} vs {want}");
+            }
+            for nu in [0.0, 1.0, -2.0, 3.0 + 1e-9, 4.5, -0.5, 1e-12] {
+                assert!((w.kernel(nu) - direct(&w, nu)).abs() < 1e-13, "{w} at {nu}");
+            }
+            assert!(w.kernel(f64::NAN).is_nan());
+        }
     }
 
     #[test]

@@ -1,0 +1,100 @@
+//! Sideband-family benchmark (criterion), the issue-5 workload: 3 000 000 samples at
+//! 51.2 kHz of a `xiao2020` planetary stage at 1000 r/min (mesh 334.680 Hz amplitude-modulated
+//! at the carrier rate, plus a sun-fault modulation, plus pseudo-noise); Hann peak-amplitude
+//! spectrum of the whole record, then [`sideband_families`] over 3 mesh harmonics, every family
+//! of [`families_for_stage`] and n = 1…6 each side (the defaults). Input generation and the
+//! kinematics happen outside `iter`; the planner is warmed once (plans and window cached).
+//!
+//! ```text
+//! cargo bench --bench sideband -- --sample-size 10
+//! python3 tools/bench_scipy_sideband.py      # the same work in numpy/scipy, for the ratio
+//! ```
+
+use std::f64::consts::PI;
+use std::hint::black_box;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use gearscope::gearbox::{preset, Kinematics};
+use gearscope::sideband::{families_for_stage, sideband_families, SidebandParams};
+use gearscope::spectral::{amplitude_spectrum_with, AmplitudeScaling, Planner, Window};
+
+const N: usize = 3_000_000;
+const FS: f64 = 51_200.0;
+
+/// Deterministic test signal: (1 + 0.3 cos 2π fc t + 0.1 cos 2π f_sf t) · cos 2π fm t
+/// + 0.5 cos 2π·2fm t + uniform pseudo-noise in [−0.5, 0.5) (xorshift64*, fixed seed).
+fn signal(fm: f64, fc: f64, fsf: f64) -> Vec<f64> {
+    let mut s = 0x5eedu64;
+    (0..N)
+        .map(|i| {
+            let t = i as f64 / FS;
+            s ^= s >> 12;
+            s ^= s << 25;
+            s ^= s >> 27;
+            let r = (s.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64;
+            (1.0 + 0.3 * (2.0 * PI * fc * t).cos() + 0.1 * (2.0 * PI * fsf * t).cos())
+                * (2.0 * PI * fm * t).cos()
+                + 0.5 * (2.0 * PI * 2.0 * fm * t).cos()
+                + (r - 0.5)
+        })
+        .collect()
+}
+
+fn bench_sideband(c: &mut Criterion) {
+    let k = Kinematics::compute(&preset("xiao2020").unwrap(), 1000.0 / 60.0).unwrap();
+    let (fm, fams, model) = families_for_stage(&k, 0).unwrap();
+    let fc = fams.iter().find(|f| f.name == "carrier").unwrap().spacing_hz;
+    let fsf = fams.iter().find(|f| f.name == "sun-fault").unwrap().spacing_hz;
+    let x = signal(fm, fc, fsf);
+    let params = SidebandParams::default();
+    let mut planner = Planner::new();
+    let s = amplitude_spectrum_with(&mut planner, &x, FS, Window::Hann, AmplitudeScaling::Peak)
+        .unwrap();
+    let mut g = c.benchmark_group("sideband");
+    g.sample_size(10);
+    g.bench_function("spectrum + families 3e6 (xiao2020, 3 harmonics, n=6)", |b| {
+        b.iter(|| {
+            let s = amplitude_spectrum_with(
+                &mut planner,
+                black_box(&x),
+                FS,
+                Window::Hann,
+                AmplitudeScaling::Peak,
+            )
+            .unwrap();
+            sideband_families(&s, fm, &fams, model.as_ref(), &params).unwrap()
+        })
+    });
+    g.bench_function("amplitude spectrum 3e6 hann", |b| {
+        b.iter(|| {
+            amplitude_spectrum_with(
+                &mut planner,
+                black_box(&x),
+                FS,
+                Window::Hann,
+                AmplitudeScaling::Peak,
+            )
+            .unwrap()
+        })
+    });
+    g.bench_function("families only (3 harmonics, n=6)", |b| {
+        b.iter(|| sideband_families(black_box(&s), fm, &fams, model.as_ref(), &params).unwrap())
+    });
+    for n in [N, 3 << 20] {
+        let fft = planner.forward(n);
+        let mut input = x[..n.min(N)].to_vec();
+        input.resize(n, 0.0);
+        let mut out = fft.make_output_vec();
+        let mut scratch = fft.make_scratch_vec();
+        g.bench_function(format!("rfft {n}"), |b| {
+            b.iter(|| {
+                fft.process_with_scratch(&mut input, &mut out, &mut scratch)
+                    .unwrap()
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench_sideband);
+criterion_main!(benches);
