@@ -1,6 +1,7 @@
 //! Envelope-pipeline benchmarks (criterion): 4th-order Butterworth band-pass (designed
 //! outside the timing), zero-phase sosfiltfilt, Hilbert envelope, Hann envelope spectrum on
-//! 2^22 samples; and the stages alone.
+//! 2^22 samples; the same up to 1 kHz only by baseband demodulation
+//! ([`envelope_spectrum_to_with`]); and the stages alone.
 //!
 //! ```text
 //! cargo bench --bench envelope -- --sample-size 10
@@ -10,7 +11,9 @@
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use gearscope::envelope::{envelope_spectrum_with, envelope_with, EnvelopeParams};
+use gearscope::envelope::{
+    envelope_spectrum_to_with, envelope_spectrum_with, envelope_with, EnvelopeParams,
+};
 use gearscope::filter::{butter, sosfiltfilt, BType};
 use gearscope::random::Rng;
 use gearscope::spectral::{amplitude_spectrum_with, AmplitudeScaling, Planner, Window};
@@ -33,6 +36,16 @@ fn bench_envelope(c: &mut Criterion) {
     g.bench_function(
         "pipeline 2^22 (bandpass 4, sosfiltfilt, hilbert, spectrum)",
         |b| b.iter(|| envelope_spectrum_with(&mut planner, black_box(&x), FS, &params).unwrap()),
+    );
+    envelope_spectrum_to_with(&mut planner, &x, FS, &params, 1000.0).unwrap();
+    g.bench_function(
+        "pipeline to 1 kHz 2^22 (bandpass 4, sosfiltfilt, baseband hilbert, spectrum)",
+        |b| {
+            b.iter(|| {
+                envelope_spectrum_to_with(&mut planner, black_box(&x), FS, &params, 1000.0)
+                    .unwrap()
+            })
+        },
     );
     let sos = butter(4, &[2000.0, 6000.0], BType::Bandpass, FS).unwrap();
     g.bench_function("sosfiltfilt 2^22, 4 sections", |b| {

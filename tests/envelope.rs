@@ -275,3 +275,54 @@ fn cwru_ball_fault_reported() {
     let (_, ev, _) = analyse("B007_0.mat", "X118_DE_time", 12_000.0);
     assert_eq!(ev.len(), 4);
 }
+
+#[test]
+fn baseband_envelope_spectrum_matches_theory_and_the_full_rate_spectrum() {
+    // Bearing-like: 4 kHz carrier AM at 87 Hz (depth 0.3) and 2·87 Hz (0.1), plus white noise
+    // and a strong out-of-band 300 Hz tone, 2^18 samples at 48 kHz, band 3–5 kHz.
+    let (fs, n) = (48_000.0, 1usize << 18);
+    let mut rng = Rng::new(77);
+    let x: Vec<f64> = (0..n)
+        .map(|i| {
+            let t = i as f64 / fs;
+            (1.0 + 0.3 * (2.0 * PI * 87.0 * t).cos() + 0.1 * (2.0 * PI * 174.0 * t).cos())
+                * (2.0 * PI * 4000.0 * t).cos()
+                + 5.0 * (2.0 * PI * 300.0 * t).sin()
+                + 0.2 * rng.normal()
+        })
+        .collect();
+    let p = EnvelopeParams {
+        band: Some((3000.0, 5000.0)),
+        ..Default::default()
+    };
+    let full = envelope_spectrum(&x, fs, &p).unwrap();
+    let max_hz = 1000.0;
+    let d = envelope_spectrum_to(&x, fs, &p, max_hz).unwrap();
+    assert!(d.nperseg < n / 4, "decimated: M = {}", d.nperseg);
+    assert!((d.resolution - fs / n as f64).abs() < 1e-12);
+    let last = *d.frequencies.last().unwrap();
+    assert!(last <= max_hz && last > max_hz - 2.0 * d.resolution);
+    // Theory: the AM lines read their depths (noise adds a few 1e-3 at this SNR).
+    assert!((d.value_at(87.0).unwrap() - 0.3).abs() < 5e-3);
+    assert!((d.value_at(174.0).unwrap() - 0.1).abs() < 5e-3);
+    // Bin for bin against the full-rate pipeline (scipy-validated): same frequencies, values
+    // within 1 % of the largest line.
+    for (k, (&f, &v)) in d.frequencies.iter().zip(&d.values).enumerate() {
+        assert!((f - full.frequencies[k]).abs() < 1e-6);
+        assert!(
+            (v - full.values[k]).abs() < 3e-3,
+            "bin {k} ({f} Hz): {v} vs {}",
+            full.values[k]
+        );
+    }
+    // Bad input: typed errors naming the parameter.
+    for bad in [0.0, -1.0, f64::NAN] {
+        let e = envelope_spectrum_to(&x, fs, &p, bad).unwrap_err();
+        assert!(e.to_string().contains("max_hz"), "{e}");
+    }
+    // No band (or a wide one): the full-rate spectrum truncated, exactly.
+    let q = EnvelopeParams { band: None, ..p };
+    let t = envelope_spectrum_to(&x[..4096], fs, &q, 500.0).unwrap();
+    let f = envelope_spectrum(&x[..4096], fs, &q).unwrap();
+    assert_eq!(t.values[..], f.values[..t.len()]);
+}

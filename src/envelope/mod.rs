@@ -7,16 +7,19 @@
 //! |---|---|
 //! | `hilbert.rs` | [`hilbert`] (scipy.signal.hilbert), [`envelope`] |
 //! | `spectrum.rs` | [`EnvelopeParams`], [`band_limit`], [`envelope_spectrum`] |
+//! | `baseband.rs` | [`envelope_spectrum_to`]: the envelope spectrum up to `max_hz` from a decimated baseband analytic signal |
 //! | `fault_bands.rs` | [`FaultKind`], [`FaultFamily`], [`bearing_fault_families`] |
 //! | `evidence.rs` | [`EvidenceParams`], [`line_evidence`] (reusable for any line family), [`line_mask`], [`shaft_rates`], [`fault_evidence`] |
 //! | `kurtogram.rs` | [`fast_kurtogram`], [`Kurtogram`] (Antoni 2007) |
 
+mod baseband;
 mod evidence;
 mod fault_bands;
 mod hilbert;
 mod kurtogram;
 mod spectrum;
 
+pub use baseband::{envelope_spectrum_to, envelope_spectrum_to_with};
 pub(crate) use evidence::{line_evidence_peak, ln_chi2_sf_even};
 pub use evidence::{
     fault_evidence, line_evidence, line_mask, shaft_rates, EvidenceParams, FaultEvidence,

@@ -50,6 +50,7 @@ mod tach;
 mod tachless;
 
 pub use angle::ShaftAngle;
+pub(crate) use resample::next_fast_len;
 pub use resample::{
     resample_to_angle, resample_to_angle_with, AngleSignal, Interpolation, ResampleOptions,
 };
