@@ -42,8 +42,7 @@ fn bench_envelope(c: &mut Criterion) {
         "pipeline to 1 kHz 2^22 (bandpass 4, sosfiltfilt, baseband hilbert, spectrum)",
         |b| {
             b.iter(|| {
-                envelope_spectrum_to_with(&mut planner, black_box(&x), FS, &params, 1000.0)
-                    .unwrap()
+                envelope_spectrum_to_with(&mut planner, black_box(&x), FS, &params, 1000.0).unwrap()
             })
         },
     );

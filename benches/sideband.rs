@@ -43,8 +43,16 @@ fn signal(fm: f64, fc: f64, fsf: f64) -> Vec<f64> {
 fn bench_sideband(c: &mut Criterion) {
     let k = Kinematics::compute(&preset("xiao2020").unwrap(), 1000.0 / 60.0).unwrap();
     let (fm, fams, model) = families_for_stage(&k, 0).unwrap();
-    let fc = fams.iter().find(|f| f.name == "carrier").unwrap().spacing_hz;
-    let fsf = fams.iter().find(|f| f.name == "sun-fault").unwrap().spacing_hz;
+    let fc = fams
+        .iter()
+        .find(|f| f.name == "carrier")
+        .unwrap()
+        .spacing_hz;
+    let fsf = fams
+        .iter()
+        .find(|f| f.name == "sun-fault")
+        .unwrap()
+        .spacing_hz;
     let x = signal(fm, fc, fsf);
     let params = SidebandParams::default();
     let mut planner = Planner::new();
@@ -52,19 +60,22 @@ fn bench_sideband(c: &mut Criterion) {
         .unwrap();
     let mut g = c.benchmark_group("sideband");
     g.sample_size(10);
-    g.bench_function("spectrum + families 3e6 (xiao2020, 3 harmonics, n=6)", |b| {
-        b.iter(|| {
-            let s = amplitude_spectrum_with(
-                &mut planner,
-                black_box(&x),
-                FS,
-                Window::Hann,
-                AmplitudeScaling::Peak,
-            )
-            .unwrap();
-            sideband_families(&s, fm, &fams, model.as_ref(), &params).unwrap()
-        })
-    });
+    g.bench_function(
+        "spectrum + families 3e6 (xiao2020, 3 harmonics, n=6)",
+        |b| {
+            b.iter(|| {
+                let s = amplitude_spectrum_with(
+                    &mut planner,
+                    black_box(&x),
+                    FS,
+                    Window::Hann,
+                    AmplitudeScaling::Peak,
+                )
+                .unwrap();
+                sideband_families(&s, fm, &fams, model.as_ref(), &params).unwrap()
+            })
+        },
+    );
     g.bench_function("amplitude spectrum 3e6 hann", |b| {
         b.iter(|| {
             amplitude_spectrum_with(

@@ -289,3 +289,73 @@ fn cwru_spectrum_shows_the_shaft_line() {
     assert!((found - 29.95).abs() < 0.1, "{shaft}");
     assert!(shaft["snr_db"].as_f64().unwrap() > 20.0, "{shaft}");
 }
+
+/// `gearscope sidebands` on the healthy `xiao2020` demo (fixtures/README.md: McFadden–Smith
+/// lines 0.75 at 72·fc and 0.1875 at 69·fc, fm = 71·fc absent; sun input at 1000 r/min with a
+/// once-per-rev tach on ch1). With `--tach-channel 1` the analysis runs in orders: the mesh
+/// order is Zr·Zs/(Zs + Zr) = 71·28/99 (theory), the carrier sideband n = +1 is the 72·fc
+/// line, classified expected (oracles.md B3); with `--rpm 1000` the same line in Hz.
+#[test]
+fn sidebands_from_tach_channel_in_orders_and_from_rpm_in_hz() {
+    let wav = fixture("demo/xiao2020_healthy.wav");
+    let wav = wav.to_str().unwrap();
+    let plus_one = |v: &serde_json::Value| -> (f64, f64, bool) {
+        let carrier = v[0]["report"]["harmonics"][0]["families"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|f| f["name"] == "carrier")
+            .unwrap()
+            .clone();
+        let l = carrier["lines"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|l| l["n"] == 1)
+            .unwrap()
+            .clone();
+        (
+            l["found_hz"].as_f64().unwrap(),
+            l["amplitude"].as_f64().unwrap(),
+            l["expected"].as_bool().unwrap(),
+        )
+    };
+    let fc_orders = 28.0 / 99.0;
+    let o = run(&[
+        "sidebands",
+        wav,
+        "-g",
+        "xiao2020",
+        "--tach-channel",
+        "1",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v[0]["axis"], "orders");
+    assert!((v[0]["mesh_hz"].as_f64().unwrap() - 71.0 * fc_orders).abs() < 1e-9);
+    assert!((v[0]["input_rpm"].as_f64().unwrap() / 1000.0 - 1.0).abs() < 5e-3);
+    let (f, a, expected) = plus_one(&v);
+    assert!((f - 72.0 * fc_orders).abs() < 0.01, "{f}");
+    assert!((a / 0.75 - 1.0).abs() < 0.03, "{a}");
+    assert!(expected);
+    let o = run(&[
+        "sidebands",
+        wav,
+        "-g",
+        "xiao2020",
+        "--rpm",
+        "1000",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v[0]["axis"], "Hz");
+    let (f, a, expected) = plus_one(&v);
+    assert!((f - 339.394).abs() < 0.1, "{f}");
+    assert!((a / 0.75 - 1.0).abs() < 0.03, "{a}");
+    assert!(expected);
+    assert_bad_input(&["sidebands", wav, "-g", "xiao2020"], "--rpm");
+}

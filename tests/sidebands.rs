@@ -265,3 +265,43 @@ fn simulated_healthy_carrier_sidebands_are_expected() {
         .iter()
         .any(|l| l.n == 1 && l.significant && l.expected == Some(true)));
 }
+
+/// A planetary group with no mesh line (oracles.md B3, `xiao2020`: fm = 71·fc absent; lines
+/// at 72·fc and 69·fc with the McFadden–Smith amplitudes 0.75 and 0.1875 of
+/// fixtures/README.md, plus 0.05 at 75·fc): SER is normalised by the strongest sideband
+/// (n = +1) and leaves it out of the sum, SER = (0.1875 + 0.05)/0.75 (analytic).
+#[test]
+fn ser_without_a_mesh_line_uses_the_strongest_sideband() {
+    let fs = 8192.0;
+    let n = 65_536;
+    let fc = (1000.0 / 60.0) * 28.0 / 99.0;
+    let fm = 71.0 * fc;
+    let lines = [(72.0, 0.75), (69.0, 0.1875), (75.0, 0.05)];
+    let mut rng = Rng::new(11);
+    let x: Vec<f64> = (0..n)
+        .map(|i| {
+            let t = i as f64 / fs;
+            lines
+                .iter()
+                .map(|(k, a)| a * (2.0 * PI * k * fc * t).cos())
+                .sum::<f64>()
+                + 1e-4 * rng.normal()
+        })
+        .collect();
+    let s = spectrum(&x, fs);
+    let ser = sideband_energy_ratio(&s, fm, fc, 6).unwrap();
+    let want = (0.1875 + 0.05) / 0.75;
+    println!(
+        "SER {:.5} vs {want:.5}, reference n {}",
+        ser.ratio, ser.reference_n
+    );
+    assert_eq!(ser.reference_n, 1);
+    assert_eq!(ser.mesh_amplitude, 0.0);
+    assert!((ser.ratio - want).abs() < 0.01 * want);
+    // No line at all (a silent record): a typed error, not a panic or NaN.
+    let e = sideband_energy_ratio(&spectrum(&vec![0.0; n], fs), fm, fc, 6);
+    assert!(
+        matches!(e, Err(gearscope::Error::Numerical { .. })),
+        "{e:?}"
+    );
+}

@@ -20,11 +20,11 @@ mod kurtogram;
 mod spectrum;
 
 pub use baseband::{envelope_spectrum_to, envelope_spectrum_to_with};
-pub(crate) use evidence::{line_evidence_peak, ln_chi2_sf_even};
 pub use evidence::{
     fault_evidence, line_evidence, line_mask, shaft_rates, EvidenceParams, FaultEvidence,
     LineEvidence,
 };
+pub(crate) use evidence::{line_evidence_peak, ln_chi2_sf_even};
 pub use fault_bands::{bearing_fault_families, FaultFamily, FaultKind, FaultLine, FAULT_HARMONICS};
 pub use hilbert::{envelope, envelope_with, hilbert, hilbert_with};
 pub use kurtogram::{fast_kurtogram, Kurtogram};

@@ -17,6 +17,9 @@ pub struct Ser {
     pub mesh_amplitude: f64,
     /// Corrected sideband amplitudes `(n, A_n)`, n = −N…−1, 1…N.
     pub sidebands: Vec<(i32, f64)>,
+    /// The line the ratio is normalised by: 0 for the mesh line, else the sideband order n of
+    /// the strongest sideband when the mesh line is absent (see [`sideband_energy_ratio`]).
+    pub reference_n: i32,
 }
 
 /// Sideband energy ratio of the mesh line at `fm` with sidebands every `spacing`:
@@ -33,9 +36,23 @@ pub struct Ser {
 /// unbiased power estimate for a sine in Gaussian noise); `uncorrected` uses `A_n`. Peak
 /// and RMS amplitude spectra give the same ratio. Lines beyond the spectrum count as 0.
 ///
+/// **Absent mesh line.** A healthy planetary stage seen by a fixed sensor often has no line
+/// at fm itself (N ∤ Zr, oracles.md B3: e.g. `xiao2020` shows 72·fc and 69·fc around
+/// fm = 71·fc). When Â₀ = 0 (the mesh bin does not exceed the noise), the ratio is
+/// normalised by the strongest corrected sideband r = argmax_n Â_n, which is left out of
+/// the sum:
+///
+/// ```text
+/// SER = Σ_{n ≠ r} Â_n / Â_r,    reference_n = r   (reference_n = 0 when the mesh line is used)
+/// ```
+///
+/// so that SER stays the energy of the other sidebands relative to the dominant line of the
+/// group; `uncorrected` follows the same rule with the `A_n`.
+///
 /// # Errors
 /// [`Error::InvalidParameter`](crate::Error) naming `fm`, `spacing` or `n_sidebands`;
-/// [`Error::Numerical`](crate::Error) when the mesh line is zero after correction.
+/// [`Error::Numerical`](crate::Error) when the mesh line and every sideband are zero after
+/// correction.
 ///
 /// ```
 /// use gearscope::sideband::sideband_energy_ratio;
@@ -49,6 +66,7 @@ pub struct Ser {
 /// let s = amplitude_spectrum(&x, fs, Window::Hann, AmplitudeScaling::Peak).unwrap();
 /// let ser = sideband_energy_ratio(&s, 200.0, 10.0, 6).unwrap();
 /// assert!((ser.ratio - 0.4).abs() < 0.004);
+/// assert_eq!(ser.reference_n, 0);
 /// ```
 pub fn sideband_energy_ratio(
     spectrum: &Spectrum,
@@ -82,27 +100,39 @@ pub fn sideband_energy_ratio(
         }
     };
     let (a0_raw, a0) = corr(fm);
-    if !(a0.is_finite() && a0 > 0.0) {
-        return Err(Error::Numerical {
-            what: "sideband_energy_ratio".into(),
-            reason: format!("no mesh line above the noise floor at {fm}"),
-        });
-    }
-    let mut raw = 0.0;
-    let mut sum = 0.0;
-    let mut sidebands = Vec::with_capacity(2 * n_sidebands);
-    for n in (1..=n_sidebands as i32).flat_map(|n| [-n, n]) {
-        let f = fm + n as f64 * spacing;
-        let (r, c) = if f > 0.0 { corr(f) } else { (0.0, 0.0) };
-        raw += r;
-        sum += c;
-        sidebands.push((n, c));
-    }
-    sidebands.sort_by_key(|s| s.0);
+    // (n, raw A_n, corrected Â_n), n = −N…−1, 1…N.
+    let mut lines: Vec<(i32, f64, f64)> = (1..=n_sidebands as i32)
+        .flat_map(|n| [-n, n])
+        .map(|n| {
+            let f = fm + n as f64 * spacing;
+            let (r, c) = if f > 0.0 { corr(f) } else { (0.0, 0.0) };
+            (n, r, c)
+        })
+        .collect();
+    lines.sort_by_key(|s| s.0);
+    let (reference_n, ref_raw, ref_c) = if a0.is_finite() && a0 > 0.0 {
+        (0, a0_raw, a0)
+    } else {
+        lines
+            .iter()
+            .copied()
+            .filter(|l| l.2.is_finite() && l.2 > 0.0)
+            .max_by(|p, q| p.2.total_cmp(&q.2))
+            .ok_or_else(|| Error::Numerical {
+                what: "sideband_energy_ratio".into(),
+                reason: format!(
+                    "no mesh line or sideband above the noise floor at {fm} ± n·{spacing}"
+                ),
+            })?
+    };
+    let others = lines.iter().filter(|l| l.0 != reference_n);
+    let raw: f64 = others.clone().map(|l| l.1).sum();
+    let sum: f64 = others.map(|l| l.2).sum();
     Ok(Ser {
-        ratio: sum / a0,
-        uncorrected: raw / a0_raw,
+        ratio: sum / ref_c,
+        uncorrected: raw / ref_raw,
         mesh_amplitude: a0,
-        sidebands,
+        sidebands: lines.iter().map(|l| (l.0, l.2)).collect(),
+        reference_n,
     })
 }

@@ -236,7 +236,11 @@ impl Window {
         }
         let m = nu.round();
         let sr = (PI * (nu - m)).sin();
-        let sm = if (m as i64).rem_euclid(2) == 0 { sr } else { -sr };
+        let sm = if (m as i64).rem_euclid(2) == 0 {
+            sr
+        } else {
+            -sr
+        };
         let term = |x: f64, odd: bool| -> f64 {
             if x.abs() < 1e-8 {
                 sinc(x)
