@@ -296,7 +296,7 @@ fn ser_without_a_mesh_line_uses_the_strongest_sideband() {
         ser.ratio, ser.reference_n
     );
     assert_eq!(ser.reference_n, 1);
-    assert_eq!(ser.mesh_amplitude, 0.0);
+    assert!(ser.mesh_amplitude < 1e-4 * 0.75, "{}", ser.mesh_amplitude); // noise only
     assert!((ser.ratio - want).abs() < 0.01 * want);
     // No line at all (a silent record): a typed error, not a panic or NaN.
     let e = sideband_energy_ratio(&spectrum(&vec![0.0; n], fs), fm, fc, 6);

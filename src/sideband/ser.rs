@@ -6,6 +6,9 @@ use super::families::measure_line;
 use crate::spectral::Spectrum;
 use crate::{Error, Result};
 
+/// Significance level below which the mesh line counts as present in [`sideband_energy_ratio`].
+const MESH_ALPHA: f64 = 0.01;
+
 /// A sideband energy ratio and its parts.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Ser {
@@ -38,9 +41,11 @@ pub struct Ser {
 ///
 /// **Absent mesh line.** A healthy planetary stage seen by a fixed sensor often has no line
 /// at fm itself (N ∤ Zr, oracles.md B3: e.g. `xiao2020` shows 72·fc and 69·fc around
-/// fm = 71·fc). When Â₀ = 0 (the mesh bin does not exceed the noise), the ratio is
-/// normalised by the strongest corrected sideband r = argmax_n Â_n, which is left out of
-/// the sum:
+/// fm = 71·fc); dividing by the noise in the mesh bin would give a meaningless, huge ratio.
+/// The mesh line counts as absent when it is not significant at 1 % under the noise model
+/// of [`line_evidence`](crate::envelope::line_evidence) (p ≥ 0.01, searched within ±1 bin)
+/// or Â₀ = 0; the ratio is then normalised by the strongest corrected sideband
+/// r = argmax_n Â_n, which is left out of the sum:
 ///
 /// ```text
 /// SER = Σ_{n ≠ r} Â_n / Â_r,    reference_n = r   (reference_n = 0 when the mesh line is used)
@@ -90,16 +95,23 @@ pub fn sideband_energy_ratio(
         ));
     }
     let tol = spectrum.resolution;
-    let corr = |f: f64| -> (f64, f64) {
+    // (raw A, corrected Â, ln p) of the line near f.
+    let measure = |f: f64| -> (f64, f64, f64) {
         match measure_line(spectrum, f, tol, 100) {
             Some(m) => {
                 let sigma2 = m.floor * m.floor / std::f64::consts::LN_2;
-                (m.amplitude, (m.amplitude.powi(2) - sigma2).max(0.0).sqrt())
+                let c = (m.amplitude.powi(2) - sigma2).max(0.0).sqrt();
+                (m.amplitude, c, m.ln_p)
             }
-            None => (0.0, 0.0),
+            None => (0.0, 0.0, 0.0),
         }
     };
-    let (a0_raw, a0) = corr(fm);
+    let corr = |f: f64| -> (f64, f64) {
+        let (r, c, _) = measure(f);
+        (r, c)
+    };
+    let (a0_raw, a0, ln_p0) = measure(fm);
+    let mesh_present = a0.is_finite() && a0 > 0.0 && ln_p0 < MESH_ALPHA.ln();
     // (n, raw A_n, corrected Â_n), n = −N…−1, 1…N.
     let mut lines: Vec<(i32, f64, f64)> = (1..=n_sidebands as i32)
         .flat_map(|n| [-n, n])
@@ -110,7 +122,7 @@ pub fn sideband_energy_ratio(
         })
         .collect();
     lines.sort_by_key(|s| s.0);
-    let (reference_n, ref_raw, ref_c) = if a0.is_finite() && a0 > 0.0 {
+    let (reference_n, ref_raw, ref_c) = if mesh_present {
         (0, a0_raw, a0)
     } else {
         lines
