@@ -24,7 +24,7 @@
 //! | [`envelope`] | `hilbert`, envelope spectrum, fast kurtogram, bearing fault bands with evidence and significance | 5 |
 //! | [`sideband`] | sideband families with significance, planetary expected-line model (B3), SER | 5 |
 //! | [`sysid`] | MISO ARX, order selection, validation, Tustin d2c/c2d, path responses, H1/H2 | 6 |
-//! | `diagnose` | healthy / cracked / worn labels with evidence, validation harness | 7 (planned) |
+//! | [`diagnose`] | healthy / cracked / worn labels with evidence, bearing findings, blind mode, baselines, calibration, validation harness | 7 |
 //!
 //! The binary `gearscope` (feature `cli`, on by default) is a thin shell over this library;
 //! the library never depends on clap or anyhow.

@@ -237,11 +237,18 @@ fn write_text(
         };
         writeln!(
             out,
-            "\n{}: {}  confidence {:.3}  member {}",
+            "\n{}: {}  confidence {:.3}  member {}{}",
             r.file,
             d.label.to_uppercase(),
             d.confidence,
-            if d.member.is_empty() { "-" } else { &d.member }
+            if d.member.is_empty() { "-" } else { &d.member },
+            match d.findings.len() {
+                0 => String::new(),
+                n => format!(
+                    "  (+{n} finding{} beyond the gear label)",
+                    if n > 1 { "s" } else { "" }
+                ),
+            }
         )?;
         for n in &d.notes {
             writeln!(out, "  note: {n}")?;

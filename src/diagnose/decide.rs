@@ -12,7 +12,8 @@ pub struct Evidence {
     pub owner: String,
     /// Feature name (see [`super::reference::MEMBER_FEATURES`]).
     pub feature: String,
-    /// Value on the feature's natural scale (moment, ratio, or −log₁₀ p).
+    /// Value on the feature's natural scale (moment, ratio, or −log₁₀ p for the sideband and
+    /// fault-line families).
     pub value: f64,
     /// Healthy reference mean on the natural scale.
     pub reference: f64,
@@ -67,7 +68,7 @@ pub const ALPHA: f64 = 0.01;
 
 fn natural(feature: &str, transformed: f64) -> f64 {
     match feature {
-        "sideband" | "fault_lines" => transformed,
+        "sideband" | "fault_lines" => super::reference::neg_log10_p_of_probit(transformed),
         _ => transformed.exp(),
     }
 }
@@ -185,8 +186,7 @@ fn short_member(label: &str) -> String {
     label.rsplit('.').next().unwrap_or(label).to_string()
 }
 
-/// Upper-tail standard normal quantile z with P(Z > z) = p (Acklam's rational approximation,
-/// |error| < 1.2e-9 in p; via statrs' inverse CDF).
+/// Upper-tail standard normal quantile z with P(Z > z) = p (statrs' inverse CDF).
 fn normal_quantile_upper(p: f64) -> f64 {
     use statrs::distribution::{ContinuousCDF, Normal};
     Normal::new(0.0, 1.0)

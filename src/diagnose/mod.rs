@@ -1,6 +1,69 @@
-//! Diagnosis: label a recording healthy, cracked or worn, with the evidence behind the label.
+//! Diagnosis: label a recording `healthy`, `cracked` or `worn`, with the evidence behind the
+//! label, plus findings beyond the labels (bearing races).
 //!
-//! (Rules and their physical basis: see below; work in progress.)
+//! ## Pipeline
+//! 1. **Setup** ([`setup`]): the toothed members of the gearbox ([`gear_members`]) and the
+//!    input-shaft angle (constant `--rpm`, a tach channel, or the file's own sidecar /
+//!    metadata). Without a gearbox, **blind mode** ([`discover`]) finds the dominant mesh-like
+//!    line, a shaft whose multiple it is, and analyses that one gear; without a sample rate it
+//!    works in cycles per sample and says so.
+//! 2. **Features** ([`compute_features`]), all in the input shaft's angle domain and scale-free
+//!    (overall level is never a feature — it depends on sensor, mounting and session):
+//!    per member, the TSA over its averaging period (FM4, NA4, M6A of the difference /
+//!    residual signals, the synchronous excess of the average over its own noise), the
+//!    sideband family l·fm ± n·f_fault and the direct fault lines k·f_fault ± j·fc; per stage,
+//!    the mesh-harmonic ratio, the floor about fm and the sub-harmonic lines.
+//! 3. **Reference** ([`Reference`]): with `--baseline` (healthy recordings of the same
+//!    machine, each split into segments), per-member statistics of the baseline; the record
+//!    is then analysed in segments of the same length (same number of averaged revolutions)
+//!    and the feature-wise median compared. Without a baseline, the simulator
+//!    [`calibration`] (healthy cases across geometries, speeds, loads and SNR).
+//! 4. **Decision** ([`decide`]): one-sided prediction-interval p-values against the
+//!    reference, Bonferroni within the local-fault and the wear groups, family-wise level
+//!    [`ALPHA`] = 0.01.
+//! 5. **Bearings** ([`bearing_findings`]): kurtogram band → envelope spectrum → fault
+//!    families of the gearbox's `[[bearing]]`s; the strongest flagged family per bearing is a
+//!    finding on that race.
+//!
+//! ## Rules and their physical basis
+//! * **Local tooth fault → `cracked`** (crack, broken or chipped tooth). A damaged tooth
+//!   changes the mesh once per turn of its gear: angle-periodic impulsiveness in the TSA
+//!   residual/difference signal (FM4, NA4, M6A > Gaussian; Stewart 1977, Zakrajsek 1993), a
+//!   periodic component the average keeps while noise falls as 1/√R (synchronous excess),
+//!   sidebands of the mesh harmonics at the faulty member's rate and direct lines there
+//!   (McFadden & Smith 1985). For a fixed sensor on a planetary ring, a sun fault is seen once
+//!   per *absolute* sun turn (fm ± n·fs, DIGEST §1), sun and planet fault lines are modulated
+//!   by the planet-pass window (± j·fc). The member is the owner of the strongest evidence.
+//! * **Distributed wear → `worn`.** Wear changes every tooth's profile alike: it adds no
+//!   once-per-turn impulse (low impulsiveness) but changes the mesh waveform — mesh harmonics
+//!   grow relative to the fundamental (harmonic ratio), sidebands broaden and the floor about
+//!   the mesh harmonics rises, and backlash growth brings sub-harmonics (DIGEST §2: f/3 once
+//!   the dimensionless backlash exceeds 0.5). Local evidence takes precedence: a worn label
+//!   requires the local group not to be significant.
+//! * **`healthy`** otherwise; the confidence is then the adjusted p-value of the strongest
+//!   evidence (1 = nothing stands out).
+//!
+//! ## What it does not know
+//! Thresholds from the calibration hold for machines like the simulated ones; real machines
+//! differ in transfer path and noise. Give a baseline whenever one exists: it is the only
+//! reference that knows the machine. See the closing notes of issue 7 for the measured
+//! accuracy on simulated and real data.
+//!
+//! ## Contents
+//!
+//! | file | concept |
+//! |---|---|
+//! | `members.rs` | [`GearMember`], [`gear_members`]: averaging periods and fault rates per member |
+//! | `features.rs` | [`Features`], [`compute_features`] |
+//! | `blind.rs` | [`discover`], [`mesh_line`]: structure of a signal without a gearbox |
+//! | `reference.rs` | [`Reference`], [`Stat`]: healthy statistics and prediction p-values |
+//! | `decide.rs` | [`decide`], [`Diagnosis`], [`Evidence`], [`Finding`] |
+//! | `bearing.rs` | [`bearing_findings`] |
+//! | `pipeline.rs` | [`setup`], [`diagnose_with`], [`baseline_reference`], segments |
+//! | `sidecar.rs` | [`self_description`]: gearbox and speed from a file's own metadata |
+//! | `calibration.rs` | [`calibration`], [`calibrate`] (`calibration_v1.json`) |
+//! | `cases.rs` | [`draw_case`]: random simulated cases |
+//! | `validate.rs` | [`validate`], [`roc_auc`]: the validation harness |
 
 mod bearing;
 mod blind;

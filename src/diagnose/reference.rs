@@ -2,8 +2,8 @@
 //! from the simulator calibration — and the p-value of a new value against them.
 //!
 //! Each feature is compared on a transformed scale where healthy values are roughly normal:
-//! natural log for positive moment and amplitude-ratio features, −log₁₀ p for p-value
-//! features. With n reference values of mean μ and standard deviation s, a new healthy value
+//! natural log for positive moment and amplitude-ratio features, the probit z = −Φ⁻¹(p) for
+//! p-value features (standard normal when the feature's own noise model holds). With n reference values of mean μ and standard deviation s, a new healthy value
 //! x is a draw from the same population, so
 //!
 //! ```text
@@ -85,8 +85,8 @@ impl Stat {
 /// | `na4` | member TSA residual kurtosis | ln | local fault |
 /// | `m6a` | member TSA difference signal | ln | local fault |
 /// | `sync_excess` | member TSA difference-signal power / noise power left by averaging | ln | local fault (periodic, non-mesh) |
-/// | `sideband` | fault-rate sidebands l·fm ± n·f_fault | −log₁₀ p | local fault |
-/// | `fault_lines` | fault-rate harmonics k·f_fault | −log₁₀ p | local fault |
+/// | `sideband` | fault-rate sidebands l·fm ± n·f_fault | probit −Φ⁻¹(p) | local fault |
+/// | `fault_lines` | fault lines k·f_fault ± j·fc | probit −Φ⁻¹(p) | local fault |
 /// | `harmonic_ratio` | stage (A₂ + A₃)/A₁ | ln | wear (profile change) |
 /// | `floor_ratio` | stage floor about fm / A₁ | ln | wear (broadened sidebands, raised floor) |
 /// | `subharmonic` | stage fm/2, fm/3 line / floor | ln | wear (backlash growth, DIGEST §2) |
@@ -109,10 +109,25 @@ pub fn member_value(f: &super::MemberFeatures, name: &str) -> f64 {
         "na4" => ln(f.na4),
         "m6a" => ln(f.m6a),
         "sync_excess" => ln(f.sync_excess),
-        "sideband" => -f.sideband_log10_p,
-        "fault_lines" => -f.fault_lines_log10_p,
+        "sideband" => probit_of_log10_p(f.sideband_log10_p),
+        "fault_lines" => probit_of_log10_p(f.fault_lines_log10_p),
         _ => f64::NAN,
     }
+}
+
+/// z = −Φ⁻¹(p) for p = 10^`log10_p`: a p-value feature on the scale where its null
+/// distribution (p uniform) is standard normal, so the prediction test of the module docs
+/// applies (−log₁₀ p itself has an exponential, not normal, null tail).
+pub fn probit_of_log10_p(log10_p: f64) -> f64 {
+    use statrs::distribution::{ContinuousCDF, Normal};
+    let p = 10f64.powf(log10_p.min(0.0)).clamp(1e-300, 0.999);
+    Normal::new(0.0, 1.0).map_or(f64::NAN, |n| -n.inverse_cdf(p))
+}
+
+/// Inverse of [`probit_of_log10_p`]: −log₁₀ Φ(−z).
+pub fn neg_log10_p_of_probit(z: f64) -> f64 {
+    use statrs::distribution::{ContinuousCDF, Normal};
+    Normal::new(0.0, 1.0).map_or(f64::NAN, |n| -n.cdf(-z).max(1e-300).log10())
 }
 
 /// Transformed value of stage feature `name`.
