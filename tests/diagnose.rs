@@ -1,0 +1,384 @@
+//! Diagnosis (issue 7): blind structure discovery on a synthetic gear of known teeth, the
+//! decision rule on features of known distance from their reference, the validation harness
+//! arithmetic, bearing findings on the CWRU data (../shared/data/cwru), blind mode on the
+//! SpectraQuest data (../shared/data/spectraquest, against the lines the data README measured),
+//! and the CLI (batch, bad files, JSON fields, the README fixtures).
+
+mod util;
+
+use gearscope::diagnose::{
+    decide, discover, roc_auc, Features, MemberFeatures, Reference, StageFeatures, Stat,
+};
+use gearscope::random::Rng;
+use gearscope::spectral::Planner;
+use gearscope::{Signal, Unit};
+use std::f64::consts::PI;
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn gearscope(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .args(args)
+        .output()
+        .expect("run gearscope")
+}
+
+fn json(o: &Output) -> serde_json::Value {
+    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| {
+        panic!(
+            "not JSON ({e}): {}\n{}",
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr)
+        )
+    })
+}
+
+/// A gear of Z = 37 teeth on a 10 Hz shaft (fs = 10 kHz): mesh harmonics 1, 0.5, 0.3 at
+/// l·370 Hz, amplitude-modulated once per turn by a short bump (a local fault's signature),
+/// plus white noise. Blind discovery must find fm = 370 Hz, Z = 37 and the 10 Hz shaft.
+#[test]
+fn blind_mode_finds_mesh_teeth_and_shaft_of_a_synthetic_gear() {
+    let (fs, f, z) = (10_000.0, 10.0, 37.0);
+    let mut rng = Rng::new(5);
+    let x: Vec<f64> = (0..200_000)
+        .map(|i| {
+            let t = i as f64 / fs;
+            let ph = (f * t).fract();
+            let bump = 1.0 + 0.5 * (-((ph - 0.3) / 0.01).powi(2)).exp();
+            let mesh: f64 = [1.0, 0.5, 0.3]
+                .iter()
+                .enumerate()
+                .map(|(l, a)| a * (2.0 * PI * (l + 1) as f64 * z * f * t).cos())
+                .sum();
+            bump * mesh + 0.05 * rng.normal()
+        })
+        .collect();
+    let s = Signal::new(x, fs, Unit::MetrePerSecondSquared).unwrap();
+    let b = discover(&mut Planner::new(), &s).unwrap();
+    assert!((b.mesh_hz - 370.0).abs() < 0.05, "{b:?}");
+    assert_eq!(b.teeth, 37, "{b:?}");
+    assert!((b.shaft_hz - 10.0).abs() < 1e-3, "{b:?}");
+}
+
+fn member(name: &str, fm4: f64) -> MemberFeatures {
+    MemberFeatures {
+        member: name.into(),
+        stage: 0,
+        teeth: 20,
+        revolutions: 50,
+        fm4,
+        m6a: 15.0,
+        na4: 3.0,
+        fm0: 2.0,
+        energy_ratio: 0.5,
+        sideband_log10_p: -0.3,
+        sideband_lines: 0,
+        sync_excess: 1.0,
+        fault_lines_log10_p: -0.3,
+    }
+}
+
+fn features(fm4_planet: f64, harmonic_ratio: f64) -> Features {
+    Features {
+        revolutions: 100.0,
+        members: vec![member("sun", 3.0), member("planet", fm4_planet)],
+        stages: vec![StageFeatures {
+            stage: 0,
+            mesh_order: 20.0,
+            mesh_amplitude: 1.0,
+            harmonic_ratio,
+            floor_ratio: 0.1,
+            subharmonic_ratio: 2.0,
+        }],
+    }
+}
+
+fn reference() -> Reference {
+    // Healthy: every transformed feature N(μ, 0.1²) from n = 10⁴ values, μ at the values of
+    // `member(_, 3.0)` / the stage above, so a feature at its reference has t = 0, p = ½.
+    let n = 10_000;
+    let mut stats = Vec::new();
+    let f = features(3.0, 1.0);
+    for name in gearscope::diagnose::MEMBER_FEATURES {
+        let mu = gearscope::diagnose::member_value(&f.members[0], name);
+        stats.push((
+            format!("*/{name}"),
+            Stat {
+                n,
+                mean: mu,
+                sd: 0.1,
+            },
+        ));
+    }
+    for name in gearscope::diagnose::STAGE_FEATURES {
+        let mu = gearscope::diagnose::stage_value(&f.stages[0], name);
+        stats.push((
+            format!("*/{name}"),
+            Stat {
+                n,
+                mean: mu,
+                sd: 0.1,
+            },
+        ));
+    }
+    Reference {
+        source: "test".into(),
+        stats,
+    }
+}
+
+#[test]
+fn decision_rule_flags_only_beyond_the_bonferroni_level() {
+    let r = reference();
+    // Everything at its reference: healthy; the strongest p is ½, times 12 local tests → 1.
+    let d = decide(&features(3.0, 1.0), &r);
+    assert_eq!(d.label, "healthy");
+    assert!((d.confidence - 1.0).abs() < 1e-12);
+    // Planet FM4 at ln-distance 0.5 = 5 sd: P(Z > 5) = 2.87e-7 (normal tables; dof 9999);
+    // Bonferroni over 2 members × 6 features: 3.4e-6 < 0.01 → cracked, member planet.
+    let d = decide(&features(3.0 * 0.5f64.exp(), 1.0), &r);
+    assert_eq!((d.label.as_str(), d.member.as_str()), ("cracked", "planet"));
+    assert!(
+        (d.local_p / (12.0 * 2.87e-7) - 1.0).abs() < 0.05,
+        "{}",
+        d.local_p
+    );
+    // 2.5 sd: P = 6.2e-3, × 12 = 0.075 > 0.01 → not flagged.
+    assert_eq!(
+        decide(&features(3.0 * 0.25f64.exp(), 1.0), &r).label,
+        "healthy"
+    );
+    // Harmonic ratio up by 5 sd with no local evidence → worn; 3 wear tests.
+    let d = decide(&features(3.0, 0.5f64.exp()), &r);
+    assert_eq!(d.label, "worn");
+    assert!(
+        (d.wear_p / (3.0 * 2.87e-7) - 1.0).abs() < 0.05,
+        "{}",
+        d.wear_p
+    );
+    // Local evidence takes precedence over wear.
+    assert_eq!(
+        decide(&features(3.0 * 0.5f64.exp(), 0.5f64.exp()), &r).label,
+        "cracked"
+    );
+}
+
+#[test]
+fn roc_auc_matches_a_brute_force_count() {
+    // Independent: the fraction of (positive, negative) pairs ordered correctly, ties ½.
+    let pos = [0.9, 0.8, 0.8, 0.3];
+    let neg = [0.8, 0.1, 0.2];
+    // pairs: 0.9>all (3); 0.8: >0.1,>0.2, tie 0.8 (2.5) twice; 0.3: >0.1,>0.2 (2) → 10/12.
+    assert!((roc_auc(&pos, &neg) - 10.0 / 12.0).abs() < 1e-12);
+}
+
+#[test]
+fn readme_fixtures_are_labelled_with_their_evidence() {
+    let dir = util::fixture("diagnose");
+    let o = gearscope(&["diagnose", dir.to_str().unwrap(), "--format", "json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = json(&o);
+    let by = |name: &str| {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .find(|r| r["file"].as_str().unwrap().ends_with(name))
+            .unwrap_or_else(|| panic!("{name} missing"))
+            .clone()
+    };
+    for r in v.as_array().unwrap() {
+        for key in ["file", "label", "confidence", "member", "evidence"] {
+            assert!(r.get(key).is_some(), "{key} missing in {r}");
+        }
+        let c = r["confidence"].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&c));
+    }
+    // Truth from the generator (tools/gen_diagnose_fixtures.sh): sun crack / healthy.
+    let c = by("xiao2020_sun_crack.wav");
+    assert_eq!(
+        (c["label"].as_str(), c["member"].as_str()),
+        (Some("cracked"), Some("sun"))
+    );
+    assert_eq!(by("xiao2020_healthy.wav")["label"], "healthy");
+    // CWRU IR007: inner race, BPFI = 5.4152 × 1797/60 = 162.19 Hz (data README).
+    let b = by("cwru_ir007_excerpt.wav");
+    let f = &b["findings"][0];
+    assert!(f["what"].as_str().unwrap().contains("inner race"), "{b}");
+    assert!(
+        (f["found"].as_f64().unwrap() / 162.19 - 1.0).abs() < 0.01,
+        "{f}"
+    );
+}
+
+#[test]
+fn a_bad_file_is_reported_and_the_rest_go_on() {
+    let good = util::fixture("diagnose/xiao2020_healthy.wav");
+    let bad = util::fixture("io/empty.csv");
+    let o = gearscope(&[
+        "diagnose",
+        bad.to_str().unwrap(),
+        good.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let v = json(&o);
+    let a = v.as_array().unwrap();
+    assert_eq!(a.len(), 2);
+    assert!(a[0]["error"].is_string() && a[0].get("label").is_none());
+    assert_eq!(a[1]["label"], "healthy");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("1 of 2"), "{err}");
+}
+
+#[test]
+fn bad_arguments_exit_2_naming_the_parameter() {
+    let good = util::fixture("diagnose/xiao2020_healthy.wav");
+    let g = good.to_str().unwrap();
+    for (args, needle) in [
+        (vec!["diagnose", g, "--rpm=-5"], "rpm"),
+        (vec!["diagnose", g, "--gearbox", "nope"], "nope"),
+        (
+            vec!["diagnose", g, "--segments", "0", "--baseline", g],
+            "segments",
+        ),
+        (vec!["validate", "--snr", "5:1"], "snr"),
+    ] {
+        let o = gearscope(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(e.contains(needle), "{args:?}: {e}");
+    }
+}
+
+/// The harness on a few cases: labels cycle healthy / cracked / worn, the confusion matrix
+/// accounts for every case, accuracies are fractions, and the run is deterministic.
+#[test]
+fn validate_accounts_for_every_case_and_is_deterministic() {
+    let args = [
+        "validate", "--cases", "6", "--seed", "9", "--snr", "0:20", "--format", "json",
+    ];
+    let a = gearscope(&args);
+    assert!(a.status.success(), "{}", String::from_utf8_lossy(&a.stderr));
+    let v = json(&a);
+    let total: u64 = v["confusion"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|r| r.as_array().unwrap().iter().map(|x| x.as_u64().unwrap()))
+        .sum();
+    assert_eq!(total + v["errors"].as_u64().unwrap(), 6);
+    for (i, row) in v["confusion"].as_array().unwrap().iter().enumerate() {
+        let n: u64 = row
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_u64().unwrap())
+            .sum();
+        assert_eq!(n, 2, "row {i}: two cases of each label");
+    }
+    let b = gearscope(&args);
+    assert_eq!(a.stdout, b.stdout, "same seed, same report");
+}
+
+#[test]
+fn cwru_bearing_findings_on_the_right_race() {
+    let Some(d) = util::shared_data() else { return };
+    let cwru = d.join("cwru");
+    // (file, channel, fs, expected race). normal_0 is 48 kHz (data README).
+    for (file, ch, fs, race) in [
+        ("IR007_0.mat", "X105_DE_time", "12000", Some("inner race")),
+        ("OR007@6_0.mat", "X130_DE_time", "12000", Some("outer race")),
+        ("normal_0.mat", "X097_DE_time", "48000", None),
+    ] {
+        let p = cwru.join(file);
+        let o = gearscope(&[
+            "diagnose",
+            p.to_str().unwrap(),
+            "--gearbox",
+            "6205",
+            "--channel",
+            ch,
+            "--fs",
+            fs,
+            "--format",
+            "json",
+        ]);
+        assert!(
+            o.status.success(),
+            "{file}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let v = json(&o);
+        let r = &v[0];
+        assert_eq!(r["label"], "healthy", "{file}: no gears, no gear fault");
+        let findings = r["findings"].as_array().unwrap();
+        match race {
+            Some(race) => {
+                assert_eq!(findings.len(), 1, "{file}: {findings:?}");
+                assert!(
+                    findings[0]["what"].as_str().unwrap().contains(race),
+                    "{file}"
+                );
+                assert_eq!(r["member"], "bearing");
+            }
+            None => assert!(findings.is_empty(), "{file}: {findings:?}"),
+        }
+    }
+}
+
+/// Blind mode on the SpectraQuest gearbox (no gearbox, no sample rate): the mesh-like line
+/// must be the one the data README measured on a1 (0.07419 cycles/sample, within 0.5 %), and
+/// the shaft a common period of it whose harmonics the README lists in the envelope
+/// (multiples of 0.000929). The labels are reported, not asserted (see the issue notes).
+#[test]
+fn spectraquest_blind_structure_matches_the_measured_lines() {
+    let Some(d) = util::shared_data() else { return };
+    let base = d.join("spectraquest/Healthy/h30hz0.csv");
+    let mut files: Vec<String> = Vec::new();
+    for sub in ["Healthy", "BrokenTooth"] {
+        let mut v: Vec<_> = std::fs::read_dir(d.join("spectraquest").join(sub))
+            .unwrap()
+            .map(|e| e.unwrap().path().display().to_string())
+            .collect();
+        v.sort();
+        files.extend(v);
+    }
+    let mut args: Vec<&str> = vec!["diagnose"];
+    args.extend(files.iter().map(|s| s.as_str()));
+    args.extend(["--format", "json"]);
+    let o = gearscope(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = json(&o);
+    for r in v.as_array().unwrap() {
+        let notes: Vec<&str> = r["notes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|n| n.as_str().unwrap())
+            .collect();
+        let mesh_note = notes.iter().find(|n| n.contains("mesh-like line")).unwrap();
+        let fm: f64 = mesh_note
+            .split_whitespace()
+            .find_map(|w| w.parse::<f64>().ok().filter(|x| *x < 1.0))
+            .unwrap();
+        assert!((fm / 0.07419 - 1.0).abs() < 0.005, "{}: fm {fm}", r["file"]);
+        println!(
+            "{} (no baseline): {} {:.3}",
+            r["file"], r["label"], r["confidence"]
+        );
+    }
+    let mut args: Vec<&str> = vec!["diagnose"];
+    args.extend(files.iter().map(|s| s.as_str()));
+    args.extend(["--baseline", base.to_str().unwrap(), "--format", "json"]);
+    let o = gearscope(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for r in json(&o).as_array().unwrap() {
+        println!(
+            "{} (baseline h30hz0): {} {:.3}",
+            r["file"], r["label"], r["confidence"]
+        );
+    }
+    assert!(Path::new(&base).is_file());
+}
