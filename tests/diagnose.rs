@@ -382,3 +382,43 @@ fn spectraquest_blind_structure_matches_the_measured_lines() {
     }
     assert!(Path::new(&base).is_file());
 }
+
+/// The committed calibration is what `tools/gen_calibration.sh` produces from this code:
+/// regenerated here (every draw is seeded). On the machine that generated it the bytes are
+/// identical; across machines a libm may differ in the last ulp, so the statistics are
+/// compared to 1e-9 relative and the counts exactly.
+#[test]
+fn committed_calibration_regenerates_bit_exactly() {
+    let out = std::env::temp_dir().join(format!("gearscope_cal_{}.json", std::process::id()));
+    let o = gearscope(&[
+        "calibrate",
+        "--cases",
+        "60",
+        "--seed",
+        "2026",
+        "--snr=-5:20",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let fresh = std::fs::read(&out).unwrap();
+    let _ = std::fs::remove_file(&out);
+    let committed = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/src/diagnose/calibration_v1.json"
+    ))
+    .unwrap();
+    let parse = |b: &[u8]| serde_json::from_slice::<Reference>(b).unwrap();
+    let (f, c) = (parse(&fresh), parse(&committed));
+    assert_eq!(f.stats.len(), c.stats.len());
+    for ((kf, sf), (kc, sc)) in f.stats.iter().zip(&c.stats) {
+        assert_eq!(kf, kc);
+        assert_eq!(sf.n, sc.n, "{kf}");
+        for (a, b) in [(sf.mean, sc.mean), (sf.sd, sc.sd)] {
+            assert!(
+                (a - b).abs() <= 1e-9 * b.abs().max(1e-12),
+                "{kf}: {a} vs {b}: calibration_v1.json is stale, run tools/gen_calibration.sh"
+            );
+        }
+    }
+}

@@ -102,6 +102,12 @@ impl Ctx<'_> {
         let mut rec = self.args.read.read(path)?;
         let desc = self_description(path, &rec);
         let gearbox = self.gearbox.clone().or(desc.gearbox.clone());
+        if desc.channels.len() == rec.channels.len() {
+            // The sidecar names the WAV's channels (`--tach-channel tach` works).
+            for (c, n) in rec.channels.iter_mut().zip(&desc.channels) {
+                c.name = n.clone();
+            }
+        }
         if rec.fs.is_none() && gearbox.is_none() {
             // Blind mode works in cycles per sample when no rate is known.
             rec.fs = Some(1.0);

@@ -17,8 +17,12 @@ use crate::gearbox::Kinematics;
 use crate::spectral::Planner;
 use crate::{Result, Signal};
 
+/// Longest excerpt the bearing analysis uses, samples (2¹⁹).
+pub const MAX_SAMPLES: usize = 1 << 19;
+
 /// Bearing findings of `signal` for the bearings of `kin` (none when it has no bearings or
-/// the record is too short for a 1-level kurtogram, N < 2⁸).
+/// the record is too short for a 1-level kurtogram, N < 2⁸), from its first
+/// [`MAX_SAMPLES`] samples.
 ///
 /// # Errors
 /// Errors of the envelope and evidence functions (e.g. NaN samples).
@@ -31,7 +35,12 @@ pub fn bearing_findings(
     if families.is_empty() {
         return Ok(Vec::new());
     }
-    let x = signal.samples();
+    // A bearing defect is stationary over a record: the analysis uses at most the first
+    // MAX_SAMPLES samples (≈ 10 s at 51.2 kHz: envelope bins of 0.1 Hz, ±1 % search at BPFO
+    // ≥ 10 Hz still spans ≥ 2 bins) — the kurtogram of a 60 s record would cost 4× the
+    // whole gear analysis.
+    let all = signal.samples();
+    let x = &all[..all.len().min(MAX_SAMPLES)];
     let fs = signal.fs();
     let max_level = ((x.len().max(2) as f64).log2().floor() as usize).saturating_sub(7);
     if max_level < 1 {

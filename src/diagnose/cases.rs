@@ -66,7 +66,7 @@ fn random_planetary(rng: &mut Rng) -> Gearbox {
         let zp = 15 + (rng.next_u64() % 26) as u32;
         let zr = zs + 2 * zp;
         let clear = (zp as f64 + 2.0) < (zs + zp) as f64 * (std::f64::consts::PI / n as f64).sin();
-        if (zs + zr) % n != 0 || !clear {
+        if !(zs + zr).is_multiple_of(n) || !clear {
             continue;
         }
         let module = [1.5, 2.0, 2.5, 3.0][(rng.next_u64() % 4) as usize];

@@ -13,6 +13,8 @@ pub struct SelfDescription {
     pub gearbox: Option<Gearbox>,
     /// Input speed, r/min (sidecar `rpm`, or a `…RPM` metadata variable).
     pub rpm: Option<f64>,
+    /// Channel names (sidecar `channels`), e.g. `housing_accel`, `tach`.
+    pub channels: Vec<String>,
     /// Where each item came from.
     pub notes: Vec<String>,
 }
@@ -32,6 +34,12 @@ pub fn self_description(path: &Path, rec: &Recording) -> SelfDescription {
                 {
                     d.gearbox = Some(g);
                     d.notes.push(format!("gearbox from {}", side.display()));
+                }
+                if let Some(c) = v.get("channels").and_then(|c| c.as_array()) {
+                    d.channels = c
+                        .iter()
+                        .filter_map(|n| n.as_str().map(String::from))
+                        .collect();
                 }
                 if let Some(r) = v.get("rpm").and_then(|r| r.as_f64()) {
                     d.rpm = Some(r);
