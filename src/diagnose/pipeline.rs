@@ -247,7 +247,17 @@ pub fn median_features(parts: &[Features]) -> Features {
     }
 }
 
-/// Diagnoses `signal` with `setup` against `reference`. With `segment_samples` (a baseline
+/// Features not judged in blind mode without a baseline (see [`diagnose_with`]).
+pub const BLIND_UNJUDGED: [&str; 5] = [
+    "sideband",
+    "fault_lines",
+    "harmonic_ratio",
+    "floor_ratio",
+    "subharmonic",
+];
+
+/// Diagnoses `signal` with `setup` against `reference`. In blind mode without a baseline
+/// (`segment_samples` = `None`) the [`BLIND_UNJUDGED`] features are not judged. With `segment_samples` (a baseline
 /// reference built from segments of that length), the record is analysed in segments of the
 /// same length and the feature-wise median is compared, so that record and reference average
 /// the same number of revolutions.
@@ -279,7 +289,16 @@ pub fn diagnose_with(
         } else {
             median_features(&parts)
         };
-        decide(&f, reference)
+        if setup.blind_teeth.is_some() && segment_samples.is_none() {
+            // Blind mode against the simulator calibration: the line families of a found
+            // shaft (its harmonics, its sidebands) exist on every real machine and the mesh
+            // structure depends on its transfer path, so only the self-normalised TSA
+            // indicators are judged; the rest needs a baseline of the machine.
+            let r = reference.without(&BLIND_UNJUDGED);
+            decide(&f, &r)
+        } else {
+            decide(&f, reference)
+        }
     };
     let mut notes = setup.notes.clone();
     notes.append(&mut d.notes);

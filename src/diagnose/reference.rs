@@ -166,6 +166,20 @@ impl Reference {
             .map(|(_, s)| s)
     }
 
+    /// This reference without the statistics of `features` (those features are then not
+    /// judged: [`super::decide`] skips a feature without a reference).
+    pub fn without(&self, features: &[&str]) -> Reference {
+        Reference {
+            source: format!("{} (not judged: {})", self.source, features.join(", ")),
+            stats: self
+                .stats
+                .iter()
+                .filter(|(k, _)| !features.iter().any(|f| k.ends_with(&format!("/{f}"))))
+                .cloned()
+                .collect(),
+        }
+    }
+
     /// A machine baseline from the features of healthy records (each record, or each segment
     /// of one, is one reference value): per member and per stage statistics.
     pub fn from_baseline(source: impl Into<String>, records: &[Features]) -> Reference {
