@@ -116,38 +116,33 @@ impl ChannelArgs {
     }
 }
 
-/// Parses `lo:hi` (Hz) into a range with 0 ≤ lo < hi.
-pub fn parse_band(name: &str, s: &str) -> anyhow::Result<(f64, f64)> {
-    let bad = || {
-        Error::invalid(
-            name.to_string(),
-            format!("expected LO:HI in Hz with 0 <= LO < HI, got `{s}`"),
-        )
-    };
+/// Parses `lo:hi` into two finite numbers accepted by `ok`; `want` describes the rule.
+fn parse_pair(
+    name: &str,
+    s: &str,
+    want: &str,
+    ok: impl Fn(f64, f64) -> bool,
+) -> anyhow::Result<(f64, f64)> {
+    let bad = || Error::invalid(name.to_string(), format!("expected {want}, got `{s}`"));
     let (a, b) = s.split_once(':').ok_or_else(bad)?;
     let lo: f64 = a.trim().parse().map_err(|_| bad())?;
     let hi: f64 = b.trim().parse().map_err(|_| bad())?;
-    if !(lo.is_finite() && hi.is_finite() && lo >= 0.0 && lo < hi) {
+    if !(lo.is_finite() && hi.is_finite() && ok(lo, hi)) {
         return Err(bad().into());
     }
     Ok((lo, hi))
 }
 
+/// Parses `lo:hi` (Hz) into a range with 0 ≤ lo < hi.
+pub fn parse_band(name: &str, s: &str) -> anyhow::Result<(f64, f64)> {
+    parse_pair(name, s, "LO:HI in Hz with 0 <= LO < HI", |lo, hi| {
+        lo >= 0.0 && lo < hi
+    })
+}
+
 /// Parses `lo:hi` (any finite numbers, lo ≤ hi), e.g. an SNR range in dB.
 pub fn parse_range(name: &str, s: &str) -> anyhow::Result<(f64, f64)> {
-    let bad = || {
-        Error::invalid(
-            name.to_string(),
-            format!("expected LO:HI with LO <= HI, got `{s}`"),
-        )
-    };
-    let (a, b) = s.split_once(':').ok_or_else(bad)?;
-    let lo: f64 = a.trim().parse().map_err(|_| bad())?;
-    let hi: f64 = b.trim().parse().map_err(|_| bad())?;
-    if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
-        return Err(bad().into());
-    }
-    Ok((lo, hi))
+    parse_pair(name, s, "LO:HI with LO <= HI", |lo, hi| lo <= hi)
 }
 
 /// Parses `--rpm` into the input-shaft frequency in Hz.
