@@ -17,8 +17,8 @@ use crate::gearbox::Kinematics;
 use crate::spectral::Planner;
 use crate::{Result, Signal};
 
-/// Longest excerpt the bearing analysis uses, samples (2¹⁹).
-pub const MAX_SAMPLES: usize = 1 << 19;
+/// Longest excerpt the bearing analysis uses, samples (2¹⁸).
+pub const MAX_SAMPLES: usize = 1 << 18;
 
 /// Bearing findings of `signal` for the bearings of `kin` (none when it has no bearings or
 /// the record is too short for a 1-level kurtogram, N < 2⁸), from its first
@@ -36,9 +36,9 @@ pub fn bearing_findings(
         return Ok(Vec::new());
     }
     // A bearing defect is stationary over a record: the analysis uses at most the first
-    // MAX_SAMPLES samples (≈ 10 s at 51.2 kHz: envelope bins of 0.1 Hz, ±1 % search at BPFO
-    // ≥ 10 Hz still spans ≥ 2 bins) — the kurtogram of a 60 s record would cost 4× the
-    // whole gear analysis.
+    // MAX_SAMPLES samples (≈ 5 s at 51.2 kHz: envelope bins of 0.2 Hz, so the ±1 % search at
+    // BPFO ≥ 20 Hz still spans ≥ 2 bins) — the kurtogram of a 60 s record would cost more
+    // than the whole gear analysis.
     let all = signal.samples();
     let x = &all[..all.len().min(MAX_SAMPLES)];
     let fs = signal.fs();
