@@ -190,7 +190,10 @@ fn member_features(
     let tsa = time_synchronous_average_with(planner, x, m.period_order, spr_out)?;
     if tsa.revolutions < 2 {
         return Err(Error::TooShort {
-            analysis: format!("time-synchronous average of the {}", m.member),
+            analysis: format!(
+                "time-synchronous average of the {} (whole averaging periods, not samples)",
+                m.member
+            ),
             needed: 2,
             got: tsa.revolutions,
         });

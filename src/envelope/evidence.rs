@@ -179,6 +179,12 @@ pub(crate) fn line_evidence_peak(
     if len < 3 || !(expected_hz.is_finite() && tol_hz >= 0.0) {
         return None;
     }
+    // A line outside the spectrum's range (e.g. above fs/2) has no evidence, rather than the
+    // evidence of the edge bin nearest to it.
+    let (f_first, f_last) = (spectrum.frequencies[0], spectrum.frequencies[len - 1]);
+    if expected_hz - tol_hz > f_last || expected_hz + tol_hz < f_first {
+        return None;
+    }
     let (a, b) = spectrum.band_indices(expected_hz - tol_hz, expected_hz + tol_hz);
     let (a, b) = if a == b {
         let k = spectrum.nearest_bin(expected_hz)?;
@@ -454,6 +460,23 @@ pub fn fault_evidence(
 mod tests {
     use super::*;
     use statrs::distribution::{ChiSquared, ContinuousCDF};
+
+    #[test]
+    fn a_line_beyond_the_spectrum_has_no_evidence() {
+        // fs = 1000 Hz: the spectrum ends at 500 Hz; a 900 Hz line is not in it at all.
+        let x: Vec<f64> = (0..4096)
+            .map(|i| (2.0 * std::f64::consts::PI * 100.0 * i as f64 / 1000.0).sin())
+            .collect();
+        let s = crate::spectral::amplitude_spectrum(
+            &x,
+            1000.0,
+            crate::spectral::Window::Hann,
+            crate::spectral::AmplitudeScaling::Peak,
+        )
+        .unwrap();
+        assert!(line_evidence(&s, "beyond", 900.0, 5.0, 100, None).is_none());
+        assert!(line_evidence(&s, "tone", 100.0, 1.0, 100, None).is_some());
+    }
 
     #[test]
     fn chi2_survival_matches_statrs() {
