@@ -13,7 +13,6 @@ use gearscope::random::Rng;
 use gearscope::spectral::Planner;
 use gearscope::{Signal, Unit};
 use std::f64::consts::PI;
-use std::path::Path;
 use std::process::{Command, Output};
 
 fn gearscope(args: &[&str]) -> Output {
@@ -380,7 +379,6 @@ fn spectraquest_blind_structure_matches_the_measured_lines() {
             r["file"], r["label"], r["confidence"]
         );
     }
-    assert!(Path::new(&base).is_file());
 }
 
 /// The committed calibration is what `tools/gen_calibration.sh` produces from this code:

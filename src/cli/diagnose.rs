@@ -1,13 +1,13 @@
 //! `gearscope diagnose FILE…`: label each recording healthy / cracked / worn with evidence.
-//! Files are processed in parallel; a bad file reports its error and the rest go on; the exit
+//! Files are processed in parallel ([`gearscope::diagnose::parallel_map`]); a bad file reports its error and the rest go on; the exit
 //! status is 2 when any file failed.
 
 use super::common::{emit_json, Format, ReadArgs};
 use anyhow::Context;
 use clap::Args;
 use gearscope::diagnose::{
-    baseline_reference, calibration, diagnose_with, self_description, setup, Diagnosis, Reference,
-    Setup, Speed,
+    baseline_reference, calibration, diagnose_with, parallel_map, self_description, setup,
+    Diagnosis, Reference, Setup, Speed,
 };
 use gearscope::gearbox::{load, Gearbox};
 use gearscope::io::ChannelSelector;
@@ -16,7 +16,6 @@ use gearscope::{Error, Signal};
 use serde::Serialize;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 
 /// Arguments of `gearscope diagnose`.
 #[derive(Debug, Args)]
@@ -164,49 +163,21 @@ pub fn run(a: DiagnoseArgs, format: Format, out: &mut dyn Write) -> anyhow::Resu
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
         .clamp(1, files.len());
-    let next = Mutex::new(0usize);
-    let results: Mutex<Vec<Option<FileReport>>> =
-        Mutex::new((0..files.len()).map(|_| None).collect());
-    std::thread::scope(|s| {
-        for _ in 0..jobs {
-            s.spawn(|| {
-                let mut planner = Planner::new();
-                loop {
-                    let i = {
-                        let mut n = next.lock().expect("queue lock");
-                        let i = *n;
-                        *n += 1;
-                        i
-                    };
-                    let Some(path) = files.get(i) else { break };
-                    let r = ctx
-                        .prepare(&mut planner, path, blind_teeth)
-                        .and_then(|(sig, st)| {
-                            Ok(diagnose_with(&mut planner, &sig, &st, &reference, segment)?)
-                        });
-                    let report = match r {
-                        Ok(d) => FileReport {
-                            file: path.display().to_string(),
-                            diagnosis: Some(d),
-                            error: None,
-                        },
-                        Err(e) => FileReport {
-                            file: path.display().to_string(),
-                            diagnosis: None,
-                            error: Some(format!("{e:#}")),
-                        },
-                    };
-                    results.lock().expect("results lock")[i] = Some(report);
-                }
-            });
+    let reports: Vec<FileReport> = parallel_map(files.len(), jobs, Planner::new, |planner, i| {
+        let path = &files[i];
+        let r = ctx
+            .prepare(planner, path, blind_teeth)
+            .and_then(|(sig, st)| Ok(diagnose_with(planner, &sig, &st, &reference, segment)?));
+        let (diagnosis, error) = match r {
+            Ok(d) => (Some(d), None),
+            Err(e) => (None, Some(format!("{e:#}"))),
+        };
+        FileReport {
+            file: path.display().to_string(),
+            diagnosis,
+            error,
         }
     });
-    let reports: Vec<FileReport> = results
-        .into_inner()
-        .expect("results")
-        .into_iter()
-        .flatten()
-        .collect();
     let failed = reports.iter().filter(|r| r.error.is_some()).count();
     match format {
         Format::Json => emit_json(out, &reports)?,

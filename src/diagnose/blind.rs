@@ -23,6 +23,7 @@
 //!
 //! Without a sample rate, frequencies are in cycles per sample (fs = 1) and say so.
 
+use super::features::line;
 use super::members::GearMember;
 use crate::envelope::envelope_spectrum_with;
 use crate::envelope::EnvelopeParams;
@@ -43,11 +44,6 @@ pub struct BlindStructure {
     pub member: GearMember,
     /// What was found, for the evidence notes.
     pub notes: Vec<String>,
-}
-
-fn line_amplitude(s: &Spectrum, f: f64) -> f64 {
-    let (lo, hi) = s.band_indices(f - 2.0 * s.resolution, f + 2.0 * s.resolution);
-    s.values[lo..hi.max(lo)].iter().copied().fold(0.0, f64::max)
 }
 
 fn local_ratio(s: &Spectrum, f: f64) -> f64 {
@@ -87,7 +83,11 @@ pub fn mesh_line(planner: &mut Planner, signal: &Signal) -> Result<(f64, Spectru
     // a poorer series: 3f, 5f… are missing from it).
     let mesh_like =
         |f: f64| local_ratio(&spec, 2.0 * f) >= 3.0 && local_ratio(&spec, 3.0 * f) >= 3.0;
-    let series = |f: f64| -> f64 { (1..=4).map(|k| line_amplitude(&spec, k as f64 * f)).sum() };
+    let series = |f: f64| -> f64 {
+        (1..=4)
+            .map(|k| line(&spec, k as f64 * f, 2.0 * spec.resolution))
+            .sum()
+    };
     let fm = peaks
         .iter()
         .filter(|p| mesh_like(p.frequency))

@@ -11,7 +11,7 @@
 use serde::Serialize;
 
 use super::members::GearMember;
-use crate::indicators::{fm0, fm4, kurtosis, m6a};
+use crate::indicators::{energy_ratio, fm0, fm4, kurtosis, m6a};
 use crate::order::{order_spectrum_with, resample_to_angle_with, AngleSignal};
 use crate::order::{ResampleOptions, ShaftAngle};
 use crate::sideband::{sideband_families, Family, SidebandParams};
@@ -244,11 +244,7 @@ fn member_features(
         m6a: safe(m6a(&g.difference)),
         na4: safe(kurtosis(&g.residual)),
         fm0: safe(fm0(&tsa.average, &g.mesh_amplitudes)),
-        energy_ratio: {
-            let d = crate::indicators::rms(&g.difference).unwrap_or(f64::NAN);
-            let y = crate::indicators::rms(&g.regular).unwrap_or(f64::NAN);
-            d / y
-        },
+        energy_ratio: safe(energy_ratio(&g.difference, &g.regular)),
         sideband_log10_p: p,
         sideband_lines: lines,
         sync_excess,
@@ -324,8 +320,8 @@ pub(crate) fn harmonic_family_log10_p(
     chi.sf(stat).max(1e-300).log10()
 }
 
-/// Largest bin value within ±`half` orders of `order` (scallop-safe line amplitude).
-fn line(spectrum: &Spectrum, order: f64, half: f64) -> f64 {
+/// Largest bin value within ±`half` of `order` (scallop-safe line amplitude).
+pub(crate) fn line(spectrum: &Spectrum, order: f64, half: f64) -> f64 {
     let (_, v) = spectrum.band(order - half, order + half);
     v.iter().copied().fold(0.0, f64::max)
 }

@@ -64,6 +64,7 @@
 //! | `calibration.rs` | [`calibration`], [`calibrate`] (`calibration_v1.json`) |
 //! | `cases.rs` | [`draw_case`]: random simulated cases |
 //! | `validate.rs` | [`validate`], [`roc_auc`]: the validation harness |
+//! | `parallel.rs` | [`parallel_map`]: the work queue of `validate` and batch `diagnose` |
 
 mod bearing;
 mod blind;
@@ -72,6 +73,7 @@ mod cases;
 mod decide;
 mod features;
 mod members;
+mod parallel;
 mod pipeline;
 mod reference;
 mod sidecar;
@@ -87,6 +89,7 @@ pub use features::{
     StageFeatures,
 };
 pub use members::{gear_members, GearMember};
+pub use parallel::parallel_map;
 pub use pipeline::{
     baseline_reference, diagnose_with, median_features, segment_features, setup, Setup, Speed,
 };

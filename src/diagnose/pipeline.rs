@@ -162,6 +162,15 @@ pub fn segment_features(
     let n = signal.len();
     let seg = segment_samples.unwrap_or(n).clamp(1, n);
     let count = (n / seg).max(1);
+    if count == 1 {
+        // The whole record: no copy, and the setup's own angle.
+        return Ok(vec![compute_features(
+            planner,
+            signal,
+            &setup.angle,
+            &setup.members,
+        )?]);
+    }
     let mut out = Vec::with_capacity(count);
     for i in 0..count {
         let (a, b) = (i * seg, if i + 1 == count { n } else { (i + 1) * seg });
@@ -178,15 +187,15 @@ pub fn segment_features(
     Ok(out)
 }
 
-/// The angle of a segment starting at `t0` (s), re-based to start at time 0.
+/// The angle of a segment starting at `t0` (s), re-based to start at time 0: a constant
+/// speed restarts at angle 0 (as for the whole record), any other angle is shifted exactly.
 fn shifted(a: &ShaftAngle, t0: f64, duration: f64) -> Result<ShaftAngle> {
-    let n = 256.max((duration * 50.0) as usize);
-    let t: Vec<f64> = (0..=n).map(|i| duration * i as f64 / n as f64).collect();
-    let hz: Vec<f64> = t.iter().map(|&ti| a.hz_at(ti + t0)).collect();
-    if hz.iter().all(|h| (h - hz[0]).abs() <= 1e-12 * hz[0].abs()) {
-        return ShaftAngle::constant(hz[0], duration);
+    let (s0, s1) = a.span();
+    let (h0, h1) = (a.min_hz(s0, s1), a.max_hz(s0, s1));
+    if (h1 - h0).abs() <= 1e-12 * h0.abs() {
+        return ShaftAngle::constant(a.hz_at(t0), duration);
     }
-    ShaftAngle::from_speed_profile(&t, &hz)
+    Ok(a.shifted(t0))
 }
 
 fn median(mut v: Vec<f64>) -> f64 {

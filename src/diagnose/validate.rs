@@ -6,6 +6,7 @@ use serde::Serialize;
 use super::calibration::simulate_features;
 use super::cases::{draw_case, CaseTruth, GeometryPool};
 use super::decide::{decide, Diagnosis};
+use super::parallel::parallel_map;
 use super::reference::Reference;
 use crate::spectral::Planner;
 use crate::Result;
@@ -167,33 +168,9 @@ pub fn validate(
     jobs: usize,
 ) -> Result<ValidationReport> {
     draw_case(seed, 0, snr_db, pool)?;
-    let next = std::sync::Mutex::new(0usize);
-    let out = std::sync::Mutex::new(vec![None; cases]);
-    std::thread::scope(|s| {
-        for _ in 0..jobs.clamp(1, cases.max(1)) {
-            s.spawn(|| {
-                let mut planner = Planner::new();
-                loop {
-                    let i = {
-                        let mut n = next.lock().expect("lock");
-                        *n += 1;
-                        *n - 1
-                    };
-                    if i >= cases {
-                        break;
-                    }
-                    let r = run_case(&mut planner, seed, i, snr_db, pool, reference);
-                    out.lock().expect("lock")[i] = Some(r);
-                }
-            });
-        }
+    let results: Vec<CaseResult> = parallel_map(cases, jobs, Planner::new, |planner, i| {
+        run_case(planner, seed, i, snr_db, pool, reference)
     });
-    let results: Vec<CaseResult> = out
-        .into_inner()
-        .expect("lock")
-        .into_iter()
-        .flatten()
-        .collect();
     let idx = |l: &str| LABELS.iter().position(|x| *x == l);
     let mut confusion = [[0usize; 3]; 3];
     let mut correct = 0;

@@ -329,6 +329,24 @@ impl ShaftAngle {
         out
     }
 
+    /// The same angle on a time axis that starts `t0_s` later: θ'(t) = θ(t + t0_s) (for a
+    /// segment of a record that begins at `t0_s`). Exact: the knots move, nothing is refitted.
+    ///
+    /// ```
+    /// use gearscope::order::ShaftAngle;
+    /// let a = ShaftAngle::from_speed_profile(&[0.0, 1.0, 2.0], &[10.0, 20.0, 30.0]).unwrap();
+    /// let b = a.shifted(0.5);
+    /// assert!((b.revolutions_at(0.25) - a.revolutions_at(0.75)).abs() < 1e-12);
+    /// assert!((b.hz_at(1.0) - a.hz_at(1.5)).abs() < 1e-12);
+    /// ```
+    pub fn shifted(&self, t0_s: f64) -> ShaftAngle {
+        ShaftAngle {
+            t: self.t.iter().map(|v| v - t0_s).collect(),
+            theta: self.theta.clone(),
+            d: self.d.clone(),
+        }
+    }
+
     /// The angle of another shaft, `|ratio| · θ` (ratio = that shaft's speed over this one's,
     /// from the kinematics).
     pub fn scaled(&self, ratio: f64) -> ShaftAngle {
