@@ -88,6 +88,9 @@ fn features(fm4_planet: f64, harmonic_ratio: f64) -> Features {
             harmonic_ratio,
             floor_ratio: 0.1,
             subharmonic_ratio: 2.0,
+            nonsync_log10_p: 0.0,
+            nonsync_ratio: 1.0,
+            nonsync_order: 100.0,
         }],
     }
 }
@@ -123,6 +126,7 @@ fn reference() -> Reference {
     Reference {
         source: "test".into(),
         stats,
+        unjudged: Vec::new(),
     }
 }
 

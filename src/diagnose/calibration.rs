@@ -6,7 +6,7 @@
 //! draw is seeded; the simulator and features are deterministic).
 
 use super::cases::{draw_case, GeometryPool};
-use super::features::{compute_features, Features};
+use super::features::{compute_features_with, Features};
 use super::reference::Reference;
 use crate::order::ShaftAngle;
 use crate::sim::simulate;
@@ -41,7 +41,9 @@ pub fn simulate_features(
     )?;
     let angle = ShaftAngle::constant(cfg.rpm / 60.0, sig.duration())?;
     let members = super::gear_members(&cfg.gearbox)?;
-    let f = compute_features(planner, &sig, &angle, &members)?;
+    let kin = crate::gearbox::Kinematics::compute(&cfg.gearbox, cfg.rpm / 60.0)?;
+    let side = super::bearing_orders(&kin);
+    let f = compute_features_with(planner, &sig, &angle, &members, &side)?;
     Ok((sig, f))
 }
 

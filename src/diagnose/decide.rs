@@ -3,7 +3,9 @@
 use serde::Serialize;
 
 use super::features::Features;
-use super::reference::{member_value, stage_value, Reference, MEMBER_FEATURES, STAGE_FEATURES};
+use super::reference::{
+    member_value, stage_value, Reference, MEMBER_FEATURES, SELF_REFERENCED, STAGE_FEATURES,
+};
 
 /// One piece of evidence: a feature of a member or stage against its healthy reference.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -63,12 +65,17 @@ pub struct Diagnosis {
     pub notes: Vec<String>,
 }
 
+/// `points_to` of evidence that is shown but does not enter the decision.
+pub const NOT_JUDGED: &str = "wear (noise model only; judged against a baseline)";
+
 /// Family-wise significance level of the decision.
 pub const ALPHA: f64 = 0.01;
 
 fn natural(feature: &str, transformed: f64) -> f64 {
     match feature {
-        "sideband" | "fault_lines" => super::reference::neg_log10_p_of_probit(transformed),
+        "sideband" | "fault_lines" | "nonsync" => {
+            super::reference::neg_log10_p_of_probit(transformed)
+        }
         _ => transformed.exp(),
     }
 }
@@ -91,7 +98,17 @@ fn natural(feature: &str, transformed: f64) -> f64 {
 pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
     let mut ev: Vec<Evidence> = Vec::new();
     let n_local = (features.members.len() * MEMBER_FEATURES.len()).max(1) as f64;
-    let n_wear = (features.stages.len() * STAGE_FEATURES.len()).max(1) as f64;
+    // Self-referenced features count only where a baseline judges them.
+    let judged_self = SELF_REFERENCED
+        .iter()
+        .filter(|n| {
+            features
+                .stages
+                .first()
+                .is_some_and(|s| reference.get(&format!("stage{}", s.stage + 1), n).is_some())
+        })
+        .count();
+    let n_wear = (features.stages.len() * (STAGE_FEATURES.len() + judged_self)).max(1) as f64;
     let push = |ev: &mut Vec<Evidence>, owner: &str, name: &str, x: f64, m: f64, to: &str| {
         let Some(s) = reference.get(owner, name) else {
             return;
@@ -127,6 +144,28 @@ pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
         let owner = format!("stage{}", s.stage + 1);
         for name in STAGE_FEATURES {
             push(&mut ev, &owner, name, stage_value(s, name), n_wear, "wear");
+        }
+        for name in SELF_REFERENCED {
+            if reference.get(&owner, name).is_some() {
+                push(&mut ev, &owner, name, stage_value(s, name), n_wear, "wear");
+            } else if reference.judges(name) {
+                // Without a machine baseline: shown against its own null distribution (the
+                // noise model; value and threshold in −log₁₀ p, reference 0 = p of 1) but not
+                // judged. Simulated *healthy* planetary sets at light load already carry
+                // strong off-lattice lines (measured: 8 of 50 healthy validation cases below
+                // α, some at p < 1e-200), so on its own it would raise false alarms from 4 %
+                // to 18 %; against a baseline of the same machine it is judged like any
+                // other feature.
+                ev.push(Evidence {
+                    owner: owner.clone(),
+                    feature: name.to_string(),
+                    value: -s.nonsync_log10_p,
+                    reference: 0.0,
+                    threshold: -(ALPHA / n_wear).log10(),
+                    p_value: 10f64.powf(s.nonsync_log10_p),
+                    points_to: NOT_JUDGED.to_string(),
+                });
+            }
         }
     }
     ev.sort_by(|a, b| a.p_value.total_cmp(&b.p_value));

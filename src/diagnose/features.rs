@@ -11,6 +11,7 @@
 use serde::Serialize;
 
 use super::members::GearMember;
+use super::nonsync::nonsync_excess;
 use crate::indicators::{energy_ratio, fm0, fm4, kurtosis, m6a};
 use crate::order::{order_spectrum_with, resample_to_angle_with, AngleSignal};
 use crate::order::{ResampleOptions, ShaftAngle};
@@ -84,6 +85,13 @@ pub struct StageFeatures {
     pub floor_ratio: f64,
     /// Sub-harmonic line over its floor (fm/2, fm/3).
     pub subharmonic_ratio: f64,
+    /// log₁₀ p of the non-synchronous excess of the record (the same for every stage:
+    /// the lattice holds every stage's rates; [`super::nonsync_excess`]).
+    pub nonsync_log10_p: f64,
+    /// Power ratio over the floor of the most significant off-lattice group (1 = noise).
+    pub nonsync_ratio: f64,
+    /// Where that group is, orders of the input shaft.
+    pub nonsync_order: f64,
 }
 
 /// All features of a recording.
@@ -117,6 +125,22 @@ pub fn compute_features(
     angle: &ShaftAngle,
     members: &[GearMember],
 ) -> Result<Features> {
+    compute_features_with(planner, signal, angle, members, &[])
+}
+
+/// [`compute_features`] with `side_orders`: rates (orders of the input shaft) that modulate
+/// the healthy lines — the gearbox's bearing frequencies — masked with their lattice
+/// sidebands in the non-synchronous excess ([`super::nonsync_excess`]).
+///
+/// # Errors
+/// As [`compute_features`].
+pub fn compute_features_with(
+    planner: &mut Planner,
+    signal: &Signal,
+    angle: &ShaftAngle,
+    members: &[GearMember],
+    side_orders: &[f64],
+) -> Result<Features> {
     if members.is_empty() {
         return Err(Error::invalid("members", "no toothed member to analyse"));
     }
@@ -124,7 +148,7 @@ pub fn compute_features(
     let t1 = s1.min((signal.len().saturating_sub(1)) as f64 / signal.fs());
     let spr = samples_per_rev(signal.fs(), angle.max_hz(s0.max(0.0), t1.max(s0)));
     let x = resample_to_angle_with(planner, signal, angle, spr, &ResampleOptions::default())?;
-    features_of_angle_signal(planner, &x, members)
+    features_of_angle_signal_with(planner, &x, members, side_orders)
 }
 
 /// [`compute_features`] on a signal already sampled in input-shaft angle.
@@ -135,6 +159,19 @@ pub fn features_of_angle_signal(
     planner: &mut Planner,
     x: &AngleSignal,
     members: &[GearMember],
+) -> Result<Features> {
+    features_of_angle_signal_with(planner, x, members, &[])
+}
+
+/// [`features_of_angle_signal`] with the bearing `side_orders` of [`compute_features_with`].
+///
+/// # Errors
+/// As [`compute_features`].
+pub fn features_of_angle_signal_with(
+    planner: &mut Planner,
+    x: &AngleSignal,
+    members: &[GearMember],
+    side_orders: &[f64],
 ) -> Result<Features> {
     let spectrum = order_spectrum_with(planner, x, Window::Hann, AmplitudeScaling::Peak)?;
     let stages_n = members.iter().map(|m| m.stage).max().unwrap_or(0) + 1;
@@ -166,6 +203,23 @@ pub fn features_of_angle_signal(
             .map(|o| o.period_order)
             .fold(f64::INFINITY, f64::min);
         stages.push(stage_features(&spectrum, m.stage, m.mesh_order, spacing));
+    }
+    // Healthy lattice: every member's averaging period (carrier for a planetary stage,
+    // shafts for a parallel one) and the input shaft. Tested from twice the slowest rate to
+    // an eighth of the angle-domain sample rate (well inside the anti-alias passband and
+    // where cubic interpolation error is negligible).
+    let slowest = known.iter().copied().fold(f64::INFINITY, f64::min);
+    let ns = nonsync_excess(
+        &spectrum,
+        &known,
+        side_orders,
+        2.0 * slowest,
+        x.samples_per_rev as f64 / 8.0,
+    );
+    for s in &mut stages {
+        s.nonsync_log10_p = ns.log10_p;
+        s.nonsync_ratio = ns.ratio;
+        s.nonsync_order = ns.at;
     }
     Ok(Features {
         revolutions: x.revolutions(),
@@ -358,5 +412,8 @@ fn stage_features(spectrum: &Spectrum, stage: usize, fm: f64, spacing: f64) -> S
         harmonic_ratio: (a[1] + a[2]) / a1,
         floor_ratio: floor / a1,
         subharmonic_ratio: sub,
+        nonsync_log10_p: 0.0,
+        nonsync_ratio: f64::NAN,
+        nonsync_order: f64::NAN,
     }
 }

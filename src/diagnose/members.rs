@@ -116,6 +116,34 @@ pub fn gear_members(g: &Gearbox) -> Result<Vec<GearMember>> {
     Ok(out)
 }
 
+/// The bearing rates of `k` — FTF, BPFO, BPFI, BSF and the bearing's shaft rate of every
+/// `[[bearing]]` — in orders of the input shaft. Healthy lines are modulated at these rates
+/// (a Hertzian bearing's stiffness varies with the cage angle; DIGEST §1: healthy fm ± f_b), so
+/// the non-synchronous excess ([`super::nonsync_excess`]) masks them. Empty when the input
+/// rate is not positive.
+///
+/// ```
+/// use gearscope::diagnose::bearing_orders;
+/// use gearscope::gearbox::{preset, Kinematics};
+/// let k = Kinematics::compute(&preset("6205").unwrap(), 1797.0 / 60.0).unwrap();
+/// let o = bearing_orders(&k);
+/// // BPFO of a 6205 is 3.585 orders of its shaft (oracles.md D1: 107.36 Hz at 29.95 Hz).
+/// assert!((o[1] - 107.364 / (1797.0 / 60.0)).abs() < 1e-3);
+/// ```
+pub fn bearing_orders(k: &Kinematics) -> Vec<f64> {
+    if k.input_hz.is_nan() || k.input_hz <= 0.0 {
+        return Vec::new();
+    }
+    k.bearings
+        .iter()
+        .flat_map(|b| {
+            let f = &b.frequencies;
+            [f.ftf, f.bpfo, f.bpfi, f.bsf, f.shaft_hz]
+        })
+        .map(|hz| hz / k.input_hz)
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -12,7 +12,9 @@
 //!    per member, the TSA over its averaging period (FM4, NA4, M6A of the difference /
 //!    residual signals, the synchronous excess of the average over its own noise), the
 //!    sideband family l·fm ± n·f_fault and the direct fault lines k·f_fault ± j·fc; per stage,
-//!    the mesh-harmonic ratio, the floor about fm and the sub-harmonic lines.
+//!    the mesh-harmonic ratio, the floor about fm, the sub-harmonic lines, and the
+//!    non-synchronous excess ([`nonsync_excess`]: power off the lattice of healthy lines —
+//!    multiples of carrier and shaft rates, bearing modulations — over the noise floor).
 //! 3. **Reference** ([`Reference`]): with `--baseline` (healthy recordings of the same
 //!    machine, each split into segments), per-member statistics of the baseline; the record
 //!    is then analysed in segments of the same length (same number of averaged revolutions)
@@ -38,8 +40,11 @@
 //!   once-per-turn impulse (low impulsiveness) but changes the mesh waveform — mesh harmonics
 //!   grow relative to the fundamental (harmonic ratio), sidebands broaden and the floor about
 //!   the mesh harmonics rises, and backlash growth brings sub-harmonics (DIGEST §2: f/3 once
-//!   the dimensionless backlash exceeds 0.5). Local evidence takes precedence: a worn label
-//!   requires the local group not to be significant.
+//!   the dimensionless backlash exceeds 0.5). A worn profile that loses contact responds off
+//!   the healthy lattice of carrier/shaft multiples (non-synchronous excess, tested against
+//!   the noise floor itself; judged only against a machine baseline, because simulated
+//!   healthy sets at light load already carry off-lattice lines — see [`NOT_JUDGED`]). Local evidence
+//!   takes precedence: a worn label requires the local group not to be significant.
 //! * **`healthy`** otherwise; the confidence is then the adjusted p-value of the strongest
 //!   evidence (1 = nothing stands out).
 //!
@@ -55,6 +60,7 @@
 //! |---|---|
 //! | `members.rs` | [`GearMember`], [`gear_members`]: averaging periods and fault rates per member |
 //! | `features.rs` | [`Features`], [`compute_features`] |
+//! | `nonsync.rs` | [`nonsync_excess`]: deterministic power off the healthy line lattice, against the noise floor |
 //! | `blind.rs` | [`discover`], [`mesh_line`]: structure of a signal without a gearbox |
 //! | `reference.rs` | [`Reference`], [`Stat`]: healthy statistics and prediction p-values |
 //! | `decide.rs` | [`decide`], [`Diagnosis`], [`Evidence`], [`Finding`] |
@@ -73,6 +79,7 @@ mod cases;
 mod decide;
 mod features;
 mod members;
+mod nonsync;
 mod parallel;
 mod pipeline;
 mod reference;
@@ -83,18 +90,20 @@ pub use bearing::bearing_findings;
 pub use blind::{discover, mesh_line, BlindStructure};
 pub use calibration::{calibrate, calibration, simulate_features};
 pub use cases::{draw_case, CaseTruth, GeometryPool};
-pub use decide::{decide, Diagnosis, Evidence, Finding, ALPHA};
+pub use decide::{decide, Diagnosis, Evidence, Finding, ALPHA, NOT_JUDGED};
 pub use features::{
-    compute_features, features_of_angle_signal, samples_per_rev, Features, MemberFeatures,
-    StageFeatures,
+    compute_features, compute_features_with, features_of_angle_signal,
+    features_of_angle_signal_with, samples_per_rev, Features, MemberFeatures, StageFeatures,
 };
-pub use members::{gear_members, GearMember};
+pub use members::{bearing_orders, gear_members, GearMember};
+pub use nonsync::{nonsync_excess, NonSync};
 pub use parallel::parallel_map;
 pub use pipeline::{
     baseline_reference, diagnose_with, median_features, segment_features, setup, Setup, Speed,
 };
 pub use reference::{
-    member_value, stage_value, Reference, Stat, MEMBER_FEATURES, MIN_SD, STAGE_FEATURES,
+    member_value, stage_value, Reference, Stat, MEMBER_FEATURES, MIN_SD, SELF_REFERENCED,
+    STAGE_FEATURES,
 };
 pub use sidecar::{self_description, SelfDescription};
 pub use validate::{roc_auc, validate, CaseResult, SnrBand, ValidationReport, LABELS};

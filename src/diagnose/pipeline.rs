@@ -5,8 +5,8 @@
 use super::bearing::bearing_findings;
 use super::blind::{discover, mesh_line};
 use super::decide::{decide, Diagnosis};
-use super::features::{compute_features, Features, MemberFeatures, StageFeatures};
-use super::members::{gear_members, GearMember};
+use super::features::{compute_features_with, Features, MemberFeatures, StageFeatures};
+use super::members::{bearing_orders, gear_members, GearMember};
 use super::reference::Reference;
 use crate::gearbox::{Gearbox, Kinematics};
 use crate::order::{process_tach, ShaftAngle, TachParams};
@@ -164,11 +164,12 @@ pub fn segment_features(
     let count = (n / seg).max(1);
     if count == 1 {
         // The whole record: no copy, and the setup's own angle.
-        return Ok(vec![compute_features(
+        return Ok(vec![compute_features_with(
             planner,
             signal,
             &setup.angle,
             &setup.members,
+            &side_orders(setup),
         )?]);
     }
     let mut out = Vec::with_capacity(count);
@@ -182,9 +183,24 @@ pub fn segment_features(
         )?;
         let t0 = a as f64 / signal.fs();
         let angle = shifted(&setup.angle, t0, part.duration())?;
-        out.push(compute_features(planner, &part, &angle, &setup.members)?);
+        out.push(compute_features_with(
+            planner,
+            &part,
+            &angle,
+            &setup.members,
+            &side_orders(setup),
+        )?);
     }
     Ok(out)
+}
+
+/// The bearing rates of the setup's gearbox ([`bearing_orders`]); none in blind mode.
+fn side_orders(setup: &Setup) -> Vec<f64> {
+    setup
+        .kinematics
+        .as_ref()
+        .map(bearing_orders)
+        .unwrap_or_default()
 }
 
 /// The angle of a segment starting at `t0` (s), re-based to start at time 0: a constant
@@ -246,6 +262,9 @@ pub fn median_features(parts: &[Features]) -> Features {
                 harmonic_ratio: g(&|s| s.harmonic_ratio),
                 floor_ratio: g(&|s| s.floor_ratio),
                 subharmonic_ratio: g(&|s| s.subharmonic_ratio),
+                nonsync_log10_p: g(&|s| s.nonsync_log10_p),
+                nonsync_ratio: g(&|s| s.nonsync_ratio),
+                nonsync_order: g(&|s| s.nonsync_order),
             }
         })
         .collect();
@@ -257,12 +276,13 @@ pub fn median_features(parts: &[Features]) -> Features {
 }
 
 /// Features not judged in blind mode without a baseline (see [`diagnose_with`]).
-pub const BLIND_UNJUDGED: [&str; 5] = [
+pub const BLIND_UNJUDGED: [&str; 6] = [
     "sideband",
     "fault_lines",
     "harmonic_ratio",
     "floor_ratio",
     "subharmonic",
+    "nonsync",
 ];
 
 /// Diagnoses `signal` with `setup` against `reference`. In blind mode without a baseline
@@ -302,7 +322,9 @@ pub fn diagnose_with(
             // Blind mode against the simulator calibration: the line families of a found
             // shaft (its harmonics, its sidebands) exist on every real machine and the mesh
             // structure depends on its transfer path, so only the self-normalised TSA
-            // indicators are judged; the rest needs a baseline of the machine.
+            // indicators are judged; the rest needs a baseline of the machine (a real
+            // machine's other shafts put lines off a found shaft's lattice, so the
+            // non-synchronous excess is not judged either).
             let r = reference.without(&BLIND_UNJUDGED);
             decide(&f, &r)
         } else {

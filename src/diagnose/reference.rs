@@ -101,6 +101,12 @@ pub const MEMBER_FEATURES: [&str; 6] = [
 /// Stage features (see [`MEMBER_FEATURES`]).
 pub const STAGE_FEATURES: [&str; 3] = ["harmonic_ratio", "floor_ratio", "subharmonic"];
 
+/// Stage features that carry their own null distribution: `nonsync`, the non-synchronous
+/// excess ([`super::nonsync_excess`], probit of its p-value). A machine baseline holds their
+/// statistics like any other; the pooled simulator calibration does not (the noise model is
+/// their reference), so without a baseline [`super::decide`] uses their own p-value.
+pub const SELF_REFERENCED: [&str; 1] = ["nonsync"];
+
 /// Transformed value of member feature `name`.
 pub fn member_value(f: &super::MemberFeatures, name: &str) -> f64 {
     let ln = |x: f64| if x > 0.0 { x.ln() } else { f64::NAN };
@@ -137,6 +143,7 @@ pub fn stage_value(f: &super::StageFeatures, name: &str) -> f64 {
         "harmonic_ratio" => ln(f.harmonic_ratio),
         "floor_ratio" => ln(f.floor_ratio),
         "subharmonic" => ln(f.subharmonic_ratio),
+        "nonsync" => probit_of_log10_p(f.nonsync_log10_p),
         _ => f64::NAN,
     }
 }
@@ -152,6 +159,10 @@ pub struct Reference {
     pub source: String,
     /// Statistics by key.
     pub stats: Vec<(String, Stat)>,
+    /// Features not judged at all (set by [`Reference::without`]); a
+    /// [`SELF_REFERENCED`] feature listed here is not judged on its own p-value either.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub unjudged: Vec<String>,
 }
 
 impl Reference {
@@ -177,7 +188,18 @@ impl Reference {
                 .filter(|(k, _)| !features.iter().any(|f| k.ends_with(&format!("/{f}"))))
                 .cloned()
                 .collect(),
+            unjudged: self
+                .unjudged
+                .iter()
+                .cloned()
+                .chain(features.iter().map(|f| f.to_string()))
+                .collect(),
         }
+    }
+
+    /// Whether `feature` is judged at all (see [`Reference::without`]).
+    pub fn judges(&self, feature: &str) -> bool {
+        !self.unjudged.iter().any(|f| f == feature)
     }
 
     /// A machine baseline from the features of healthy records (each record, or each segment
@@ -196,7 +218,7 @@ impl Reference {
                 }
             }
             for (i, s) in first.stages.iter().enumerate() {
-                for name in STAGE_FEATURES {
+                for name in STAGE_FEATURES.iter().chain(&SELF_REFERENCED) {
                     let v: Vec<f64> = records
                         .iter()
                         .filter_map(|r| r.stages.get(i))
@@ -209,6 +231,7 @@ impl Reference {
         Reference {
             source: source.into(),
             stats,
+            unjudged: Vec::new(),
         }
     }
 
@@ -233,6 +256,7 @@ impl Reference {
         Reference {
             source: source.into(),
             stats,
+            unjudged: Vec::new(),
         }
     }
 }

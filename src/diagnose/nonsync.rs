@@ -1,0 +1,266 @@
+//! Non-synchronous excess: deterministic power off the lattice of lines a healthy gearbox
+//! makes, tested against the noise floor itself (no healthy reference needed).
+//!
+//! ## Physical basis
+//! A healthy gearbox with identical teeth and (for a planetary stage) equally spaced, identical
+//! planets is periodic in the angle of each of its shafts and carriers: at a fixed sensor on a
+//! planetary ring every healthy line is a multiple of the carrier rate, (l·Zr + k)·fc
+//! (McFadden & Smith 1985; oracles.md B3), and a parallel stage's lines are multiples of its
+//! shaft rates. Rolling bearings add their own lines and modulate the others at their rates
+//! (DIGEST §1: healthy fm ± f_b). Everything else in a healthy spectrum is noise. Damage
+//! breaks this: a worn profile that loses contact makes the mesh respond at fractions of the
+//! mesh rate and between its harmonics (backlash non-linearity, DIGEST §2: period-3 motion,
+//! f/3), a local fault adds lines at its member's own rate. So the power in bins **away from
+//! the healthy lattice**, over the noise floor of the same bins, is a fault indicator whose
+//! null distribution is fixed by the noise model alone — it needs neither a baseline nor a
+//! calibration, and it does not drift with the SNR.
+//!
+//! ## Statistic
+//! In a Hann-windowed amplitude spectrum with resolution Δ (orders):
+//! 1. **Mask** every lattice line m·q (q ∈ `lattice`, m = 1, 2, …) and, where present, its
+//!    side lines m·q ± b·r (r ∈ `side`, b = 1, 2; a side line is masked only if its largest bin
+//!    stands ≥ 12 dB over the floor). A line of level L dB over the median floor is masked over
+//!    ±r(L) bins, r = max(2.5, 2.5·10^((L − 21.5)/60)): the Hann side-lobe envelope falls
+//!    from −31.5 dB at 2.5 bins by 18 dB per octave (Harris 1978), so beyond r the leakage is
+//!    ≥ 10 dB under the floor.
+//! 2. Keep every other unmasked bin (Hann bins one apart are correlated, power correlation
+//!    4/9; two apart 1/36), between `lo` and `hi`.
+//! 3. In consecutive groups of M = 256 kept bins: R = mean(A²) / (median(A²)/ln 2), the median
+//!    taken over the W = 2048 kept bins around the group. Under white (or locally white)
+//!    Gaussian noise A² is exponential, so R ≈ 1 and R·k ~ Gamma(k, 1) with k = M/1.25: the
+//!    variance factor 1.25 covers the residual bin correlation and the floor estimate (checked
+//!    by simulation of windowed white noise: the 1 %, 0.1 % and 0.01 % tails come out at
+//!    0.6–0.8× nominal, i.e. conservative).
+//!    This energy test finds diffuse excess (many weak lines, a raised floor).
+//! 4. For isolated lines, the largest kept bin of each group against the same floor:
+//!    X = max(A²)/(median(A²)/ln 2), P = 1 − (1 − e^(−X))^M (exponential bins).
+//! 5. p = min(1, 2G · min over groups and both tests), Bonferroni over the G groups and
+//!    the two tests.
+
+use crate::spectral::Spectrum;
+
+/// Kept bins per group.
+const GROUP: usize = 256;
+/// Kept bins over which the floor's median is taken.
+const POOL: usize = 2048;
+/// Variance factor of the group ratio (see the module docs).
+const VARIANCE_FACTOR: f64 = 1.25;
+
+/// Result of [`nonsync_excess`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NonSync {
+    /// log₁₀ of the Bonferroni-adjusted p-value (0 when nothing could be tested).
+    pub log10_p: f64,
+    /// R of the most significant group (mean power over the noise floor; 1 = noise only).
+    pub ratio: f64,
+    /// Centre of that group, in the spectrum's frequency unit (orders).
+    pub at: f64,
+    /// Number of groups tested.
+    pub groups: usize,
+}
+
+impl NonSync {
+    /// Nothing could be tested.
+    pub const NONE: NonSync = NonSync {
+        log10_p: 0.0,
+        ratio: f64::NAN,
+        at: f64::NAN,
+        groups: 0,
+    };
+}
+
+/// The non-synchronous excess of `spectrum` (Hann, amplitude) between `lo` and `hi` (its
+/// frequency unit), off the lines of `lattice` rates and of their `side` modulations; see the
+/// module docs. Returns [`NonSync::NONE`] when fewer than one group of bins remains.
+pub fn nonsync_excess(
+    spectrum: &Spectrum,
+    lattice: &[f64],
+    side: &[f64],
+    lo: f64,
+    hi: f64,
+) -> NonSync {
+    use statrs::distribution::{ContinuousCDF, Gamma};
+    let res = spectrum.resolution;
+    let n = spectrum.len();
+    if n == 0 || res.is_nan() || res <= 0.0 || hi.is_nan() || lo.is_nan() || hi <= lo {
+        return NonSync::NONE;
+    }
+    let a = &spectrum.values;
+    let (ilo, ihi) = spectrum.band_indices(lo, hi);
+    if ihi <= ilo + 2 * GROUP {
+        return NonSync::NONE;
+    }
+    let mut floor_v: Vec<f64> = a[ilo..ihi].to_vec();
+    let floor = median(&mut floor_v).max(f64::MIN_POSITIVE);
+    let f0 = spectrum.frequencies[0];
+    let mut masked = vec![false; n];
+    // Marks the line at `f`; `always` for lattice lines, else only when it stands out.
+    let mut mark = |f: f64, always: bool| {
+        let c = (f - f0) / res;
+        if !(c > -3.0 && c < n as f64 + 3.0) {
+            return;
+        }
+        let i = c.round() as isize;
+        let peak = (i - 1..=i + 1)
+            .filter(|&j| j >= 0 && (j as usize) < n)
+            .map(|j| a[j as usize])
+            .fold(0.0, f64::max);
+        let level = 20.0 * (peak / floor).max(1e-300).log10();
+        if !always && level < 12.0 {
+            return;
+        }
+        let r = (2.5 * 10f64.powf((level - 21.5) / 60.0)).clamp(2.5, 256.0);
+        let (s, e) = ((c - r).floor().max(0.0) as usize, (c + r).ceil() as usize);
+        for m in masked.iter_mut().take(e.min(n - 1) + 1).skip(s) {
+            *m = true;
+        }
+    };
+    let top = hi + 2.0 * side.iter().copied().fold(0.0, f64::max) + 8.0 * res;
+    for &q in lattice.iter().filter(|q| q.is_finite() && **q > 0.0) {
+        let mut m = 1.0;
+        while m * q <= top {
+            let f = m * q;
+            mark(f, true);
+            for &r in side.iter().filter(|r| r.is_finite() && **r > 0.0) {
+                for b in [1.0, 2.0] {
+                    mark(f + b * r, false);
+                    mark(f - b * r, false);
+                }
+            }
+            m += 1.0;
+        }
+    }
+    for &r in side.iter().filter(|r| r.is_finite() && **r > 0.0) {
+        for b in [1.0, 2.0, 3.0] {
+            mark(b * r, false);
+        }
+    }
+    // Every other unmasked bin (decorrelation), as powers.
+    let mut kept: Vec<(usize, f64)> = Vec::new();
+    let mut last: Option<usize> = None;
+    for (i, &m) in masked.iter().enumerate().take(ihi).skip(ilo) {
+        if m || last.is_some_and(|l| i < l + 2) {
+            continue;
+        }
+        kept.push((i, a[i] * a[i]));
+        last = Some(i);
+    }
+    let groups = kept.len() / GROUP;
+    if groups == 0 {
+        return NonSync::NONE;
+    }
+    let k = GROUP as f64 / VARIANCE_FACTOR;
+    let gamma = Gamma::new(k, k).expect("shape and rate > 0");
+    let mut best = (f64::INFINITY, f64::NAN, f64::NAN);
+    let mut pool_buf = Vec::with_capacity(POOL);
+    for g in 0..groups {
+        let (s, e) = (g * GROUP, (g + 1) * GROUP);
+        let centre = (s + e) / 2;
+        let ps = centre
+            .saturating_sub(POOL / 2)
+            .min(kept.len().saturating_sub(POOL));
+        let pe = (ps + POOL).min(kept.len());
+        pool_buf.clear();
+        pool_buf.extend(kept[ps..pe].iter().map(|x| x.1));
+        let m = median(&mut pool_buf) / std::f64::consts::LN_2;
+        if m.is_nan() || m <= 0.0 {
+            continue;
+        }
+        let mean = kept[s..e].iter().map(|x| x.1).sum::<f64>() / GROUP as f64;
+        let ratio = mean / m;
+        let peak = kept[s..e].iter().map(|x| x.1).fold(0.0, f64::max) / m;
+        // statrs' sf underflows for large ratios; below 1e-300 the value is clipped.
+        let p_energy = gamma.sf(ratio);
+        // 1 − (1 − e^−X)^M without cancellation.
+        let p_line = -(GROUP as f64 * (-(-peak).exp()).ln_1p()).exp_m1();
+        let p = p_energy.min(p_line).max(1e-300);
+        if p < best.0 {
+            best = (p, ratio, spectrum.frequencies[kept[centre].0]);
+        }
+    }
+    if !best.0.is_finite() {
+        return NonSync::NONE;
+    }
+    NonSync {
+        log10_p: (2.0 * best.0 * groups as f64).min(1.0).log10(),
+        ratio: best.1,
+        at: best.2,
+        groups,
+    }
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    let mid = v.len() / 2;
+    let (_, m, _) = v.select_nth_unstable_by(mid, f64::total_cmp);
+    *m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::random::Rng;
+    use crate::spectral::{amplitude_spectrum, AmplitudeScaling, Window};
+
+    fn spectrum_of(x: &[f64]) -> Spectrum {
+        amplitude_spectrum(x, 1.0, Window::Hann, AmplitudeScaling::Peak).unwrap()
+    }
+
+    /// The level of the test is that of the noise model: on white Gaussian noise with a
+    /// lattice masked, P(p < α) ≤ α (Bonferroni and the conservative variance factor make it
+    /// smaller; the bound allows the binomial spread of 200 trials: 3 sd above 0.05 is 0.096).
+    #[test]
+    fn white_noise_false_alarm_rate_is_at_most_the_level() {
+        let mut rng = Rng::new(11);
+        let (mut hits01, mut hits05) = (0, 0);
+        for _ in 0..200 {
+            let x: Vec<f64> = (0..1 << 15).map(|_| rng.normal()).collect();
+            let s = spectrum_of(&x);
+            let r = nonsync_excess(&s, &[0.0137], &[0.0031], 0.01, 0.45);
+            assert!(r.groups >= 3, "{r:?}");
+            let p = 10f64.powf(r.log10_p);
+            hits01 += (p < 0.01) as usize;
+            hits05 += (p < 0.05) as usize;
+        }
+        assert!(hits05 <= 19, "{hits05}/200 below 0.05");
+        assert!(hits01 <= 6, "{hits01}/200 below 0.01");
+    }
+
+    /// A strong periodic signal on the lattice (lines 60–100 dB over the floor) is masked
+    /// with its leakage; an off-lattice tone is found, at its
+    /// frequency (20 dB over the per-bin floor).
+    #[test]
+    fn lattice_lines_are_masked_and_an_off_lattice_tone_is_found() {
+        let n = 1 << 15;
+        let q = 0.0125; // lattice spacing, cycles/sample (409.6 bins)
+        let mut rng = Rng::new(5);
+        let sigma = 1e-3;
+        let lattice: Vec<f64> = (0..n)
+            .map(|i| {
+                (1..30)
+                    .map(|m| {
+                        let f = m as f64 * q;
+                        (1.0 / m as f64) * (2.0 * std::f64::consts::PI * f * i as f64).cos()
+                    })
+                    .sum::<f64>()
+                    + sigma * rng.normal()
+            })
+            .collect();
+        let h = nonsync_excess(&spectrum_of(&lattice), &[q], &[], 0.01, 0.4);
+        assert!(h.log10_p > -2.0, "lattice only: {h:?}");
+        // Off-lattice tone 20 dB over the per-bin noise power of the peak-scaled Hann
+        // spectrum, E[A²] = 4σ²·Σw²/(Σw)² = 6σ²/n: a² = 100·6σ²/n.
+        let a = (100.0 * 6.0 * sigma * sigma / n as f64).sqrt();
+        let f = 0.2031;
+        let x: Vec<f64> = lattice
+            .iter()
+            .enumerate()
+            .map(|(i, v)| v + a * (2.0 * std::f64::consts::PI * f * i as f64).sin())
+            .collect();
+        let r = nonsync_excess(&spectrum_of(&x), &[q], &[], 0.01, 0.4);
+        assert!(r.log10_p < -3.0, "tone: {r:?}");
+        assert!((r.at - f).abs() < 600.0 / n as f64, "{r:?}");
+    }
+}
