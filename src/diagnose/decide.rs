@@ -73,9 +73,8 @@ pub const ALPHA: f64 = 0.01;
 
 fn natural(feature: &str, transformed: f64) -> f64 {
     match feature {
-        "sideband" | "fault_lines" | "nonsync" => {
-            super::reference::neg_log10_p_of_probit(transformed)
-        }
+        "sideband" | "fault_lines" => super::reference::neg_log10_p_of_probit(transformed),
+        "nonsync" => transformed.exp() - 1.0,
         _ => transformed.exp(),
     }
 }

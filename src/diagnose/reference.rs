@@ -102,7 +102,7 @@ pub const MEMBER_FEATURES: [&str; 6] = [
 pub const STAGE_FEATURES: [&str; 3] = ["harmonic_ratio", "floor_ratio", "subharmonic"];
 
 /// Stage features that carry their own null distribution: `nonsync`, the non-synchronous
-/// excess ([`super::nonsync_excess`], probit of its p-value). A machine baseline holds their
+/// excess ([`super::nonsync_excess`]; transformed as ln(1 − log₁₀ p)). A machine baseline holds their
 /// statistics like any other; the pooled simulator calibration does not (the noise model is
 /// their reference), so without a baseline [`super::decide`] uses their own p-value.
 pub const SELF_REFERENCED: [&str; 1] = ["nonsync"];
@@ -143,7 +143,9 @@ pub fn stage_value(f: &super::StageFeatures, name: &str) -> f64 {
         "harmonic_ratio" => ln(f.harmonic_ratio),
         "floor_ratio" => ln(f.floor_ratio),
         "subharmonic" => ln(f.subharmonic_ratio),
-        "nonsync" => probit_of_log10_p(f.nonsync_log10_p),
+        // ln(1 + −log₁₀ p): on a real machine every record is far in the tail (its other
+        // shafts), so the probit would saturate; the log keeps the ordering.
+        "nonsync" => (1.0 - f.nonsync_log10_p.min(0.0)).ln(),
         _ => f64::NAN,
     }
 }
