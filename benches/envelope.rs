@@ -12,7 +12,8 @@ use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use gearscope::envelope::{
-    envelope_spectrum_to_with, envelope_spectrum_with, envelope_with, EnvelopeParams,
+    envelope_spectrum_to_using, envelope_spectrum_to_with, envelope_spectrum_with, envelope_with,
+    BandFilter, EnvelopeParams,
 };
 use gearscope::filter::{butter, sosfiltfilt, BType};
 use gearscope::random::Rng;
@@ -39,10 +40,26 @@ fn bench_envelope(c: &mut Criterion) {
     );
     envelope_spectrum_to_with(&mut planner, &x, FS, &params, 1000.0).unwrap();
     g.bench_function(
-        "pipeline to 1 kHz 2^22 (bandpass 4, sosfiltfilt, baseband hilbert, spectrum)",
+        "pipeline to 1 kHz 2^22 (bandpass 4 as |H|^2 on bins, baseband hilbert, spectrum)",
         |b| {
             b.iter(|| {
                 envelope_spectrum_to_with(&mut planner, black_box(&x), FS, &params, 1000.0).unwrap()
+            })
+        },
+    );
+    g.bench_function(
+        "pipeline to 1 kHz 2^22 (bandpass 4, sosfiltfilt, baseband hilbert, spectrum)",
+        |b| {
+            b.iter(|| {
+                envelope_spectrum_to_using(
+                    &mut planner,
+                    black_box(&x),
+                    FS,
+                    &params,
+                    1000.0,
+                    BandFilter::Time,
+                )
+                .unwrap()
             })
         },
     );

@@ -326,3 +326,110 @@ fn baseband_envelope_spectrum_matches_theory_and_the_full_rate_spectrum() {
     let f = envelope_spectrum(&x[..4096], fs, &q).unwrap();
     assert_eq!(t.values[..], f.values[..t.len()]);
 }
+
+#[test]
+fn frequency_domain_band_pass_equals_sosfiltfilt_away_from_the_ends() {
+    // |H(f_k)|² on the DFT bins is sosfiltfilt's magnitude with zero phase; only the edge
+    // handling differs (circular vs scipy's odd reflection). The time-domain filter is
+    // scipy-validated (tests/filter.rs), so it is the oracle for the interior. The slowest
+    // pole of these filters has |p| < 0.9, so 1000 samples from either end the two agree
+    // to rounding (0.9^1000 ≈ 1e-46).
+    let (fs, n) = (48_000.0, 1usize << 16);
+    let mut rng = Rng::new(2024);
+    let x: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
+    for band in [
+        (2000.0, 6000.0),
+        (0.0, 5000.0),
+        (3000.0, 24_000.0),
+        (500.0, 900.0),
+    ] {
+        let p = EnvelopeParams {
+            band: Some(band),
+            ..Default::default()
+        };
+        let t = band_limit(&x, fs, &p).unwrap();
+        let f = band_limit_circular(&x, fs, &p).unwrap();
+        let rms = (t.iter().map(|v| v * v).sum::<f64>() / n as f64).sqrt();
+        let skip = if band.0 == 500.0 { 8000 } else { 1000 };
+        let worst = t[skip..n - skip]
+            .iter()
+            .zip(&f[skip..n - skip])
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-9 * rms, "band {band:?}: {worst:e} vs rms {rms}");
+    }
+    // No band: x itself. Bad input: typed errors naming the parameter.
+    let q = EnvelopeParams::default();
+    assert_eq!(band_limit_circular(&x[..100], fs, &q).unwrap(), x[..100]);
+    let bad = EnvelopeParams {
+        band: Some((6000.0, 2000.0)),
+        ..Default::default()
+    };
+    assert!(band_limit_circular(&x, fs, &bad)
+        .unwrap_err()
+        .to_string()
+        .contains("band"));
+    let mut y = x[..100].to_vec();
+    y[7] = f64::NAN;
+    assert!(band_limit_circular(
+        &y,
+        fs,
+        &EnvelopeParams {
+            band: Some((1.0, 2.0)),
+            ..q
+        }
+    )
+    .is_err());
+}
+
+#[test]
+fn frequency_domain_envelope_spectrum_matches_time_domain_and_am_theory() {
+    // Analytic AM: (1 + 0.3 cos 2πf_m t + 0.1 cos 4πf_m t)·cos 2πf_c t, everything on a bin
+    // (N = 2^18 at 48 kHz, f_m = 475 Δf ≈ 86.98 Hz, f_c = 21845 Δf ≈ 3999.9 Hz), plus white
+    // noise (σ 0.05) and a strong out-of-band 300 Hz tone. The envelope is exactly
+    // 1 + 0.3 cos + 0.1 cos (positive), so its Hann peak spectrum reads 0.3 and 0.1 at f_m,
+    // 2 f_m (|H|² = 1 − O(1e-6) over f_c ± 2 f_m for the 3–5 kHz band).
+    let (fs, n) = (48_000.0, 1usize << 18);
+    let df = fs / n as f64;
+    let (fm, fc) = (475.0 * df, 21_845.0 * df);
+    let mut rng = Rng::new(99);
+    let x: Vec<f64> = (0..n)
+        .map(|i| {
+            let t = i as f64 / fs;
+            (1.0 + 0.3 * (2.0 * PI * fm * t).cos() + 0.1 * (4.0 * PI * fm * t).cos())
+                * (2.0 * PI * fc * t).cos()
+                + 5.0 * (2.0 * PI * 300.0 * t).sin()
+                + 0.05 * rng.normal()
+        })
+        .collect();
+    let p = EnvelopeParams {
+        band: Some((3000.0, 5000.0)),
+        ..Default::default()
+    };
+    let mut planner = gearscope::spectral::Planner::new();
+    let fd = envelope_spectrum_to(&x, fs, &p, 1000.0).unwrap();
+    let td =
+        envelope_spectrum_to_using(&mut planner, &x, fs, &p, 1000.0, BandFilter::Time).unwrap();
+    // Theory, within 1 % of each modulation depth.
+    assert!((fd.frequencies[475] - fm).abs() < 1e-9);
+    assert!((fd.values[475] - 0.3).abs() < 0.003, "{}", fd.values[475]);
+    assert!((fd.values[950] - 0.1).abs() < 0.001, "{}", fd.values[950]);
+    // Against the time-domain (sosfiltfilt) path, bin for bin. The two envelopes differ only
+    // within ~200 samples of the ends (|Δe| ≤ 5, the out-of-band tone's amplitude), where the
+    // Hann window is below (π·200/N)² ≈ 6e-6: bins k ≥ 2 can differ by at most
+    // 2·(2·200·6e-6·5)/(N/2) ≈ 2e-7. Bins 0 and 1 also see the shift δ = ΣΔe/N of the
+    // removed envelope mean (the Hann DC response covers bins 0, 1); |δ| is bounded only
+    // loosely (2·200·5/N ≈ 8e-3), 3e-5 here, so they get 1e-4.
+    assert_eq!(fd.len(), td.len());
+    for (k, (a, b)) in fd.values.iter().zip(&td.values).enumerate() {
+        let tol = if k < 2 { 1e-4 } else { 2e-7 };
+        assert!((a - b).abs() < tol, "bin {k}: {a} vs {b}");
+    }
+    // Bad input is refused the same way by both.
+    let mut y = x.clone();
+    y[1000] = f64::INFINITY;
+    for f in [BandFilter::Frequency, BandFilter::Time] {
+        let e = envelope_spectrum_to_using(&mut planner, &y, fs, &p, 1000.0, f).unwrap_err();
+        assert!(e.to_string().contains('x'), "{e}");
+    }
+}

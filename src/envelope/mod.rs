@@ -7,7 +7,7 @@
 //! |---|---|
 //! | `hilbert.rs` | [`hilbert`] (scipy.signal.hilbert), [`envelope`] |
 //! | `spectrum.rs` | [`EnvelopeParams`], [`band_limit`], [`envelope_spectrum`] |
-//! | `baseband.rs` | [`envelope_spectrum_to`]: the envelope spectrum up to `max_hz` from a decimated baseband analytic signal |
+//! | `baseband.rs` | [`envelope_spectrum_to`]: the envelope spectrum up to `max_hz` from a decimated baseband analytic signal, band-pass in the frequency domain ([`BandFilter`], [`band_limit_circular`]) |
 //! | `fault_bands.rs` | [`FaultKind`], [`FaultFamily`], [`bearing_fault_families`] |
 //! | `evidence.rs` | [`EvidenceParams`], [`line_evidence`] (reusable for any line family), [`line_mask`], [`shaft_rates`], [`fault_evidence`] |
 //! | `kurtogram.rs` | [`fast_kurtogram`], [`Kurtogram`] (Antoni 2007) |
@@ -19,7 +19,10 @@ mod hilbert;
 mod kurtogram;
 mod spectrum;
 
-pub use baseband::{envelope_spectrum_to, envelope_spectrum_to_with};
+pub use baseband::{
+    band_limit_circular, envelope_spectrum_to, envelope_spectrum_to_using,
+    envelope_spectrum_to_with, BandFilter,
+};
 pub use evidence::{
     fault_evidence, line_evidence, line_mask, shaft_rates, EvidenceParams, FaultEvidence,
     LineEvidence,

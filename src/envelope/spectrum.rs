@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::hilbert::envelope_with;
-use crate::filter::{butter, sosfiltfilt, BType};
+use crate::filter::{butter, sosfiltfilt, BType, Sos};
 use crate::signal::{check_finite, check_fs};
 use crate::spectral::{amplitude_spectrum_with, AmplitudeScaling, Planner, Spectrum, Window};
 use crate::{Error, Result};
@@ -44,6 +44,15 @@ impl Default for EnvelopeParams {
 pub fn band_limit(x: &[f64], fs: f64, params: &EnvelopeParams) -> Result<Vec<f64>> {
     check_fs(fs)?;
     check_finite("x", x)?;
+    match design(fs, params)? {
+        Some(sos) => sosfiltfilt(&sos, x),
+        None => Ok(x.to_vec()),
+    }
+}
+
+/// The Butterworth sections of `params.band` (`None` when there is no band or it covers
+/// `[0, fs/2]`), after validating `order` and `band`.
+pub(crate) fn design(fs: f64, params: &EnvelopeParams) -> Result<Option<Sos>> {
     if params.order == 0 || params.order > 32 {
         return Err(Error::invalid(
             "order",
@@ -51,7 +60,7 @@ pub fn band_limit(x: &[f64], fs: f64, params: &EnvelopeParams) -> Result<Vec<f64
         ));
     }
     let Some((lo, hi)) = params.band else {
-        return Ok(x.to_vec());
+        return Ok(None);
     };
     let nyq = fs / 2.0;
     if !(lo.is_finite() && hi.is_finite() && lo >= 0.0 && lo < hi && hi <= nyq) {
@@ -60,13 +69,12 @@ pub fn band_limit(x: &[f64], fs: f64, params: &EnvelopeParams) -> Result<Vec<f64
             format!("needs 0 ≤ lo < hi ≤ fs/2 = {nyq} Hz, got {lo}:{hi} Hz"),
         ));
     }
-    let sos = match (lo > 0.0, hi < nyq) {
+    Ok(Some(match (lo > 0.0, hi < nyq) {
         (true, true) => butter(params.order, &[lo, hi], BType::Bandpass, fs)?,
         (true, false) => butter(params.order, &[lo], BType::Highpass, fs)?,
         (false, true) => butter(params.order, &[hi], BType::Lowpass, fs)?,
-        (false, false) => return Ok(x.to_vec()),
-    };
-    sosfiltfilt(&sos, x)
+        (false, false) => return Ok(None),
+    }))
 }
 
 /// Envelope spectrum: the one-sided peak-amplitude spectrum of the mean-removed Hilbert

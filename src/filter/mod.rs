@@ -41,6 +41,7 @@ mod sosfiltfilt;
 mod zpk;
 
 pub use butter::{butter, BType};
+pub(crate) use sos::PowerGain;
 pub use sos::Sos;
 pub use sosfilt::{sosfilt, sosfilt_with_zi, sosfilt_zi};
 pub use sosfiltfilt::{sosfiltfilt, sosfiltfilt_with, PadType};

@@ -3,12 +3,13 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::check_finite_fast;
 use super::detrend::Detrend;
 use super::plan::Planner;
 use super::spectrum::{Spectrum, SpectrumKind};
-use super::welch::{one_sided_factor, welch_with, Average, Scaling, WelchParams};
+use super::welch::{welch_with, Average, Scaling, WelchParams};
 use super::window::Window;
-use crate::signal::{check_finite, check_fs};
+use crate::signal::check_fs;
 use crate::{Error, Result};
 
 /// Amplitude scaling of [`amplitude_spectrum`].
@@ -78,42 +79,44 @@ pub fn amplitude_spectrum_with(
             got: 0,
         });
     }
-    check_finite("x", x)?;
+    check_finite_fast("x", x)?;
     let w = planner.window(window, n);
+    let (sum_w, sum_w2) = planner.window_sums(window, n);
     let fft = planner.forward(n);
-    // One pass: windowed copy, Σw and Σw² (for the coherent gain and the ENBW).
-    let mut input = planner.real_buffer(n);
-    let (mut sum_w, mut sum_w2) = (0.0, 0.0);
-    for ((d, v), w) in input.iter_mut().zip(x).zip(w.iter()) {
-        *d = v * w;
-        sum_w += w;
-        sum_w2 += w * w;
-    }
-    let mut out = planner.complex_buffer(n / 2 + 1);
-    let mut scratch = planner.complex_buffer(fft.get_scratch_len());
+    // Work buffers from the planner's pool (no page faults, no zeroing: every element is
+    // written before it is read). realfft uses its input as scratch, hence the copy.
+    let mut input = planner.real_work(n);
+    input.clear();
+    input.extend(x.iter().zip(w.iter()).map(|(v, w)| v * w));
+    let mut out = planner.complex_work(n / 2 + 1);
+    let mut scratch = planner.complex_work(fft.get_scratch_len());
     let done = fft.process_with_scratch(&mut input, &mut out, &mut scratch);
     planner.recycle_real(input);
     planner.recycle_complex(scratch);
-    done.map_err(|e| Error::Internal(format!("real FFT: {e}")))?;
-    let values = out
+    if let Err(e) = done {
+        planner.recycle_complex(out);
+        return Err(Error::Internal(format!("real FFT: {e}")));
+    }
+    // c_k |X[k]| / Σw with c_k = 2 inside, 1 at DC and (even n) Nyquist; Rms divides the
+    // interior by √2. √(re² + im²) rather than `norm` (libm hypot, several times slower); the
+    // square overflows only for bins above ~1e154, far beyond any sensor range.
+    let interior = match scaling {
+        AmplitudeScaling::Peak => 2.0 / sum_w,
+        AmplitudeScaling::Rms => std::f64::consts::SQRT_2 / sum_w,
+    };
+    let mut values: Vec<f64> = out
         .iter()
-        .enumerate()
-        .map(|(k, z)| {
-            let c = one_sided_factor(k, n);
-            // √(re² + im²) rather than `norm` (libm hypot, several times slower); the square
-            // overflows only for bins above ~1e154, i.e. samples far beyond any sensor range.
-            let a = c * (z.re * z.re + z.im * z.im).sqrt() / sum_w;
-            match scaling {
-                AmplitudeScaling::Rms if c == 2.0 => a / std::f64::consts::SQRT_2,
-                _ => a,
-            }
-        })
-        .collect::<Vec<_>>();
+        .map(|z| (z.re * z.re + z.im * z.im).sqrt() * interior)
+        .collect();
+    let edge = 1.0 / sum_w;
+    values[0] = (out[0].re * out[0].re + out[0].im * out[0].im).sqrt() * edge;
+    if n.is_multiple_of(2) && n > 1 {
+        let z = out[n / 2];
+        values[n / 2] = (z.re * z.re + z.im * z.im).sqrt() * edge;
+    }
     planner.recycle_complex(out);
     Ok(Spectrum {
-        frequencies: (0..values.len())
-            .map(|k| k as f64 * fs / n as f64)
-            .collect(),
+        frequencies: bin_frequencies(values.len(), fs, n),
         values,
         kind: match scaling {
             AmplitudeScaling::Peak => SpectrumKind::AmplitudePeak,
@@ -125,6 +128,19 @@ pub fn amplitude_spectrum_with(
         fs,
         nperseg: n,
     })
+}
+
+/// `k · fs / n` for `k = 0 … len − 1` (Hz), with an exact floating-point counter instead of
+/// an integer-to-float conversion per bin (same values; integers are exact below 2^53).
+pub(crate) fn bin_frequencies(len: usize, fs: f64, n: usize) -> Vec<f64> {
+    let nf = n as f64;
+    let mut k = -1.0;
+    (0..len)
+        .map(|_| {
+            k += 1.0;
+            k * fs / nf
+        })
+        .collect()
 }
 
 /// Parameters of [`periodogram`] (scipy keywords).

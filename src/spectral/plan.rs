@@ -33,6 +33,7 @@ pub struct Planner {
     real: RealFftPlanner<f64>,
     complex: FftPlanner<f64>,
     windows: HashMap<(Window, usize), Arc<[f64]>>,
+    window_sums: HashMap<(Window, usize), (f64, f64)>,
     threads: usize,
     real_pool: Vec<Vec<f64>>,
     complex_pool: Vec<Vec<Complex<f64>>>,
@@ -74,6 +75,7 @@ impl Planner {
             real: RealFftPlanner::new(),
             complex: FftPlanner::new(),
             windows: HashMap::new(),
+            window_sums: HashMap::new(),
             threads: threads.max(1),
             real_pool: Vec::new(),
             complex_pool: Vec::new(),
@@ -127,6 +129,31 @@ impl Planner {
         v
     }
 
+    /// A real work buffer of length `n` whose contents are unspecified (left over from an
+    /// earlier use): for outputs that are overwritten whole, it saves the zeroing pass of
+    /// [`Planner::real_buffer`].
+    pub(crate) fn real_work(&mut self, n: usize) -> Vec<f64> {
+        let mut v = take(&mut self.real_pool, n);
+        v.resize(n, 0.0);
+        v
+    }
+
+    /// A real work buffer holding a copy of `x` (one pass, no zeroing).
+    pub(crate) fn real_copy(&mut self, x: &[f64]) -> Vec<f64> {
+        let mut v = take(&mut self.real_pool, x.len());
+        v.clear();
+        v.extend_from_slice(x);
+        v
+    }
+
+    /// A complex work buffer of length `n` with unspecified contents (see
+    /// [`Planner::real_work`]).
+    pub(crate) fn complex_work(&mut self, n: usize) -> Vec<Complex<f64>> {
+        let mut v = take(&mut self.complex_pool, n);
+        v.resize(n, Complex::new(0.0, 0.0));
+        v
+    }
+
     /// Returns a real work buffer for reuse.
     pub(crate) fn recycle_real(&mut self, v: Vec<f64>) {
         give(&mut self.real_pool, v);
@@ -144,6 +171,18 @@ impl Planner {
             .entry((window, n))
             .or_insert_with(|| window.coefficients(n).into())
             .clone()
+    }
+
+    /// `(Σw, Σw²)` of [`Planner::window`]`(window, n)`, summed in index order once per
+    /// `(window, n)` (the coherent gain and ENBW of every spectrum of that length).
+    pub(crate) fn window_sums(&mut self, window: Window, n: usize) -> (f64, f64) {
+        if let Some(&s) = self.window_sums.get(&(window, n)) {
+            return s;
+        }
+        let w = self.window(window, n);
+        let s = w.iter().fold((0.0, 0.0), |(a, b), &v| (a + v, b + v * v));
+        self.window_sums.insert((window, n), s);
+        s
     }
 }
 
