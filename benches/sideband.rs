@@ -13,7 +13,7 @@
 use std::f64::consts::PI;
 use std::hint::black_box;
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use gearscope::gearbox::{preset, Kinematics};
 use gearscope::sideband::{families_for_stage, sideband_families, SidebandParams};
 use gearscope::spectral::{amplitude_spectrum_with, AmplitudeScaling, Planner, Window};
@@ -91,17 +91,23 @@ fn bench_sideband(c: &mut Criterion) {
     g.bench_function("families only (3 harmonics, n=6)", |b| {
         b.iter(|| sideband_families(black_box(&s), fm, &fams, model.as_ref(), &params).unwrap())
     });
+    // realfft uses its input as scratch: each timed transform gets a fresh copy (made in the
+    // untimed setup), or it would time transforms of garbage.
     for n in [N, 3 << 20] {
         let fft = planner.forward(n);
         let mut input = x[..n.min(N)].to_vec();
         input.resize(n, 0.0);
         let mut out = fft.make_output_vec();
         let mut scratch = fft.make_scratch_vec();
-        g.bench_function(format!("rfft {n}"), |b| {
-            b.iter(|| {
-                fft.process_with_scratch(&mut input, &mut out, &mut scratch)
-                    .unwrap()
-            })
+        g.bench_function(format!("rfft {n} (fresh input)"), |b| {
+            b.iter_batched_ref(
+                || input.clone(),
+                |inp| {
+                    fft.process_with_scratch(inp, &mut out, &mut scratch)
+                        .unwrap()
+                },
+                BatchSize::LargeInput,
+            )
         });
     }
     g.finish();

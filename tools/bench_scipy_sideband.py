@@ -15,6 +15,9 @@ n = ±1..±6, the strongest bin within ±max(|n|·f·0.005, 1 bin) of the refine
 line the median of the 100 bins each side (np.median), Hann peak interpolation, the χ²₂ p-value
 (Šidák over the bins searched), and per family the Fisher score (scipy.stats.chi2.sf).
 
+Also timed apart: the amplitude spectrum alone, and the search alone on a precomputed spectrum
+(the acceptance's "sideband search on a 3 M-sample spectrum").
+
 Usage: python3 tools/bench_scipy_sideband.py [--repeat 7]
 """
 import argparse
@@ -68,7 +71,11 @@ def measure(a, res, f, tol, floor_bins=100):
 
 def pipeline(x, w):
     a = np.abs(np.fft.rfft(x * w)) * (2.0 / w.sum())
-    res = FS / len(x)
+    return search(a, FS / len(x))
+
+
+def search(a, res):
+    """The family search alone, on a precomputed amplitude spectrum `a` (bin width `res`)."""
     out = []
     for l in (1, 2, 3):
         nom = l * FM
@@ -102,9 +109,23 @@ def main():
     times.sort()
     print(f"scipy {scipy.__version__} numpy {np.__version__}: sideband families, n = {N}")
     print(f"best {times[0]*1e3:.1f} ms, median {times[len(times)//2]*1e3:.1f} ms over {a.repeat} runs")
-    t0 = time.perf_counter(); np.abs(np.fft.rfft(x * w)) * (2.0 / w.sum()); t1 = time.perf_counter()
-    print(f"stage: amplitude spectrum {(t1-t0)*1e3:.1f} ms, family search "
-          f"{(times[0]-(t1-t0))*1e3:.1f} ms (by difference)")
+    spec = np.abs(np.fft.rfft(x * w)) * (2.0 / w.sum())
+    ts = []
+    for _ in range(a.repeat):
+        t0 = time.perf_counter()
+        np.abs(np.fft.rfft(x * w)) * (2.0 / w.sum())
+        ts.append(time.perf_counter() - t0)
+    ts.sort()
+    print(f"amplitude spectrum alone: best {ts[0]*1e3:.1f} ms, median {ts[len(ts)//2]*1e3:.1f} ms")
+    search(spec, FS / N)  # warm-up
+    tq = []
+    for _ in range(max(a.repeat, 20)):
+        t0 = time.perf_counter()
+        search(spec, FS / N)
+        tq.append(time.perf_counter() - t0)
+    tq.sort()
+    print(f"search only (precomputed spectrum): best {tq[0]*1e3:.2f} ms, "
+          f"median {tq[len(tq)//2]*1e3:.2f} ms over {len(tq)} runs")
     l1 = [f for f in r if f[0] == 1 and abs(f[1] - FC) < 1e-9][0]
     print("check: l=1 carrier n=+1 amplitude %.4f (0.15 expected)" % [q for q in l1[2]][6][1])
 

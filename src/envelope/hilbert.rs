@@ -2,8 +2,7 @@
 
 use realfft::num_complex::Complex;
 
-use crate::signal::check_finite;
-use crate::spectral::Planner;
+use crate::spectral::{check_finite_fast, Planner};
 use crate::{Error, Result};
 
 /// The analytic signal `x + j·H{x}` of a real signal, as `scipy.signal.hilbert(x)`.
@@ -53,7 +52,8 @@ pub fn hilbert_with(planner: &mut Planner, x: &[f64]) -> Result<Vec<Complex<f64>
         .collect())
 }
 
-/// The Hilbert transform `Im z` of [`hilbert`].
+/// The Hilbert transform `Im z` of [`hilbert`], in a buffer from the planner's pool (give it
+/// back with `recycle_real` when done to spare the next call fresh pages).
 pub(crate) fn quadrature(planner: &mut Planner, x: &[f64]) -> Result<Vec<f64>> {
     let n = x.len();
     if n == 0 {
@@ -63,12 +63,13 @@ pub(crate) fn quadrature(planner: &mut Planner, x: &[f64]) -> Result<Vec<f64>> {
             got: 0,
         });
     }
-    check_finite("x", x)?;
+    check_finite_fast("x", x)?;
     let fwd = planner.forward(n);
     let inv = planner.inverse(n);
-    let mut buf = x.to_vec();
-    let mut spec = planner.complex_buffer(n / 2 + 1);
-    let mut scratch = planner.complex_buffer(fwd.get_scratch_len().max(inv.get_scratch_len()));
+    // Work buffers from the planner's pool, none zeroed (each is overwritten whole).
+    let mut buf = planner.real_copy(x);
+    let mut spec = planner.complex_work(n / 2 + 1);
+    let mut scratch = planner.complex_work(fwd.get_scratch_len().max(inv.get_scratch_len()));
     if let Err(e) = fwd.process_with_scratch(&mut buf, &mut spec, &mut scratch) {
         planner.recycle_complex(spec);
         planner.recycle_complex(scratch);
@@ -77,18 +78,20 @@ pub(crate) fn quadrature(planner: &mut Planner, x: &[f64]) -> Result<Vec<f64>> {
     // Im z = IFFT(h·X) − x has spectrum (h[k] − 1)·X[k] / j over the full circle, i.e.
     // −j·X[k] for 0 < k < N/2 (and its conjugate image), 0 at DC and Nyquist.
     let scale = 1.0 / n as f64;
-    let last = spec.len() - 1;
-    for (k, c) in spec.iter_mut().enumerate() {
-        if k == 0 || (n.is_multiple_of(2) && k == last) {
-            *c = Complex::new(0.0, 0.0);
-        } else {
-            *c = Complex::new(c.im * scale, -c.re * scale);
-        }
+    spec.iter_mut()
+        .for_each(|c| *c = Complex::new(c.im * scale, -c.re * scale));
+    spec[0] = Complex::new(0.0, 0.0);
+    if n.is_multiple_of(2) {
+        let last = spec.len() - 1;
+        spec[last] = Complex::new(0.0, 0.0);
     }
     let done = inv.process_with_scratch(&mut spec, &mut buf, &mut scratch);
     planner.recycle_complex(spec);
     planner.recycle_complex(scratch);
-    done.map_err(|e| Error::Internal(format!("inverse real FFT: {e}")))?;
+    if let Err(e) = done {
+        planner.recycle_real(buf);
+        return Err(Error::Internal(format!("inverse real FFT: {e}")));
+    }
     Ok(buf)
 }
 

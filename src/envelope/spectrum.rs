@@ -3,9 +3,11 @@
 use serde::{Deserialize, Serialize};
 
 use super::hilbert::envelope_with;
-use crate::filter::{butter, sosfiltfilt, BType, Sos};
+use crate::filter::{butter, sosfiltfilt, sosfiltfilt_into, BType, PadType, Sos};
 use crate::signal::{check_finite, check_fs};
-use crate::spectral::{amplitude_spectrum_with, AmplitudeScaling, Planner, Spectrum, Window};
+use crate::spectral::{
+    amplitude_spectrum_with, check_finite_fast, AmplitudeScaling, Planner, Spectrum, Window,
+};
 use crate::{Error, Result};
 
 /// Parameters of [`envelope_spectrum`].
@@ -126,7 +128,27 @@ pub fn envelope_spectrum_with(
     fs: f64,
     params: &EnvelopeParams,
 ) -> Result<Spectrum> {
-    let y = band_limit(x, fs, params)?;
-    let e = envelope_with(planner, &y)?;
-    amplitude_spectrum_with(planner, &e, fs, params.window, AmplitudeScaling::Peak)
+    check_fs(fs)?;
+    let sos = design(fs, params)?;
+    check_finite_fast("x", x)?;
+    // Every intermediate record lives in the planner's work buffers (no fresh 32 MB
+    // mappings per call at 2^22 samples); only the spectrum is allocated.
+    let y = match &sos {
+        Some(sos) => Some(sosfiltfilt_into(
+            sos,
+            x,
+            PadType::Odd,
+            None,
+            planner.real_work(x.len()),
+        )?),
+        None => None,
+    };
+    let e = envelope_with(planner, y.as_deref().unwrap_or(x));
+    if let Some(y) = y {
+        planner.recycle_real(y);
+    }
+    let e = e?;
+    let s = amplitude_spectrum_with(planner, &e, fs, params.window, AmplitudeScaling::Peak);
+    planner.recycle_real(e);
+    s
 }

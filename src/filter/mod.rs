@@ -17,9 +17,12 @@
 //! ## Implementation
 //! Sections run as transposed direct form II, exactly as scipy's `_sosfilt` (same operation
 //! order per sample, so results agree to rounding). For speed the cascade is processed over
-//! the whole buffer in tight loops, up to four sections fused per pass (their recursions are
-//! independent within one sample step, so the CPU overlaps them), with no per-sample
-//! allocation; the backward pass of [`sosfiltfilt`] runs in place from the end of the buffer.
+//! the whole buffer in tight loops, four sections per pass: on x86-64 with AVX2 + FMA as the
+//! four lanes of one vector, skewed by one sample per section (a wavefront, so the four
+//! recursions advance with one vector multiply–add chain per sample; fused multiply–adds
+//! round once per product–sum), otherwise as four scalar recursions interleaved in one loop.
+//! No per-sample allocation; the backward pass of [`sosfiltfilt`] runs in place from the end
+//! of the buffer, and its edge padding lives in two short buffers beside the output.
 //! Design follows scipy 1.17 `iirfilter` step by step (analog prototype poles `buttap`,
 //! prewarping, `lp2lp/lp2hp/lp2bp/lp2bs_zpk`, `bilinear_zpk`, `zpk2sos(pairing='nearest')`),
 //! so the sections and their order equal scipy's; tested against scipy 1.17.1 fixtures.
@@ -44,4 +47,5 @@ pub use butter::{butter, BType};
 pub(crate) use sos::PowerGain;
 pub use sos::Sos;
 pub use sosfilt::{sosfilt, sosfilt_with_zi, sosfilt_zi};
+pub(crate) use sosfiltfilt::sosfiltfilt_into;
 pub use sosfiltfilt::{sosfiltfilt, sosfiltfilt_with, PadType};

@@ -98,27 +98,213 @@ pub fn sosfilt_zi(sos: &Sos) -> Vec<[f64; 2]> {
 
 /// Filters `buf` in place, forward in time, by every section (state `z` updated).
 pub(crate) fn cascade_forward(sections: &[[f64; 6]], buf: &mut [f64], z: &mut [[f64; 2]]) {
-    cascade(sections, buf, z, false)
+    cascade_parts(sections, &mut [buf], z, false)
 }
 
 /// Filters `buf` in place, backward in time (from the last sample to the first).
+#[cfg(test)]
 pub(crate) fn cascade_backward(sections: &[[f64; 6]], buf: &mut [f64], z: &mut [[f64; 2]]) {
-    cascade(sections, buf, z, true)
+    cascade_parts(sections, &mut [buf], z, true)
 }
 
-fn cascade(sections: &[[f64; 6]], buf: &mut [f64], z: &mut [[f64; 2]], reverse: bool) {
+/// Filters the concatenation of `parts` in place (forward: `parts[0]` first; backward: the
+/// last sample of the last part first), without concatenating them.
+pub(crate) fn cascade_parts(
+    sections: &[[f64; 6]],
+    parts: &mut [&mut [f64]],
+    z: &mut [[f64; 2]],
+    reverse: bool,
+) {
     // Up to four sections per pass over the buffer: their recursions overlap in the CPU.
     let mut s = 0;
     while s < sections.len() {
         let k = (sections.len() - s).min(4);
         let (sec, st) = (&sections[s..s + k], &mut z[s..s + k]);
-        match k {
+        #[cfg(target_arch = "x86_64")]
+        if k >= 2
+            && std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("fma")
+        {
+            wavefront::run(sec, parts, st, reverse);
+            s += k;
+            continue;
+        }
+        for_each_part(parts, reverse, |buf| match k {
             4 => fused::<4>(sec, buf, st, reverse),
             3 => fused::<3>(sec, buf, st, reverse),
             2 => fused::<2>(sec, buf, st, reverse),
             _ => fused::<1>(sec, buf, st, reverse),
-        }
+        });
         s += k;
+    }
+}
+
+fn for_each_part(parts: &mut [&mut [f64]], reverse: bool, mut f: impl FnMut(&mut [f64])) {
+    if reverse {
+        parts.iter_mut().rev().for_each(|p| f(p));
+    } else {
+        parts.iter_mut().for_each(|p| f(p));
+    }
+}
+
+/// Section coefficients `[b0, b1 − a1·b0, b2 − a2·b0, a1, a2]` (see [`step`]).
+fn folded(s: &[f64; 6]) -> [f64; 5] {
+    [s[0], s[1] - s[4] * s[0], s[2] - s[5] * s[0], s[4], s[5]]
+}
+
+/// Four sections as the four lanes of one AVX2 vector, skewed in time (a wavefront): at step
+/// `t` section `j` filters sample `t − j`, whose input is section `j − 1`'s output of the
+/// step before. The four recursions then advance together with one vector multiply–add
+/// chain per sample (the cascade is latency-bound: scalar, each sample waits for four
+/// dependent section updates). Groups of two or three sections are padded with identity
+/// sections (`b0 = 1`, all else 0: `y = v` exactly). Same arithmetic as [`step`] with fused
+/// multiply–adds (one rounding instead of two per product–sum).
+#[cfg(target_arch = "x86_64")]
+mod wavefront {
+    use super::folded;
+    use std::arch::x86_64::*;
+
+    const ID: [f64; 5] = [1.0, 0.0, 0.0, 0.0, 0.0];
+
+    /// Lane state: `z0`, `z1` per section and each section's output of the last step.
+    struct Lanes {
+        c: [[f64; 5]; 4],
+        z0: [f64; 4],
+        z1: [f64; 4],
+        y: [f64; 4],
+    }
+
+    impl Lanes {
+        /// One step with only the lanes `j` in `active` updated (pipeline fill and drain).
+        fn masked_step(&mut self, x: f64, active: impl Fn(usize) -> bool) {
+            let v = [x, self.y[0], self.y[1], self.y[2]];
+            for j in 0..4 {
+                if active(j) {
+                    let [b0, c1, c2, a1, a2] = self.c[j];
+                    let z0 = self.z0[j];
+                    self.y[j] = b0.mul_add(v[j], z0);
+                    self.z0[j] = (-a1).mul_add(z0, c1.mul_add(v[j], self.z1[j]));
+                    self.z1[j] = (-a2).mul_add(z0, c2 * v[j]);
+                }
+            }
+        }
+    }
+
+    pub(super) fn run(
+        sections: &[[f64; 6]],
+        parts: &mut [&mut [f64]],
+        z: &mut [[f64; 2]],
+        reverse: bool,
+    ) {
+        let k = sections.len();
+        let mut l = Lanes {
+            c: std::array::from_fn(|j| if j < k { folded(&sections[j]) } else { ID }),
+            z0: std::array::from_fn(|j| if j < k { z[j][0] } else { 0.0 }),
+            z1: std::array::from_fn(|j| if j < k { z[j][1] } else { 0.0 }),
+            y: [0.0; 4],
+        };
+        // Sample positions as (part, index) in processing order.
+        let total: usize = parts.iter().map(|p| p.len()).sum();
+        if total == 0 {
+            return;
+        }
+        let order: Vec<usize> = if reverse {
+            (0..parts.len()).rev().collect()
+        } else {
+            (0..parts.len()).collect()
+        };
+        // Flat processing-order index → (part, offset).
+        let locate = |parts: &[&mut [f64]], mut t: usize| -> (usize, usize) {
+            for &p in &order {
+                let n = parts[p].len();
+                if t < n {
+                    return (p, if reverse { n - 1 - t } else { t });
+                }
+                t -= n;
+            }
+            unreachable!("sample index within the total length")
+        };
+        let get = |parts: &[&mut [f64]], t: usize| {
+            let (p, i) = locate(parts, t);
+            parts[p][i]
+        };
+        // Fill: steps 0, 1, 2 (lane j active once t ≥ j, and while t − j < total).
+        for t in 0..3usize {
+            let x = if t < total { get(parts, t) } else { 0.0 };
+            l.masked_step(x, |j| t >= j && t - j < total);
+        }
+        // Steady state, part by part: step t reads sample t and writes sample t − 3, which
+        // may lie in the previous part (at most 3 samples back).
+        let mut t = 3usize;
+        let mut base = 0usize; // processing-order index of the current part's first sample
+        for &p in &order {
+            let n = parts[p].len();
+            let end = base + n; // steps t < end read from part p
+                                // Steps whose output t − 3 is in an earlier part: one at a time (masked = all).
+            while t < end && t - 3 < base {
+                let x = get(parts, t);
+                l.masked_step(x, |_| true);
+                let (q, i) = locate(parts, t - 3);
+                parts[q][i] = l.y[3];
+                t += 1;
+            }
+            if t < end {
+                // SAFETY: avx2 and fma were detected by the caller.
+                unsafe { steady(&mut l, parts[p], t - base, end - base, reverse) };
+                t = end;
+            }
+            base = end;
+        }
+        // Drain: steps total … total + 2 (lane j active while t − j < total).
+        while t < total + 3 {
+            l.masked_step(0.0, |j| t >= j && t - j < total);
+            if t >= 3 && t - 3 < total {
+                let (q, i) = locate(parts, t - 3);
+                parts[q][i] = l.y[3];
+            }
+            t += 1;
+        }
+        for j in 0..k {
+            z[j] = [l.z0[j], l.z1[j]];
+        }
+    }
+
+    /// Steps `t0 … t1 − 1` (indices within `buf`, in processing order) with all lanes
+    /// active: reads `buf[t]`, writes `buf[t − 3]`; `t0 ≥ 3`.
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn steady(l: &mut Lanes, buf: &mut [f64], t0: usize, t1: usize, reverse: bool) {
+        let n = buf.len();
+        debug_assert!(t0 >= 3 && t1 <= n);
+        let ld = |i: usize| _mm256_set_pd(l.c[3][i], l.c[2][i], l.c[1][i], l.c[0][i]);
+        let (b0, c1, c2, a1, a2) = (ld(0), ld(1), ld(2), ld(3), ld(4));
+        let mut z0 = _mm256_loadu_pd(l.z0.as_ptr());
+        let mut z1 = _mm256_loadu_pd(l.z1.as_ptr());
+        let mut y = _mm256_loadu_pd(l.y.as_ptr());
+        let ptr = buf.as_mut_ptr();
+        for t in t0..t1 {
+            let (xi, oi) = if reverse {
+                (n - 1 - t, n + 2 - t)
+            } else {
+                (t, t - 3)
+            };
+            // SAFETY: xi, oi < n (t < t1 ≤ n, t ≥ 3).
+            let x = *ptr.add(xi);
+            // v = [x, y0, y1, y2]: each section's input is the previous section's output.
+            let v = _mm256_blend_pd(
+                _mm256_permute4x64_pd(y, 0b10_01_00_00),
+                _mm256_set1_pd(x),
+                0b0001,
+            );
+            y = _mm256_fmadd_pd(b0, v, z0);
+            let z0n = _mm256_fnmadd_pd(a1, z0, _mm256_fmadd_pd(c1, v, z1));
+            z1 = _mm256_fnmadd_pd(a2, z0, _mm256_mul_pd(c2, v));
+            z0 = z0n;
+            let hi = _mm256_extractf128_pd(y, 1);
+            *ptr.add(oi) = _mm_cvtsd_f64(_mm_unpackhi_pd(hi, hi));
+        }
+        _mm256_storeu_pd(l.z0.as_mut_ptr(), z0);
+        _mm256_storeu_pd(l.z1.as_mut_ptr(), z1);
+        _mm256_storeu_pd(l.y.as_mut_ptr(), y);
     }
 }
 
@@ -151,10 +337,7 @@ fn fused<const K: usize>(
     z: &mut [[f64; 2]],
     reverse: bool,
 ) {
-    let c: [[f64; 5]; K] = std::array::from_fn(|j| {
-        let s = sections[j];
-        [s[0], s[1] - s[4] * s[0], s[2] - s[5] * s[0], s[4], s[5]]
-    });
+    let c: [[f64; 5]; K] = std::array::from_fn(|j| folded(&sections[j]));
     let mut st: [[f64; 2]; K] = std::array::from_fn(|j| z[j]);
     if reverse {
         for v in buf.iter_mut().rev() {
@@ -216,6 +399,41 @@ mod tests {
             r = sosfilt(&sos, &r);
             r.reverse();
             assert_eq!(b, r);
+            // Short records (pipeline fill and drain overlap) and records split into parts
+            // (as sosfiltfilt's pads): the same as the direct form on the whole.
+            for len in [1usize, 2, 3, 4, 5, 6, 7, 11] {
+                let got = sosfilt(&sos, &x[..len]);
+                let want = direct_form_1(&sos, &x[..len]);
+                for (g, w) in got.iter().zip(&want) {
+                    assert!(
+                        (g - w).abs() < 1e-12 * (1.0 + w.abs()),
+                        "{n} sections, {len}"
+                    );
+                }
+            }
+            for cuts in [(0, 0), (1, 2), (2, 298), (5, 150), (27, 273), (300, 300)] {
+                let (mut a, mut m, mut c) = (
+                    x[..cuts.0].to_vec(),
+                    x[cuts.0..cuts.1].to_vec(),
+                    x[cuts.1..].to_vec(),
+                );
+                for reverse in [false, true] {
+                    let mut z = vec![[0.0; 2]; n];
+                    cascade_parts(
+                        sos.sections(),
+                        &mut [&mut a, &mut m, &mut c],
+                        &mut z,
+                        reverse,
+                    );
+                }
+                let mut whole = x.clone();
+                let mut z = vec![[0.0; 2]; n];
+                cascade_forward(sos.sections(), &mut whole, &mut z);
+                let mut z = vec![[0.0; 2]; n];
+                cascade_backward(sos.sections(), &mut whole, &mut z);
+                let joined: Vec<f64> = a.iter().chain(&m).chain(&c).copied().collect();
+                assert_eq!(joined, whole, "{n} sections, cuts {cuts:?}");
+            }
         }
     }
 

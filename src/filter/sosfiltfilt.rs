@@ -4,8 +4,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::sos::Sos;
-use super::sosfilt::{cascade_backward, cascade_forward, sosfilt_zi};
-use crate::signal::check_finite;
+use super::sosfilt::{cascade_parts, sosfilt_zi};
+use crate::spectral::check_finite_fast;
 use crate::{Error, Result};
 
 /// Edge extension before forward–backward filtering (scipy `padtype`).
@@ -36,7 +36,8 @@ pub enum PadType {
 /// ```
 ///
 /// The magnitude response is `|H(f)|²` and the phase zero. Cost: `2·(len + 2·padlen)` sample
-/// steps per section, no allocation besides the padded buffer.
+/// steps per section; the padding is kept in two short buffers beside the output (the padded
+/// signal is never assembled).
 ///
 /// Reference: scipy.signal.sosfiltfilt (scipy 1.17); Gustafsson-free "pad" method. Tested
 /// against scipy 1.17.1 at 1e-9 (fixtures/scipy/sosfiltfilt_*.csv).
@@ -82,7 +83,19 @@ pub fn sosfiltfilt_with(
     padtype: PadType,
     padlen: Option<usize>,
 ) -> Result<Vec<f64>> {
-    check_finite("x", x)?;
+    sosfiltfilt_into(sos, x, padtype, padlen, Vec::new())
+}
+
+/// [`sosfiltfilt_with`] writing into `out` (cleared first; its allocation is reused, so a
+/// caller that keeps work buffers avoids mapping fresh pages for every record).
+pub(crate) fn sosfiltfilt_into(
+    sos: &Sos,
+    x: &[f64],
+    padtype: PadType,
+    padlen: Option<usize>,
+    mut out: Vec<f64>,
+) -> Result<Vec<f64>> {
+    check_finite_fast("x", x)?;
     let edge = match padtype {
         PadType::None => 0,
         _ => padlen.unwrap_or_else(|| default_padlen(sos)),
@@ -100,30 +113,39 @@ pub fn sosfiltfilt_with(
         });
     }
     let n = x.len();
-    let mut e = Vec::with_capacity(n + 2 * edge);
+    // The padded signal as three parts (left pad, x, right pad), filtered without being
+    // concatenated: the returned buffer is the middle part itself.
     let (first, last) = (x[0], x[n - 1]);
-    match padtype {
-        PadType::Odd => e.extend((1..=edge).rev().map(|k| 2.0 * first - x[k])),
-        PadType::Even => e.extend((1..=edge).rev().map(|k| x[k])),
-        PadType::Constant => e.extend(std::iter::repeat_n(first, edge)),
-        PadType::None => {}
-    }
-    e.extend_from_slice(x);
-    match padtype {
-        PadType::Odd => e.extend((1..=edge).map(|k| 2.0 * last - x[n - 1 - k])),
-        PadType::Even => e.extend((1..=edge).map(|k| x[n - 1 - k])),
-        PadType::Constant => e.extend(std::iter::repeat_n(last, edge)),
-        PadType::None => {}
-    }
+    let (mut left, mut right): (Vec<f64>, Vec<f64>) = match padtype {
+        PadType::Odd => (
+            (1..=edge).rev().map(|k| 2.0 * first - x[k]).collect(),
+            (1..=edge).map(|k| 2.0 * last - x[n - 1 - k]).collect(),
+        ),
+        PadType::Even => (
+            (1..=edge).rev().map(|k| x[k]).collect(),
+            (1..=edge).map(|k| x[n - 1 - k]).collect(),
+        ),
+        PadType::Constant => (vec![first; edge], vec![last; edge]),
+        PadType::None => (Vec::new(), Vec::new()),
+    };
+    out.clear();
+    out.extend_from_slice(x);
+    let mut e = out;
     let zi = sosfilt_zi(sos);
     let scaled = |c: f64| -> Vec<[f64; 2]> { zi.iter().map(|z| [z[0] * c, z[1] * c]).collect() };
-    let mut z = scaled(e[0]);
-    cascade_forward(sos.sections(), &mut e, &mut z);
-    let mut z = scaled(e[e.len() - 1]);
-    cascade_backward(sos.sections(), &mut e, &mut z);
-    if edge > 0 {
-        e.drain(..edge);
-        e.truncate(n);
-    }
+    let mut z = scaled(left.first().copied().unwrap_or(first));
+    cascade_parts(
+        sos.sections(),
+        &mut [&mut left, &mut e, &mut right],
+        &mut z,
+        false,
+    );
+    let mut z = scaled(right.last().copied().unwrap_or(e[n - 1]));
+    cascade_parts(
+        sos.sections(),
+        &mut [&mut left, &mut e, &mut right],
+        &mut z,
+        true,
+    );
     Ok(e)
 }

@@ -3,7 +3,6 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::check_finite_fast;
 use super::detrend::Detrend;
 use super::plan::Planner;
 use super::spectrum::{Spectrum, SpectrumKind};
@@ -79,15 +78,38 @@ pub fn amplitude_spectrum_with(
             got: 0,
         });
     }
-    check_finite_fast("x", x)?;
     let w = planner.window(window, n);
     let (sum_w, sum_w2) = planner.window_sums(window, n);
     let fft = planner.forward(n);
     // Work buffers from the planner's pool (no page faults, no zeroing: every element is
     // written before it is read). realfft uses its input as scratch, hence the copy.
     let mut input = planner.real_work(n);
-    input.clear();
-    input.extend(x.iter().zip(w.iter()).map(|(v, w)| v * w));
+    // Windowed copy and finite check in one pass (`v − v` is 0 for finite v, else NaN;
+    // 8 independent lanes so the loop vectorises); the error's index comes from a rescan.
+    let mut acc = [0.0f64; 8];
+    let mut tail = 0.0;
+    {
+        let mut d = input.chunks_exact_mut(8);
+        let mut xs = x.chunks_exact(8);
+        let mut ws = w.chunks_exact(8);
+        for ((d, xs), ws) in (&mut d).zip(&mut xs).zip(&mut ws) {
+            for j in 0..8 {
+                acc[j] += xs[j] - xs[j];
+                d[j] = xs[j] * ws[j];
+            }
+        }
+        let (d, xs, ws) = (d.into_remainder(), xs.remainder(), ws.remainder());
+        for ((d, &v), &w) in d.iter_mut().zip(xs).zip(ws) {
+            tail += v - v;
+            *d = v * w;
+        }
+    }
+    if !(tail == 0.0 && acc.iter().all(|&a| a == 0.0)) {
+        planner.recycle_real(input);
+        return Err(crate::signal::check_finite("x", x)
+            .err()
+            .unwrap_or_else(|| Error::Internal("non-finite sample not found".into())));
+    }
     let mut out = planner.complex_work(n / 2 + 1);
     let mut scratch = planner.complex_work(fft.get_scratch_len());
     let done = fft.process_with_scratch(&mut input, &mut out, &mut scratch);

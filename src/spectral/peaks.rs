@@ -142,7 +142,11 @@ fn bins_per_window_bin(s: &Spectrum) -> f64 {
 fn refine(spectrum: &Spectrum, m: [f64; 3], scale: f64) -> (f64, f64) {
     let w = spectrum.window;
     let fit = |d: f64| -> (f64, f64) {
-        let k: [f64; 3] = std::array::from_fn(|i| w.kernel((i as f64 - 1.0 - d) / scale).abs());
+        let k: [f64; 3] = if (scale - 1.0).abs() < 1e-12 {
+            w.kernel_triplet(d).map(f64::abs)
+        } else {
+            std::array::from_fn(|i| w.kernel((i as f64 - 1.0 - d) / scale).abs())
+        };
         let kk: f64 = k.iter().map(|v| v * v).sum();
         let a = if kk > 0.0 {
             m.iter().zip(&k).map(|(m, k)| m * k).sum::<f64>() / kk

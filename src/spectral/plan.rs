@@ -109,19 +109,11 @@ impl Planner {
         self.complex.plan_fft_inverse(n)
     }
 
-    /// A zeroed real work buffer of length `n`, reusing one returned by
-    /// [`Planner::recycle_real`] when possible. Large fresh allocations are mapped from the
+    /// A zeroed complex work buffer of length `n`, reusing one returned by
+    /// [`Planner::recycle_complex`] when possible. Large fresh allocations are mapped from the
     /// OS and page-faulted on first touch on every call (about as costly as a long FFT's
     /// arithmetic); reusing them avoids that. The planner keeps at most three buffers of
     /// each kind between calls.
-    pub(crate) fn real_buffer(&mut self, n: usize) -> Vec<f64> {
-        let mut v = take(&mut self.real_pool, n);
-        v.clear();
-        v.resize(n, 0.0);
-        v
-    }
-
-    /// A zeroed complex work buffer of length `n` (see [`Planner::real_buffer`]).
     pub(crate) fn complex_buffer(&mut self, n: usize) -> Vec<Complex<f64>> {
         let mut v = take(&mut self.complex_pool, n);
         v.clear();

@@ -259,6 +259,37 @@ impl Window {
     }
 }
 
+impl Window {
+    /// `[kernel(−1 − d), kernel(−d), kernel(1 − d)]` (the three bins around a line at offset
+    /// `d` bins, `|d| ≤ 1/2`) with one sine for all of them: every sinc argument is
+    /// `−d + j` for an integer `j`, and `sin π(−d + j) = (−1)^j sin(−πd)`. Same formula as
+    /// [`Window::kernel`] (which reduces each argument by its own rounding instead).
+    pub(crate) fn kernel_triplet(&self, d: f64) -> [f64; 3] {
+        let a = self.cosine_terms();
+        let nu0 = -d;
+        let s0 = (PI * nu0).sin();
+        // sinc(ν0 + j) for an integer j, by the shared sine.
+        let term = |j: i64| -> f64 {
+            let x = nu0 + j as f64;
+            if x.abs() < 1e-8 {
+                sinc(x)
+            } else {
+                let s = if j.rem_euclid(2) == 0 { s0 } else { -s0 };
+                s / (PI * x)
+            }
+        };
+        std::array::from_fn(|i| {
+            let j = i as i64 - 1;
+            let mut s = a[0] * term(j);
+            for (k, ak) in a.iter().enumerate().skip(1) {
+                let k = k as i64;
+                s += ak * 0.5 * (term(j - k) + term(j + k));
+            }
+            s / a[0]
+        })
+    }
+}
+
 /// Normalised sinc, `sin(πx)/(πx)`, with `sinc(0) = 1`.
 pub(crate) fn sinc(x: f64) -> f64 {
     if x.abs() < 1e-8 {
@@ -300,6 +331,30 @@ impl FromStr for Window {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn kernel_triplet_equals_three_kernels() {
+        // Independent evaluation: each kernel from its own argument (Window::kernel, which
+        // is tested against the direct DTFT sum below and against closed forms).
+        for w in [
+            Window::Rectangular,
+            Window::Hann,
+            Window::Hamming,
+            Window::FlatTop,
+            Window::BlackmanHarris,
+        ] {
+            for d in [-0.5, -0.37, -1e-9, 0.0, 3e-9, 0.123, 0.25, 0.5] {
+                let t = w.kernel_triplet(d);
+                for (i, v) in t.iter().enumerate() {
+                    let want = w.kernel(i as f64 - 1.0 - d);
+                    assert!(
+                        (v - want).abs() < 1e-14,
+                        "{w:?} d {d} bin {i}: {v} vs {want}"
+                    );
+                }
+            }
+        }
+    }
 
     /// Closed forms for periodic cosine-sum windows (sums of cos over a full period vanish).
     fn closed_form(w: Window) -> (f64, f64) {
