@@ -277,7 +277,7 @@ pub fn band_limit_circular(x: &[f64], fs: f64, params: &EnvelopeParams) -> Resul
         .map_err(|e| Error::Internal(format!("real FFT: {e}")))?;
     PowerGain::new(&sos).apply_on_bins(&mut spec, 0, n);
     let scale = 1.0 / n as f64;
-    spec.iter_mut().for_each(|c| *c = *c * scale);
+    spec.iter_mut().for_each(|c| *c *= scale);
     // The inverse real FFT needs real DC and (even n) Nyquist bins: |H|² is real, so they are.
     spec[0].im = 0.0;
     if n.is_multiple_of(2) {

@@ -178,13 +178,13 @@ mod wavefront {
         /// One step with only the lanes `j` in `active` updated (pipeline fill and drain).
         fn masked_step(&mut self, x: f64, active: impl Fn(usize) -> bool) {
             let v = [x, self.y[0], self.y[1], self.y[2]];
-            for j in 0..4 {
+            for (j, &v) in v.iter().enumerate() {
                 if active(j) {
                     let [b0, c1, c2, a1, a2] = self.c[j];
                     let z0 = self.z0[j];
-                    self.y[j] = b0.mul_add(v[j], z0);
-                    self.z0[j] = (-a1).mul_add(z0, c1.mul_add(v[j], self.z1[j]));
-                    self.z1[j] = (-a2).mul_add(z0, c2 * v[j]);
+                    self.y[j] = b0.mul_add(v, z0);
+                    self.z0[j] = (-a1).mul_add(z0, c1.mul_add(v, self.z1[j]));
+                    self.z1[j] = (-a2).mul_add(z0, c2 * v);
                 }
             }
         }
@@ -264,8 +264,8 @@ mod wavefront {
             }
             t += 1;
         }
-        for j in 0..k {
-            z[j] = [l.z0[j], l.z1[j]];
+        for (j, z) in z.iter_mut().enumerate().take(k) {
+            *z = [l.z0[j], l.z1[j]];
         }
     }
 

@@ -62,6 +62,7 @@ pub fn amplitude_spectrum(
 ///
 /// # Errors
 /// As [`amplitude_spectrum`].
+#[allow(clippy::eq_op)] // `v − v`: 0 for finite v, NaN for NaN/Inf (the finite check)
 pub fn amplitude_spectrum_with(
     planner: &mut Planner,
     x: &[f64],

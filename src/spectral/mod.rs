@@ -70,6 +70,7 @@ pub use zoom::{zoom_spectrum, zoom_spectrum_with, ZoomSpectrum};
 /// [`check_finite`](crate::signal::check_finite) with a branch-free, vectorisable scan first
 /// (`v − v` is 0 for every finite `v` and NaN otherwise, summed in 8 independent lanes); the
 /// index-finding scan runs only when a non-finite sample exists. Same errors.
+#[allow(clippy::eq_op)] // `v − v` is the point: 0 for finite v, NaN for NaN/Inf
 pub(crate) fn check_finite_fast(channel: &str, x: &[f64]) -> crate::Result<()> {
     let mut acc = [0.0f64; 8];
     let chunks = x.chunks_exact(8);
