@@ -1,12 +1,31 @@
 //! Envelope-pipeline benchmarks (criterion): 4th-order Butterworth band-pass (designed
 //! outside the timing), zero-phase sosfiltfilt, Hilbert envelope, Hann envelope spectrum on
 //! 2^22 samples; the same up to 1 kHz only by baseband demodulation
-//! ([`envelope_spectrum_to_with`]); and the stages alone.
+//! ([`envelope_spectrum_to_with`]) with the band-pass as `|H|²` on the DFT bins (the default,
+//! [`BandFilter::Frequency`]) and with sosfiltfilt ([`BandFilter::Time`]); and the stages alone.
 //!
 //! ```text
 //! cargo bench --bench envelope -- --sample-size 10
 //! python3 tools/bench_scipy_envelope.py      # the same pipeline in scipy, for the ratio
 //! ```
+//!
+//! Figures, 2026-12-13, 2 vCPU shared with other sessions' builds (load 3.5–5 throughout, so
+//! absolute times vary ±40 % between runs; a raw 2^22 realfft on fresh input took 42–64 ms in
+//! these runs against ≈ 40 ms on a quiet machine). Each row: this bench (criterion mean) and
+//! best-of-15 runs of the same calls, and scipy 1.17.1 / numpy 2.4.6
+//! (`tools/bench_scipy_envelope.py`, best of 7) run right after, in the same sitting.
+//!
+//! | what | before (ab5bc38, load ≈ 2.5) | after | scipy, same sittings |
+//! |---|---|---|---|
+//! | full pipeline 2^22 | 368 ms (scipy 595 ms: 1.6×) | 287–490 ms | 958–1294 ms: **2.6–3.7×** |
+//! | to 1 kHz, `|H|²` on bins (default) | — | 95–176 ms | full 958–1294 ms: **7.4–12.6×**; `pipeline_to` 506–633 ms: **3.4–6.7×** |
+//! | to 1 kHz, sosfiltfilt | 183 ms (scipy 595 / 328 ms: 3.3× / 1.8×) | 196–295 ms | — |
+//! | sosfiltfilt, 4 sections | 107 ms (2.7 raw FFTs) | 62–140 ms (1.2–1.5 raw FFTs) | 186–220 ms |
+//! | amplitude spectrum 2^22 | 99 ms (2.5 raw FFTs) | 69–154 ms (1.1–1.9 raw FFTs) | — |
+//!
+//! The full-rate pipeline needs three 2^22 transforms (Hilbert forward and inverse, spectrum)
+//! plus the IIR passes, so it stays near 3× scipy single-threaded; the band-limited one needs
+//! one, and is the bearing-diagnosis path.
 
 use std::hint::black_box;
 

@@ -5,6 +5,10 @@
 //! of [`families_for_stage`] and n = 1…6 each side (the defaults). Input generation and the
 //! kinematics happen outside `iter`; the planner is warmed once (plans and window cached).
 //!
+//! "families only" is the search on a precomputed spectrum (the acceptance's "sideband search
+//! on a 3 M-sample spectrum"); the scipy script times it apart too. The raw rfft timings give
+//! each transform a fresh copy of the input (realfft uses its input as scratch).
+//!
 //! ```text
 //! cargo bench --bench sideband -- --sample-size 10
 //! python3 tools/bench_scipy_sideband.py      # the same work in numpy/scipy, for the ratio
