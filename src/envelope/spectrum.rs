@@ -3,9 +3,11 @@
 use serde::{Deserialize, Serialize};
 
 use super::hilbert::envelope_with;
-use crate::filter::{butter, sosfiltfilt, BType};
+use crate::filter::{butter, sosfiltfilt, sosfiltfilt_into, BType, PadType, Sos};
 use crate::signal::{check_finite, check_fs};
-use crate::spectral::{amplitude_spectrum_with, AmplitudeScaling, Planner, Spectrum, Window};
+use crate::spectral::{
+    amplitude_spectrum_with, check_finite_fast, AmplitudeScaling, Planner, Spectrum, Window,
+};
 use crate::{Error, Result};
 
 /// Parameters of [`envelope_spectrum`].
@@ -44,6 +46,15 @@ impl Default for EnvelopeParams {
 pub fn band_limit(x: &[f64], fs: f64, params: &EnvelopeParams) -> Result<Vec<f64>> {
     check_fs(fs)?;
     check_finite("x", x)?;
+    match design(fs, params)? {
+        Some(sos) => sosfiltfilt(&sos, x),
+        None => Ok(x.to_vec()),
+    }
+}
+
+/// The Butterworth sections of `params.band` (`None` when there is no band or it covers
+/// `[0, fs/2]`), after validating `order` and `band`.
+pub(crate) fn design(fs: f64, params: &EnvelopeParams) -> Result<Option<Sos>> {
     if params.order == 0 || params.order > 32 {
         return Err(Error::invalid(
             "order",
@@ -51,7 +62,7 @@ pub fn band_limit(x: &[f64], fs: f64, params: &EnvelopeParams) -> Result<Vec<f64
         ));
     }
     let Some((lo, hi)) = params.band else {
-        return Ok(x.to_vec());
+        return Ok(None);
     };
     let nyq = fs / 2.0;
     if !(lo.is_finite() && hi.is_finite() && lo >= 0.0 && lo < hi && hi <= nyq) {
@@ -60,13 +71,12 @@ pub fn band_limit(x: &[f64], fs: f64, params: &EnvelopeParams) -> Result<Vec<f64
             format!("needs 0 ≤ lo < hi ≤ fs/2 = {nyq} Hz, got {lo}:{hi} Hz"),
         ));
     }
-    let sos = match (lo > 0.0, hi < nyq) {
+    Ok(Some(match (lo > 0.0, hi < nyq) {
         (true, true) => butter(params.order, &[lo, hi], BType::Bandpass, fs)?,
         (true, false) => butter(params.order, &[lo], BType::Highpass, fs)?,
         (false, true) => butter(params.order, &[hi], BType::Lowpass, fs)?,
-        (false, false) => return Ok(x.to_vec()),
-    };
-    sosfiltfilt(&sos, x)
+        (false, false) => return Ok(None),
+    }))
 }
 
 /// Envelope spectrum: the one-sided peak-amplitude spectrum of the mean-removed Hilbert
@@ -118,7 +128,27 @@ pub fn envelope_spectrum_with(
     fs: f64,
     params: &EnvelopeParams,
 ) -> Result<Spectrum> {
-    let y = band_limit(x, fs, params)?;
-    let e = envelope_with(planner, &y)?;
-    amplitude_spectrum_with(planner, &e, fs, params.window, AmplitudeScaling::Peak)
+    check_fs(fs)?;
+    let sos = design(fs, params)?;
+    check_finite_fast("x", x)?;
+    // Every intermediate record lives in the planner's work buffers (no fresh 32 MB
+    // mappings per call at 2^22 samples); only the spectrum is allocated.
+    let y = match &sos {
+        Some(sos) => Some(sosfiltfilt_into(
+            sos,
+            x,
+            PadType::Odd,
+            None,
+            planner.real_work(x.len()),
+        )?),
+        None => None,
+    };
+    let e = envelope_with(planner, y.as_deref().unwrap_or(x));
+    if let Some(y) = y {
+        planner.recycle_real(y);
+    }
+    let e = e?;
+    let s = amplitude_spectrum_with(planner, &e, fs, params.window, AmplitudeScaling::Peak);
+    planner.recycle_real(e);
+    s
 }
