@@ -334,7 +334,10 @@ fn cwru_bearing_findings_on_the_right_race() {
 /// Blind mode on the SpectraQuest gearbox (no gearbox, no sample rate): the mesh-like line
 /// must be the one the data README measured on a1 (0.07419 cycles/sample, within 0.5 %), and
 /// the shaft a common period of it whose harmonics the README lists in the envelope
-/// (multiples of 0.000929). The labels are reported, not asserted (see the issue notes).
+/// (multiples of 0.000929). Without a baseline the labels are reported, not asserted (see the
+/// issue notes). Against the healthy 0 %-load baseline every broken-tooth file must be
+/// flagged (the files' ground truth: a broken tooth, data README) — the kind of fault and the
+/// healthy files at other loads are reported only (the sideband features grow with load).
 #[test]
 fn spectraquest_blind_structure_matches_the_measured_lines() {
     let Some(d) = util::shared_data() else { return };
@@ -378,10 +381,12 @@ fn spectraquest_blind_structure_matches_the_measured_lines() {
     let o = gearscope(&args);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     for r in json(&o).as_array().unwrap() {
-        println!(
-            "{} (baseline h30hz0): {} {:.3}",
-            r["file"], r["label"], r["confidence"]
-        );
+        let file = r["file"].as_str().unwrap();
+        let label = r["label"].as_str().unwrap();
+        println!("{file} (baseline h30hz0): {label} {:.3}", r["confidence"]);
+        if file.contains("BrokenTooth") {
+            assert_ne!(label, "healthy", "{file}: broken tooth not flagged");
+        }
     }
 }
 
