@@ -249,41 +249,6 @@ impl ShaftAngle {
         }
     }
 
-    /// Solves θ(t) = `rev` inside segment `k` (θ_k ≤ rev ≤ θ_{k+1}): safeguarded Newton.
-    fn solve_in(&self, k: usize, rev: f64, guess: Option<f64>) -> f64 {
-        let (t0, t1) = (self.t[k], self.t[k + 1]);
-        let (th0, th1) = (self.theta[k], self.theta[k + 1]);
-        if th1 <= th0 {
-            return t0;
-        }
-        let (mut lo, mut hi) = (t0, t1);
-        let mut t = guess
-            .filter(|g| *g >= t0 && *g <= t1)
-            .unwrap_or(t0 + (rev - th0) / (th1 - th0) * (t1 - t0));
-        let tol = 1e-13 * (1.0 + t1.abs());
-        for _ in 0..60 {
-            let f = self.eval(k, t) - rev;
-            if f == 0.0 {
-                return t;
-            }
-            if f < 0.0 {
-                lo = t;
-            } else {
-                hi = t;
-            }
-            let s = self.eval_slope(k, t);
-            let mut next = if s > 0.0 { t - f / s } else { f64::NAN };
-            if !(next > lo && next < hi) {
-                next = 0.5 * (lo + hi);
-            }
-            if (next - t).abs() <= tol || hi - lo <= tol {
-                return next;
-            }
-            t = next;
-        }
-        t
-    }
-
     /// The time at which the shaft reaches `revolutions` (inverse of
     /// [`revolutions_at`](Self::revolutions_at); monotone). Outside the span: linear with the
     /// end slope.
@@ -302,30 +267,15 @@ impl ShaftAngle {
             .partition_point(|&v| v <= revolutions)
             .clamp(1, n - 1)
             - 1;
-        self.solve_in(k, revolutions, None)
+        SegmentPoly::new(self, k).solve(revolutions)
     }
 
     /// The times of the increasing angles `start + j · step`, j = 0 … n−1 (one sequential
     /// walk through the segments, for resampling). Angles must lie inside the span.
+    #[cfg(test)]
     pub(crate) fn times_of_uniform(&self, start: f64, step: f64, n: usize) -> Vec<f64> {
-        let last = self.t.len() - 1;
-        let mut out = Vec::with_capacity(n);
-        let mut k = self.theta.partition_point(|&v| v <= start).clamp(1, last) - 1;
-        let mut prev: Option<f64> = None;
-        for j in 0..n {
-            let rev = start + j as f64 * step;
-            if rev < self.theta[0] || rev > self.theta[last] {
-                out.push(self.time_at(rev));
-                continue;
-            }
-            while k + 1 < last && self.theta[k + 1] < rev {
-                k += 1;
-                prev = None;
-            }
-            let t = self.solve_in(k, rev, prev.map(|p| p + step / self.d[k].max(1e-300)));
-            out.push(t);
-            prev = Some(t);
-        }
+        let mut out = vec![0.0; n];
+        UniformTimes::new(self, start, step).fill(0, &mut out);
         out
     }
 
@@ -388,6 +338,212 @@ impl ShaftAngle {
             m = m.max(mean).max(self.d[k]).max(self.d[k + 1]);
         }
         m
+    }
+}
+
+/// One segment of a [`ShaftAngle`] as polynomials in τ = t − t_k (s):
+///
+/// ```text
+/// θ(τ) = θ_k + a1 τ + a2 τ² + a3 τ³        (the Hermite cubic, expanded)
+///   a1 = d_k,  a2 = (3Δ/h − 2 d_k − d_{k+1})/h,  a3 = (d_k + d_{k+1} − 2Δ/h)/h²,  Δ = θ_{k+1} − θ_k
+/// τ(u) ≈ b1 u + b2 u² + b3 u³,  u = θ − θ_k  (Hermite cubic of the inverse: end values 0, h;
+///   end slopes 1/d_k, 1/d_{k+1}) — the Newton start
+/// ```
+#[derive(Debug, Clone, Copy)]
+struct SegmentPoly {
+    t0: f64,
+    h: f64,
+    th0: f64,
+    th1: f64,
+    a1: f64,
+    a2: f64,
+    a3: f64,
+    b1: f64,
+    b2: f64,
+    b3: f64,
+    tol: f64,
+}
+
+impl SegmentPoly {
+    fn new(sa: &ShaftAngle, k: usize) -> SegmentPoly {
+        let (t0, t1) = (sa.t[k], sa.t[k + 1]);
+        let (th0, th1) = (sa.theta[k], sa.theta[k + 1]);
+        let (d0, d1) = (sa.d[k], sa.d[k + 1]);
+        let h = t1 - t0;
+        let delta = th1 - th0;
+        let m = delta / h;
+        let a2 = (3.0 * m - 2.0 * d0 - d1) / h;
+        let a3 = (d0 + d1 - 2.0 * m) / (h * h);
+        let (b1, b2, b3) =
+            if d0 > 0.0 && d1 > 0.0 && delta > 0.0 && d0.is_finite() && d1.is_finite() {
+                let (e0, e1) = (1.0 / d0, 1.0 / d1);
+                let r = h / delta;
+                (
+                    e0,
+                    (3.0 * r - 2.0 * e0 - e1) / delta,
+                    (e0 + e1 - 2.0 * r) / (delta * delta),
+                )
+            } else if delta > 0.0 {
+                (h / delta, 0.0, 0.0)
+            } else {
+                (0.0, 0.0, 0.0)
+            };
+        SegmentPoly {
+            t0,
+            h,
+            th0,
+            th1,
+            a1: d0,
+            a2,
+            a3,
+            b1,
+            b2,
+            b3,
+            tol: 1e-13 * (1.0 + t1.abs()),
+        }
+    }
+
+    /// Solves θ(t) = `rev` (θ_k ≤ rev ≤ θ_{k+1}): Newton from the inverse-Hermite start,
+    /// safeguarded by bisection on [0, h]. Stops when the step is ≤ tol or when the Newton
+    /// error estimate |θ''| δ² / (2 θ') of the new iterate is ≤ tol (quadratic convergence).
+    #[inline]
+    fn solve(&self, rev: f64) -> f64 {
+        if self.th1 <= self.th0 {
+            return self.t0;
+        }
+        let h = self.h;
+        let u = rev - self.th0;
+        let mut tau = (u * (self.b1 + u * (self.b2 + u * self.b3))).clamp(0.0, h);
+        let c = self.th0 - rev;
+        let tol = self.tol;
+        // Fast path (the usual case): one Newton step from the start lands inside the
+        // segment and its error estimate is below tol — no data-dependent branches.
+        let f = c + tau * (self.a1 + tau * (self.a2 + tau * self.a3));
+        let s = self.a1 + tau * (2.0 * self.a2 + 3.0 * self.a3 * tau);
+        if s > 0.0 {
+            let dd = -f / s;
+            let next = tau + dd;
+            let curv = 2.0 * self.a2 + 6.0 * self.a3 * tau;
+            if (0.0..=h).contains(&next) && curv.abs() * dd * dd <= 2.0 * tol * s {
+                return self.t0 + next;
+            }
+        }
+        let (mut lo, mut hi) = (0.0, h);
+        for _ in 0..60 {
+            let f = c + tau * (self.a1 + tau * (self.a2 + tau * self.a3));
+            if f == 0.0 {
+                return self.t0 + tau;
+            }
+            if f < 0.0 {
+                lo = tau;
+            } else {
+                hi = tau;
+            }
+            let s = self.a1 + tau * (2.0 * self.a2 + 3.0 * self.a3 * tau);
+            let mut next = if s > 0.0 { tau - f / s } else { f64::NAN };
+            if next > lo && next < hi {
+                let dd = next - tau;
+                let curv = 2.0 * self.a2 + 6.0 * self.a3 * tau;
+                if dd.abs() <= tol || curv.abs() * dd * dd <= 2.0 * tol * s {
+                    return self.t0 + next;
+                }
+            } else {
+                next = 0.5 * (lo + hi);
+                if hi - lo <= tol {
+                    return self.t0 + next;
+                }
+            }
+            tau = next;
+        }
+        self.t0 + tau
+    }
+}
+
+/// Sequential walker for [`ShaftAngle::times_of_uniform`]: the times of `start + j · step`
+/// for increasing `j`, filled chunk by chunk (so that a resampler need not hold all times).
+#[derive(Debug, Clone)]
+pub(crate) struct UniformTimes<'a> {
+    sa: &'a ShaftAngle,
+    start: f64,
+    step: f64,
+    k: usize,
+    seg: SegmentPoly,
+}
+
+impl<'a> UniformTimes<'a> {
+    pub(crate) fn new(sa: &'a ShaftAngle, start: f64, step: f64) -> UniformTimes<'a> {
+        let last = sa.t.len() - 1;
+        let k = sa.theta.partition_point(|&v| v <= start).clamp(1, last) - 1;
+        UniformTimes {
+            sa,
+            start,
+            step,
+            k,
+            seg: SegmentPoly::new(sa, k),
+        }
+    }
+
+    /// `out[i]` = time of angle `start + (j0 + i) · step`; successive calls must not go back
+    /// in `j0` (the segment walk only moves forward).
+    pub(crate) fn fill(&mut self, j0: usize, out: &mut [f64]) {
+        let sa = self.sa;
+        let last = sa.t.len() - 1;
+        let (first_th, last_th) = (sa.theta[0], sa.theta[last]);
+        let rev_of = |i: usize| self.start + (j0 + i) as f64 * self.step;
+        let mut i = 0;
+        while i < out.len() {
+            let rev = rev_of(i);
+            if rev < first_th || rev > last_th {
+                out[i] = sa.time_at(rev);
+                i += 1;
+                continue;
+            }
+            if rev > self.seg.th1 && self.k + 1 < last {
+                while self.k + 1 < last && sa.theta[self.k + 1] < rev {
+                    self.k += 1;
+                }
+                self.seg = SegmentPoly::new(sa, self.k);
+            }
+            // the run of angles inside this segment
+            let th_end = self.seg.th1;
+            let mut e = i + 1;
+            while e < out.len() && rev_of(e) <= th_end {
+                e += 1;
+            }
+            self.seg.solve_run(rev_of(0), self.step, i, &mut out[i..e]);
+            i = e;
+        }
+    }
+}
+
+impl SegmentPoly {
+    /// [`solve`](Self::solve) for the angles `rev0 + (i0 + i) · step` → `out[i]`: one
+    /// branch-free Newton step for all of them (a loop the compiler can pipeline), then
+    /// [`solve`](Self::solve) for those whose step was not certified.
+    fn solve_run(&self, rev0: f64, step: f64, i0: usize, out: &mut [f64]) {
+        if self.th1 <= self.th0 {
+            out.fill(self.t0);
+            return;
+        }
+        let h = self.h;
+        let two_tol = 2.0 * self.tol;
+        for (i, o) in out.iter_mut().enumerate() {
+            let rev = rev0 + (i0 + i) as f64 * step;
+            let u = rev - self.th0;
+            let tau = (u * (self.b1 + u * (self.b2 + u * self.b3))).clamp(0.0, h);
+            let f = (self.th0 - rev) + tau * (self.a1 + tau * (self.a2 + tau * self.a3));
+            let s = self.a1 + tau * (2.0 * self.a2 + 3.0 * self.a3 * tau);
+            let dd = -f / s;
+            let next = tau + dd;
+            let curv = 2.0 * self.a2 + 6.0 * self.a3 * tau;
+            let ok = s > 0.0 && next >= 0.0 && next <= h && curv.abs() * dd * dd <= two_tol * s;
+            *o = if ok { self.t0 + next } else { f64::NAN };
+        }
+        for (i, o) in out.iter_mut().enumerate() {
+            if o.is_nan() {
+                *o = self.solve(rev0 + (i0 + i) as f64 * step);
+            }
+        }
     }
 }
 

@@ -4,7 +4,7 @@
 use realfft::num_complex::Complex;
 use serde::{Deserialize, Serialize};
 
-use super::angle::ShaftAngle;
+use super::angle::{ShaftAngle, UniformTimes};
 use crate::spectral::Planner;
 use crate::{Error, Result, Signal, Unit};
 
@@ -105,6 +105,9 @@ impl ResampleOptions {
         Ok(())
     }
 }
+
+/// Output samples per chunk of the resampling loop (times, then values).
+const CHUNK: usize = 4096;
 
 /// Smallest even `m ≥ n` whose prime factors are 2, 3 and 5 (a fast FFT length).
 pub(crate) fn next_fast_len(n: usize) -> usize {
@@ -254,14 +257,14 @@ pub(crate) fn halfband_decimate(x: &[f64]) -> Vec<f64> {
 
 /// Cubic B-spline coefficients of `y` (interpolating, mirror boundaries), Unser, Aldroubi &
 /// Eden, IEEE Trans. Signal Process. 41 (1993): causal + anti-causal first-order recursions
-/// with pole z = √3 − 2.
+/// with pole z = √3 − 2. Returned divided by the prefilter gain 6 (saves a pass over the
+/// data); [`bspline_eval`] uses the weights multiplied by 6 to match.
 pub(crate) fn bspline_coefficients(y: &[f64]) -> Vec<f64> {
     let n = y.len();
     if n < 2 {
         return y.to_vec();
     }
-    let z = 3f64.sqrt() - 2.0;
-    let mut c = vec![0.0; n];
+    let z = crate::tsa::interp::POLE;
     // causal initialisation, mirror boundary (truncated sum; z^40 < 1e-22)
     let horizon = n.min(40);
     let mut zk = 1.0;
@@ -270,27 +273,25 @@ pub(crate) fn bspline_coefficients(y: &[f64]) -> Vec<f64> {
         s += zk * v;
         zk *= z;
     }
+    let mut c = y.to_vec();
     c[0] = s;
-    for k in 1..n {
-        c[k] = y[k] + z * c[k - 1];
-    }
-    c[n - 1] = (z / (z * z - 1.0)) * (c[n - 1] + z * c[n - 2]);
-    for k in (0..n - 1).rev() {
-        c[k] = z * (c[k + 1] - c[k]);
-    }
-    for v in &mut c {
-        *v *= 6.0;
-    }
+    crate::tsa::interp::bspline_recursions(&mut c);
     c
 }
 
-/// Value at fractional sample position `x` of the cubic B-spline with coefficients `c`.
+/// Value at fractional sample position `x` of the cubic B-spline with coefficients `c` (as
+/// returned by [`bspline_coefficients`], i.e. divided by 6).
 #[inline]
 pub(crate) fn bspline_eval(c: &[f64], x: f64) -> f64 {
     let n = c.len() as isize;
-    let i = x.floor();
-    let u = x - i;
-    let i = i as isize;
+    // truncation is floor for x ≥ 0 (the callers clamp to [0, n − 1]) and, unlike floor,
+    // needs no libm call on x86-64 without SSE4.1
+    let i = if x >= 0.0 {
+        x as isize
+    } else {
+        x.floor() as isize
+    };
+    let u = x - i as f64;
     let mirror = |k: isize| -> usize {
         let period = 2 * (n - 1);
         let mut k = k.rem_euclid(period.max(1));
@@ -301,13 +302,16 @@ pub(crate) fn bspline_eval(c: &[f64], x: f64) -> f64 {
     };
     let u2 = u * u;
     let u3 = u2 * u;
-    let w0 = (1.0 - u).powi(3) / 6.0;
-    let w1 = (4.0 - 6.0 * u2 + 3.0 * u3) / 6.0;
-    let w2 = (1.0 + 3.0 * u + 3.0 * u2 - 3.0 * u3) / 6.0;
-    let w3 = u3 / 6.0;
+    // the B-spline weights ((1−u)³, 4 − 6u² + 3u³, 1 + 3u + 3u² − 3u³, u³)/6, times the
+    // prefilter gain 6 left out of the coefficients
+    let v = 1.0 - u;
+    let w0 = v * v * v;
+    let w1 = 4.0 - 6.0 * u2 + 3.0 * u3;
+    let w2 = 1.0 + 3.0 * u + 3.0 * u2 - 3.0 * u3;
+    let w3 = u3;
     if i >= 1 && i + 2 < n {
-        let i = i as usize;
-        w0 * c[i - 1] + w1 * c[i] + w2 * c[i + 1] + w3 * c[i + 2]
+        let c = &c[i as usize - 1..i as usize + 3];
+        w0 * c[0] + w1 * c[1] + w2 * c[2] + w3 * c[3]
     } else {
         w0 * c[mirror(i - 1)] + w1 * c[mirror(i)] + w2 * c[mirror(i + 1)] + w3 * c[mirror(i + 2)]
     }
@@ -434,37 +438,47 @@ pub fn resample_to_angle_with(
             x = std::borrow::Cow::Owned(halfband_decimate(&x));
             fs_x /= 2.0;
         }
-        lowpass_decimate(
+        let (y, fs_y, t0) = lowpass_decimate(
             planner,
             &x,
             fs_x,
             opts.passband * f_stop,
             f_stop,
             target.min(fs_x),
-        )?
+        )?;
+        (std::borrow::Cow::Owned(y), fs_y, t0)
     } else {
-        (signal.samples().to_vec(), fs, 0.0)
+        (std::borrow::Cow::Borrowed(signal.samples()), fs, 0.0)
     };
-    let times = angle.times_of_uniform(start_rev, 1.0 / spr, n_out);
+    // Times of uniform angle in chunks (a monotone walk through the angle's segments),
+    // interpolated at once: no n_out-long time vector.
+    let mut walker = UniformTimes::new(angle, start_rev, 1.0 / spr);
+    let mut times = vec![0.0; CHUNK.min(n_out)];
     let last = (y.len() - 1) as f64;
-    let samples: Vec<f64> = match opts.interpolation {
-        Interpolation::CubicSpline => {
-            let c = bspline_coefficients(&y);
-            times
-                .iter()
-                .map(|t| bspline_eval(&c, ((t - t0) * fs_y).clamp(0.0, last)))
-                .collect()
-        }
-        Interpolation::Linear => times
-            .iter()
-            .map(|t| {
-                let x = ((t - t0) * fs_y).clamp(0.0, last);
-                let i = (x.floor() as usize).min(y.len() - 2);
-                let u = x - i as f64;
-                y[i] + u * (y[i + 1] - y[i])
-            })
-            .collect(),
+    let mut samples = vec![0.0; n_out];
+    let c = match opts.interpolation {
+        Interpolation::CubicSpline => bspline_coefficients(&y),
+        Interpolation::Linear => Vec::new(),
     };
+    for (ci, out) in samples.chunks_mut(CHUNK).enumerate() {
+        let times = &mut times[..out.len()];
+        walker.fill(ci * CHUNK, times);
+        match opts.interpolation {
+            Interpolation::CubicSpline => {
+                for (o, t) in out.iter_mut().zip(times.iter()) {
+                    *o = bspline_eval(&c, ((t - t0) * fs_y).clamp(0.0, last));
+                }
+            }
+            Interpolation::Linear => {
+                for (o, t) in out.iter_mut().zip(times.iter()) {
+                    let x = ((t - t0) * fs_y).clamp(0.0, last);
+                    let i = (x as usize).min(y.len() - 2);
+                    let u = x - i as f64;
+                    *o = y[i] + u * (y[i + 1] - y[i]);
+                }
+            }
+        }
+    }
     Ok(AngleSignal {
         samples,
         samples_per_rev,

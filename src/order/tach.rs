@@ -63,14 +63,30 @@ pub fn state_levels(x: &[f64], bins: usize) -> Result<StateLevels> {
     if bins < 2 {
         return Err(Error::invalid("bins", format!("must be ≥ 2, got {bins}")));
     }
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for &v in x {
-        if !v.is_finite() {
-            return Err(Error::invalid("x", "tach samples must be finite"));
+    // min, max and finiteness in one branch-free pass over 4 lanes (v · 0 is NaN exactly
+    // when v is ±inf or NaN, so `bad` stays 0 only for finite input)
+    let mut lo4 = [f64::INFINITY; 4];
+    let mut hi4 = [f64::NEG_INFINITY; 4];
+    let mut bad4 = [0.0f64; 4];
+    let mut chunks = x.chunks_exact(4);
+    for c in &mut chunks {
+        for l in 0..4 {
+            let v = c[l];
+            lo4[l] = if v < lo4[l] { v } else { lo4[l] };
+            hi4[l] = if v > hi4[l] { v } else { hi4[l] };
+            bad4[l] += v * 0.0;
         }
-        lo = lo.min(v);
-        hi = hi.max(v);
     }
+    for &v in chunks.remainder() {
+        lo4[0] = if v < lo4[0] { v } else { lo4[0] };
+        hi4[0] = if v > hi4[0] { v } else { hi4[0] };
+        bad4[0] += v * 0.0;
+    }
+    if bad4.iter().sum::<f64>() != 0.0 {
+        return Err(Error::invalid("x", "tach samples must be finite"));
+    }
+    let lo = lo4.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = hi4.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     if hi <= lo {
         return Err(Error::invalid(
             "x",
@@ -78,10 +94,21 @@ pub fn state_levels(x: &[f64], bins: usize) -> Result<StateLevels> {
         ));
     }
     let w = (hi - lo) / bins as f64;
-    let mut h = vec![0usize; bins];
-    for &v in x {
-        h[(((v - lo) / w) as usize).min(bins - 1)] += 1;
+    // bin indices a block at a time (a vectorisable loop), counted into 4 interleaved
+    // histograms (runs of equal bins — a tach sits in one state — do not serialise on one
+    // counter)
+    let mut h4 = vec![[0usize; 4]; bins];
+    let mut idx = [0usize; 256];
+    for block in x.chunks(256) {
+        let idx = &mut idx[..block.len()];
+        for (k, &v) in idx.iter_mut().zip(block) {
+            *k = (((v - lo) / w) as usize).min(bins - 1);
+        }
+        for (j, &k) in idx.iter().enumerate() {
+            h4[k][j & 3] += 1;
+        }
     }
+    let h: Vec<usize> = h4.iter().map(|c| c.iter().sum()).collect();
     let half = bins / 2;
     let argmax = |r: std::ops::Range<usize>| {
         r.max_by(|&a, &b| h[a].cmp(&h[b]).then(b.cmp(&a)))
@@ -277,38 +304,57 @@ fn detect_edges(x: &[f64], fs: f64, lv: StateLevels, hysteresis: f64) -> (Vec<f6
     let (mut rising, mut falling) = (Vec::new(), Vec::new());
     let mut above = 0usize;
     let mut last_event = 0usize;
-    for (i, &v) in x.iter().enumerate() {
-        if v > mid {
-            above += 1;
+    const BLOCK: usize = 64;
+    let mut b0 = 0;
+    while b0 < x.len() {
+        let block = &x[b0..(b0 + BLOCK).min(x.len())];
+        // Fast path: no sample of the block leaves the band on the far side, so no event —
+        // only the count above mid changes (branch-free, vectorisable).
+        let mut cnt = 0usize;
+        let mut leaves = false;
+        for &v in block {
+            cnt += (v > mid) as usize;
+            leaves |= if high { v < down } else { v > up };
         }
-        let event = if !high && v > up {
-            Some(true)
-        } else if high && v < down {
-            Some(false)
-        } else {
-            None
-        };
-        if let Some(rise) = event {
-            // last mid crossing before i
-            let mut j = i;
-            while j > last_event && ((x[j - 1] > mid) == rise) {
-                j -= 1;
+        if !leaves {
+            above += cnt;
+            b0 += block.len();
+            continue;
+        }
+        for (i, &v) in block.iter().enumerate().map(|(k, v)| (b0 + k, v)) {
+            if v > mid {
+                above += 1;
             }
-            let t = if j == 0 || (x[j - 1] > mid) == rise {
-                j as f64 / fs
+            let event = if !high && v > up {
+                Some(true)
+            } else if high && v < down {
+                Some(false)
             } else {
-                let (a, b) = (x[j - 1], x[j]);
-                let frac = if b != a { (mid - a) / (b - a) } else { 0.5 };
-                ((j - 1) as f64 + frac.clamp(0.0, 1.0)) / fs
+                None
             };
-            if rise {
-                rising.push(t);
-            } else {
-                falling.push(t);
+            if let Some(rise) = event {
+                // last mid crossing before i
+                let mut j = i;
+                while j > last_event && ((x[j - 1] > mid) == rise) {
+                    j -= 1;
+                }
+                let t = if j == 0 || (x[j - 1] > mid) == rise {
+                    j as f64 / fs
+                } else {
+                    let (a, b) = (x[j - 1], x[j]);
+                    let frac = if b != a { (mid - a) / (b - a) } else { 0.5 };
+                    ((j - 1) as f64 + frac.clamp(0.0, 1.0)) / fs
+                };
+                if rise {
+                    rising.push(t);
+                } else {
+                    falling.push(t);
+                }
+                high = rise;
+                last_event = i;
             }
-            high = rise;
-            last_event = i;
         }
+        b0 += block.len();
     }
     (rising, falling, above as f64 / x.len() as f64)
 }

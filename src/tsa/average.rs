@@ -173,7 +173,6 @@ pub fn time_synchronous_average_with(
     let offset = x.start_rev * spr_in;
     let on_grid = (step - 1.0).abs() < 1e-12 && (offset - offset.round()).abs() < 1e-9;
     let spline = (!on_grid).then(|| CubicSpline::new(&x.samples));
-    let last = (x.samples.len() - 1) as f64;
     let mut mean = vec![0.0; mi];
     let mut m2 = vec![0.0; mi];
     let mut row = vec![0.0; mi];
@@ -198,16 +197,24 @@ pub fn time_synchronous_average_with(
     let mut sum_energy = 0.0;
     for (k, r) in (first..first + revs as i64).enumerate() {
         let p0 = (r as f64 / ratio - x.start_rev) * spr_in;
+        let inv = 1.0 / (k + 1) as f64;
+        // Welford update per angle.
+        let welford = |mu: &mut f64, s2: &mut f64, v: f64| {
+            let d = v - *mu;
+            *mu += d * inv;
+            *s2 += d * (v - *mu);
+        };
         match &spline {
             None => {
                 let i0 = p0.round().max(0.0) as usize;
                 row.copy_from_slice(&x.samples[i0..i0 + mi]);
             }
-            Some(spline) => {
-                for (j, v) in row.iter_mut().enumerate() {
-                    *v = spline.eval((p0 + j as f64 * step).clamp(0.0, last));
-                }
+            Some(spline) if !decimating => {
+                // interpolate straight into the running mean (no row buffer pass)
+                spline.eval_uniform(p0, step, mi, |j, v| welford(&mut mean[j], &mut m2[j], v));
+                continue;
             }
+            Some(spline) => spline.eval_uniform(p0, step, mi, |j, v| row[j] = v),
         }
         if decimating {
             fft_in.copy_from_slice(&row);
@@ -215,12 +222,8 @@ pub fn time_synchronous_average_with(
                 .map_err(|e| Error::Internal(format!("real FFT: {e}")))?;
             sum_energy += band_energy(&fft_out);
         }
-        // Welford update per angle.
-        let inv = 1.0 / (k + 1) as f64;
         for ((mu, s2), v) in mean.iter_mut().zip(m2.iter_mut()).zip(&row) {
-            let d = v - *mu;
-            *mu += d * inv;
-            *s2 += d * (v - *mu);
+            welford(mu, s2, *v);
         }
     }
     let (scatter_rms, noise_rms) = if revs >= 2 {

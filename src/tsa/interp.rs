@@ -17,7 +17,7 @@ pub(crate) struct CubicSpline {
     c: Vec<f64>,
 }
 
-const POLE: f64 = -0.267_949_192_431_122_7; // √3 − 2
+pub(crate) const POLE: f64 = -0.267_949_192_431_122_7; // √3 − 2
 
 impl CubicSpline {
     /// Prefilters `x` (needs `x.len() ≥ 2`; callers check).
@@ -50,13 +50,7 @@ impl CubicSpline {
             }
             c[0] = sum / (1.0 - zn * zn);
         }
-        for k in 1..n {
-            c[k] += z * c[k - 1];
-        }
-        c[n - 1] = (z / (z * z - 1.0)) * (c[n - 1] + z * c[n - 2]);
-        for k in (0..n - 1).rev() {
-            c[k] = z * (c[k + 1] - c[k]);
-        }
+        bspline_recursions(&mut c);
         CubicSpline { c }
     }
 
@@ -66,14 +60,10 @@ impl CubicSpline {
         let n = self.c.len();
         let last = (n - 1) as f64;
         let p = p.clamp(0.0, last);
-        let i = (p.floor() as usize).min(n - 2);
+        // p ≥ 0: truncation is floor (and needs no libm call)
+        let i = (p as usize).min(n - 2);
         let t = p - i as f64;
-        let t2 = t * t;
-        let t3 = t2 * t;
-        let w0 = (1.0 - t) * (1.0 - t) * (1.0 - t) / 6.0;
-        let w1 = (4.0 - 6.0 * t2 + 3.0 * t3) / 6.0;
-        let w2 = (1.0 + 3.0 * t + 3.0 * t2 - 3.0 * t3) / 6.0;
-        let w3 = t3 / 6.0;
+        let [w0, w1, w2, w3] = weights(t);
         if i >= 1 && i + 2 < n {
             let c = &self.c[i - 1..i + 3];
             w0 * c[0] + w1 * c[1] + w2 * c[2] + w3 * c[3]
@@ -93,6 +83,135 @@ impl CubicSpline {
             w0 * at(i - 1) + w1 * at(i) + w2 * at(i + 1) + w3 * at(i + 2)
         }
     }
+
+    /// The spline at the positions `p0 + j · step`, j = 0 … `f.len()` − 1 (each clamped to
+    /// `[0, n − 1]`), passed to `f(j, value)`: the same values as [`eval`](Self::eval), with
+    /// the interior positions (all four taps inside the data) on a branch-light path.
+    #[inline]
+    pub(crate) fn eval_uniform(
+        &self,
+        p0: f64,
+        step: f64,
+        count: usize,
+        mut f: impl FnMut(usize, f64),
+    ) {
+        let n = self.c.len();
+        let hi = n as f64 - 2.0; // interior: 1 ≤ p < n − 2, so i − 1 ≥ 0 and i + 2 ≤ n − 1
+        for j in 0..count {
+            let p = p0 + j as f64 * step;
+            if p >= 1.0 && p < hi {
+                let i = p as usize;
+                let t = p - i as f64;
+                let [w0, w1, w2, w3] = weights(t);
+                let c = &self.c[i - 1..i + 3];
+                f(j, w0 * c[0] + w1 * c[1] + w2 * c[2] + w3 * c[3]);
+            } else {
+                f(j, self.eval(p));
+            }
+        }
+    }
+}
+
+/// Interleaved chains of the recursions (4 independent dependency chains hide the
+/// multiply–add latency).
+const LANES: usize = 4;
+/// Terms of the truncated sums that start a chain: |z|⁴⁰ ≈ 1.4·10⁻²³.
+const HORIZON: usize = 40;
+
+/// The causal and anti-causal recursions of the cubic B-spline prefilter (Unser, Aldroubi &
+/// Eden 1993), in place, z = √3 − 2:
+///
+/// ```text
+/// c⁺[k] = c[k] + z c⁺[k−1],  k = 1 … n−1       (c[0] holds the causal initial value c⁺[0])
+/// c[n−1] = z/(z² − 1) · (c⁺[n−1] + z c⁺[n−2])   (mirror boundary)
+/// c[k]  = z (c[k+1] − c⁺[k]),  k = n−2 … 0
+/// ```
+///
+/// For n ≥ 8·HORIZON the sequence is cut into 4 blocks run as interleaved chains; a block
+/// that does not start at an end starts from the closed form of the recursion it continues,
+/// truncated after 40 terms: c⁺[s] = Σᵢ zⁱ c[s−i] and c[e] = −Σᵢ z^{i+1} c⁺[e+i] (i < 40,
+/// |z|⁴⁰ ≈ 1.4·10⁻²³, as the causal initial value), so the result equals the serial one to
+/// rounding.
+pub(crate) fn bspline_recursions(c: &mut [f64]) {
+    let z = POLE;
+    let n = c.len();
+    if n < 2 {
+        return;
+    }
+    if n < 8 * HORIZON {
+        for k in 1..n {
+            c[k] += z * c[k - 1];
+        }
+        c[n - 1] = (z / (z * z - 1.0)) * (c[n - 1] + z * c[n - 2]);
+        for k in (0..n - 1).rev() {
+            c[k] = z * (c[k + 1] - c[k]);
+        }
+        return;
+    }
+    let l = n / LANES; // block b = [b·l, (b+1)·l), the last block runs to n
+                       // causal: chain starts from the (untouched) input
+    let mut init = [0.0; LANES];
+    for (b, v) in init.iter_mut().enumerate().skip(1) {
+        let s = b * l;
+        let mut zk = 1.0;
+        for i in 0..HORIZON {
+            *v += zk * c[s - i];
+            zk *= z;
+        }
+    }
+    for (b, v) in init.iter().enumerate().skip(1) {
+        c[b * l] = *v;
+    }
+    for k in 1..l {
+        for b in 0..LANES {
+            let i = b * l + k;
+            c[i] += z * c[i - 1];
+        }
+    }
+    for i in LANES * l..n {
+        c[i] += z * c[i - 1];
+    }
+    // anti-causal: chain starts from the (complete) causal output
+    for (b, v) in init.iter_mut().enumerate().take(LANES - 1) {
+        let e = (b + 1) * l - 1;
+        let mut zk = z;
+        *v = 0.0;
+        for i in 0..HORIZON {
+            *v -= zk * c[e + i];
+            zk *= z;
+        }
+    }
+    c[n - 1] = (z / (z * z - 1.0)) * (c[n - 1] + z * c[n - 2]);
+    for i in (LANES * l - 1..n - 1).rev() {
+        c[i] = z * (c[i + 1] - c[i]);
+    }
+    for (b, v) in init.iter().enumerate().take(LANES - 1) {
+        c[(b + 1) * l - 1] = *v;
+    }
+    for k in 1..l {
+        for b in 0..LANES {
+            let i = (b + 1) * l - 1 - k;
+            c[i] = z * (c[i + 1] - c[i]);
+        }
+    }
+}
+
+/// Cubic B-spline weights of the taps i − 1 … i + 2 at fraction `t` ∈ [0, 1] (Unser 1999):
+/// ((1−t)³, 4 − 6t² + 3t³, 1 + 3t + 3t² − 3t³, t³) / 6 — the 1/6 as one multiplication
+/// (`SIXTH`), not four divisions (a division costs ~4× a multiplication; the results differ
+/// from the divided form by rounding only, ≤ 2 ulp).
+#[inline]
+fn weights(t: f64) -> [f64; 4] {
+    const SIXTH: f64 = 1.0 / 6.0;
+    let t2 = t * t;
+    let t3 = t2 * t;
+    let u = 1.0 - t;
+    [
+        u * u * u * SIXTH,
+        (4.0 - 6.0 * t2 + 3.0 * t3) * SIXTH,
+        (1.0 + 3.0 * t + 3.0 * t2 - 3.0 * t3) * SIXTH,
+        t3 * SIXTH,
+    ]
 }
 
 #[cfg(test)]
@@ -138,5 +257,46 @@ mod tests {
         }
         assert!(worst < 1e-3, "{worst}");
         assert!(worst > 1e-8); // it is an interpolator, not an oracle copy
+    }
+    #[test]
+    fn long_sequences_interpolate_their_samples() {
+        // The blocked recursion (n ≥ 320) must keep the interpolation property S(i) = x[i]
+        // everywhere, in particular at the block joins, and agree with the serial recursion
+        // (computed here by the plain loops) to rounding.
+        for n in [320usize, 1001, 20_003] {
+            let x: Vec<f64> = (0..n)
+                .map(|i| ((i * 7919 % 113) as f64 * 0.37).sin() + 1e-3 * i as f64)
+                .collect();
+            let s = CubicSpline::new(&x);
+            let worst = x
+                .iter()
+                .enumerate()
+                .map(|(i, v)| (s.eval(i as f64) - v).abs())
+                .fold(0.0, f64::max);
+            assert!(worst < 1e-12, "n={n}: {worst}");
+            // the serial recursions, written out
+            let z = POLE;
+            let mut c: Vec<f64> = x.iter().map(|v| 6.0 * v).collect();
+            let mut zk = 1.0;
+            let mut sum = 0.0;
+            for v in x.iter().take(40) {
+                sum += zk * 6.0 * v;
+                zk *= z;
+            }
+            c[0] = sum;
+            for k in 1..n {
+                c[k] += z * c[k - 1];
+            }
+            c[n - 1] = (z / (z * z - 1.0)) * (c[n - 1] + z * c[n - 2]);
+            for k in (0..n - 1).rev() {
+                c[k] = z * (c[k + 1] - c[k]);
+            }
+            let dev = c
+                .iter()
+                .zip(&s.c)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(dev < 1e-12, "n={n}: {dev}");
+        }
     }
 }
