@@ -1,7 +1,8 @@
 //! Order-tracking benchmark (criterion): the issue-4 reference workload.
 //!
 //! 60 s at 51.2 kHz, shaft speed ramp 10 → 40 Hz, once-per-rev tach, 256 samples/rev:
-//! pulse detection + repair, anti-aliased cubic resampling to angle, order spectrum.
+//! pulse detection + repair, anti-aliased cubic resampling to angle, order spectrum and the
+//! TSA of the tach shaft (whole revolutions at 256 samples/rev).
 //! Input generation happens outside `iter`; the planner is warmed once (plans cached).
 //!
 //! ```text
@@ -19,6 +20,7 @@ use gearscope::order::{
     ResampleOptions, ShaftAngle, TachParams,
 };
 use gearscope::spectral::{AmplitudeScaling, Planner, Spectrum, Window};
+use gearscope::tsa::{time_synchronous_average_with, Tsa};
 use gearscope::{Signal, Unit};
 use std::f64::consts::PI;
 
@@ -78,19 +80,36 @@ pub fn spectrum(p: &mut Planner, a: &AngleSignal) -> Spectrum {
     order_spectrum_with(p, a, Window::Hann, AmplitudeScaling::Peak).unwrap()
 }
 
-/// The whole chain: tach → angle → resample → order spectrum.
-pub fn chain(p: &mut Planner, w: &Workload) -> Spectrum {
+/// TSA of the tach shaft (ratio 1) at the resampling density.
+pub fn tsa(p: &mut Planner, a: &AngleSignal) -> Tsa {
+    time_synchronous_average_with(p, a, 1.0, SPR).unwrap()
+}
+
+/// The whole chain: tach → angle → resample → order spectrum and TSA.
+pub fn chain(p: &mut Planner, w: &Workload) -> (Spectrum, Tsa) {
     let train = pulses(w);
     let angle = train.angle().unwrap();
     let a = resample(p, w, &angle);
-    spectrum(p, &a)
+    (spectrum(p, &a), tsa(p, &a))
 }
 
 fn bench_stages(c: &mut Criterion) {
     let w = workload();
     let mut planner = Planner::with_threads(1);
-    let spec = chain(&mut planner, &w); // warm the plans
+    let (spec, avg) = chain(&mut planner, &w); // warm the plans
     assert!((spec.value_at(29.0).unwrap() - 1.0).abs() < 0.01);
+    // order 1 (sin 2πθ, below the anti-alias pass edge at every speed) survives the average
+    // with amplitude 1: 2 |Σ_j a_j e^{−2πij/256}| / 256
+    let (re, im) = avg
+        .average
+        .iter()
+        .enumerate()
+        .fold((0.0, 0.0), |(re, im), (j, v)| {
+            let w = 2.0 * PI * j as f64 / SPR as f64;
+            (re + v * w.cos(), im - v * w.sin())
+        });
+    let a1 = 2.0 * (re * re + im * im).sqrt() / SPR as f64;
+    assert!((a1 - 1.0).abs() < 0.01, "{a1}");
     let train = pulses(&w);
     let angle = train.angle().unwrap();
     let a = resample(&mut planner, &w, &angle);
@@ -103,7 +122,10 @@ fn bench_stages(c: &mut Criterion) {
     c.bench_function("order: order spectrum", |b| {
         b.iter(|| spectrum(&mut planner, black_box(&a)))
     });
-    c.bench_function("order: whole chain (tach → order spectrum)", |b| {
+    c.bench_function("order: TSA of the tach shaft (256/rev)", |b| {
+        b.iter(|| tsa(&mut planner, black_box(&a)))
+    });
+    c.bench_function("order: whole chain (tach → order spectrum + TSA)", |b| {
         b.iter(|| chain(&mut planner, black_box(&w)))
     });
 }

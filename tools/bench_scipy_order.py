@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
 """scipy reference of benches/order.rs: 60 s at 51.2 kHz, shaft speed ramp 10 -> 40 Hz,
 once-per-rev tach, 256 samples/rev: pulse detection, anti-aliased cubic resampling to
-angle, order spectrum — the usual scipy recipe, stage by stage.
+angle, order spectrum and TSA of the tach shaft — the usual scipy recipe, stage by stage.
 
   pulses      numpy threshold crossings at the mid level, linear sub-sample interpolation
   angle       scipy.interpolate.PchipInterpolator(theta_k, t_k) -> times of uniform angle
   anti-alias  scipy.signal.sosfiltfilt(butter(8, 0.8 * 128 * f_min, fs=fs, output='sos'), x)
   resample    scipy.interpolate.CubicSpline(t, y)(t_uniform)   (also: numpy.interp, linear)
   spectrum    numpy.fft.rfft(hann * x) over whole revolutions
+  tsa         x[:R*256].reshape(R, 256).mean(axis=0)   (whole revolutions, ratio 1)
 
 Usage: python3 tools/bench_scipy_order.py [repeats]
 """
@@ -70,6 +71,11 @@ def spectrum(xa):
     return 2 * np.abs(np.fft.rfft(w * xa[:n])) / w.sum()
 
 
+def tsa(xa):
+    r = len(xa) // SPR
+    return xa[: r * SPR].reshape(r, SPR).mean(axis=0)
+
+
 def best_of(fn, repeats):
     out = fn()
     times = []
@@ -97,8 +103,10 @@ def main():
     b5, m5, s = best_of(lambda: spectrum(xa), repeats)
     n_rev = len(xa) // SPR
     print(f"order spectrum: {b5*1e3:.1f} ms / {m5*1e3:.1f} ms (order 29 amplitude {s[29 * n_rev]:.4f})")
-    print(f"total (cubic chain): {(b + b2 + b3 + b4 + b5)*1e3:.1f} ms best / "
-          f"{(m + m2 + m3 + m4 + m5)*1e3:.1f} ms median")
+    b6, m6, _ = best_of(lambda: tsa(xa), repeats)
+    print(f"TSA (reshape-mean, {n_rev} revolutions): {b6*1e3:.1f} ms / {m6*1e3:.1f} ms")
+    print(f"total (cubic chain): {(b + b2 + b3 + b4 + b5 + b6)*1e3:.1f} ms best / "
+          f"{(m + m2 + m3 + m4 + m5 + m6)*1e3:.1f} ms median")
 
 
 if __name__ == "__main__":

@@ -259,10 +259,16 @@ pub(crate) fn halfband_decimate(x: &[f64]) -> Vec<f64> {
 /// Eden, IEEE Trans. Signal Process. 41 (1993): causal + anti-causal first-order recursions
 /// with pole z = √3 − 2. Returned divided by the prefilter gain 6 (saves a pass over the
 /// data); [`bspline_eval`] uses the weights multiplied by 6 to match.
+#[cfg(test)]
 pub(crate) fn bspline_coefficients(y: &[f64]) -> Vec<f64> {
+    bspline_coefficients_owned(y.to_vec())
+}
+
+/// [`bspline_coefficients`] computed in place in `y` (no copy when the caller owns `y`).
+pub(crate) fn bspline_coefficients_owned(mut y: Vec<f64>) -> Vec<f64> {
     let n = y.len();
     if n < 2 {
-        return y.to_vec();
+        return y;
     }
     let z = crate::tsa::interp::POLE;
     // causal initialisation, mirror boundary (truncated sum; z^40 < 1e-22)
@@ -273,10 +279,9 @@ pub(crate) fn bspline_coefficients(y: &[f64]) -> Vec<f64> {
         s += zk * v;
         zk *= z;
     }
-    let mut c = y.to_vec();
-    c[0] = s;
-    crate::tsa::interp::bspline_recursions(&mut c);
-    c
+    y[0] = s;
+    crate::tsa::interp::bspline_recursions(&mut y);
+    y
 }
 
 /// Value at fractional sample position `x` of the cubic B-spline with coefficients `c` (as
@@ -456,9 +461,13 @@ pub fn resample_to_angle_with(
     let mut times = vec![0.0; CHUNK.min(n_out)];
     let last = (y.len() - 1) as f64;
     let mut samples = vec![0.0; n_out];
-    let c = match opts.interpolation {
-        Interpolation::CubicSpline => bspline_coefficients(&y),
-        Interpolation::Linear => Vec::new(),
+    let (c, y): (Vec<f64>, std::borrow::Cow<[f64]>) = match opts.interpolation {
+        // a filtered signal is ours: its coefficients are computed in place
+        Interpolation::CubicSpline => (
+            bspline_coefficients_owned(y.into_owned()),
+            std::borrow::Cow::Borrowed(&[]),
+        ),
+        Interpolation::Linear => (Vec::new(), y),
     };
     for (ci, out) in samples.chunks_mut(CHUNK).enumerate() {
         let times = &mut times[..out.len()];
@@ -572,5 +581,48 @@ mod tests {
         // end transients last about 2/(f_stop − f_pass) = 0.2 s (4 buckets)
         assert!(worst[4..].iter().all(|w| *w < 1e-3), "{worst:?}");
         assert!(t0 >= 0.0 && t0 < 1.0 / fs_y);
+    }
+    #[test]
+    fn resampled_sum_of_orders_matches_the_analytic_angle_signal() {
+        // x(t) = Σ a_k cos(2π o_k θ(t) + φ_k), θ = 10 t + 0.25 t² (speed 10 → 15 Hz, exact
+        // from the linear speed profile), fs = 51.2 kHz, 256 samples/rev: resampled with
+        // the defaults (two half-band stages, FFT mask, cubic spline) it must equal
+        // Σ a_k cos(2π o_k θ_j + φ_k) at θ_j = start_rev + j/256. Error budget (theory):
+        // cubic-spline interpolation ≤ (5/384) (2π f/fs')⁴ per unit amplitude (de Boor; the
+        // interpolated rate fs' ≥ oversample · 2 f_stop = 8 · 128 · 10 Hz = 10 240 Hz,
+        // f ≤ o_k · 15 Hz) plus the half-band droop ≤ 10⁻⁴ per unit amplitude; the mask is 1
+        // below f_pass = 1024 Hz, which all tones are (58 · 15 = 870 Hz).
+        let fs = 51_200.0;
+        let dur = 10.0;
+        let orders = [1.0, 7.5, 29.0, 58.0];
+        let amps = [1.0, 0.5, 1.0, 0.4];
+        let phases = [0.3, -1.1, 2.0, 0.7];
+        let two_pi = 2.0 * std::f64::consts::PI;
+        let theta = |t: f64| 10.0 * t + 0.25 * t * t;
+        let model = |th: f64| -> f64 {
+            (0..4)
+                .map(|k| amps[k] * (two_pi * orders[k] * th + phases[k]).cos())
+                .sum()
+        };
+        let n = (dur * fs) as usize;
+        let x: Vec<f64> = (0..n).map(|i| model(theta(i as f64 / fs))).collect();
+        let sig = Signal::new(x, fs, Unit::G).unwrap();
+        let angle = ShaftAngle::from_speed_profile(&[0.0, dur], &[10.0, 15.0]).unwrap();
+        let a = resample_to_angle(&sig, &angle, 256, &ResampleOptions::default()).unwrap();
+        let fs_min = 8.0 * 128.0 * 10.0;
+        let bound: f64 = (0..4)
+            .map(|k| {
+                let r = two_pi * orders[k] * 15.0 / fs_min;
+                amps[k] * (5.0 / 384.0 * r.powi(4) + 1e-4)
+            })
+            .sum();
+        let worst = a
+            .samples
+            .iter()
+            .enumerate()
+            .map(|(j, v)| (v - model(a.angle_of(j))).abs())
+            .fold(0.0, f64::max);
+        assert!(a.samples.len() > 256 * 100, "{}", a.samples.len());
+        assert!(worst <= bound, "worst {worst:.3e} > bound {bound:.3e}");
     }
 }

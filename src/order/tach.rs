@@ -94,21 +94,22 @@ pub fn state_levels(x: &[f64], bins: usize) -> Result<StateLevels> {
         ));
     }
     let w = (hi - lo) / bins as f64;
-    // bin indices a block at a time (a vectorisable loop), counted into 4 interleaved
-    // histograms (runs of equal bins — a tach sits in one state — do not serialise on one
-    // counter)
-    let mut h4 = vec![[0usize; 4]; bins];
-    let mut idx = [0usize; 256];
-    for block in x.chunks(256) {
-        let idx = &mut idx[..block.len()];
-        for (k, &v) in idx.iter_mut().zip(block) {
-            *k = (((v - lo) / w) as usize).min(bins - 1);
-        }
-        for (j, &k) in idx.iter().enumerate() {
-            h4[k][j & 3] += 1;
+    // Runs of equal samples (a tach sits in one state, often at exactly one value) are
+    // counted in a register and binned once; other samples are binned one by one.
+    let bin = |v: f64| (((v - lo) / w) as usize).min(bins - 1);
+    let mut h = vec![0usize; bins];
+    let mut run_v = x[0];
+    let mut run = 0usize;
+    for &v in x {
+        if v == run_v {
+            run += 1;
+        } else {
+            h[bin(run_v)] += run;
+            run_v = v;
+            run = 1;
         }
     }
-    let h: Vec<usize> = h4.iter().map(|c| c.iter().sum()).collect();
+    h[bin(run_v)] += run;
     let half = bins / 2;
     let argmax = |r: std::ops::Range<usize>| {
         r.max_by(|&a, &b| h[a].cmp(&h[b]).then(b.cmp(&a)))
