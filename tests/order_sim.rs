@@ -27,8 +27,15 @@ const ZS: usize = 28;
 /// Sun average of one simulated xiao2020 run (1000 r/min, 30 N·m), obtained only through the
 /// tach channel: tach → sun-shaft angle → carrier angle → separation.
 fn sun_average(faults: &[&str]) -> Vec<f64> {
+    sun_average_with(faults, 1.0)
+}
+
+/// [`sun_average`] with the sensor's un-windowed path gain `direct_gain`
+/// (`SensorSpec::direct_path_gain`).
+fn sun_average_with(faults: &[&str], direct_gain: f64) -> Vec<f64> {
     let gb = preset("xiao2020").unwrap();
     let mut cfg = SimulationConfig::new(gb.clone());
+    cfg.sensor.direct_path_gain = direct_gain;
     cfg.rpm = 1000.0;
     cfg.torque_nm = 30.0;
     cfg.duration_s = DURATION_S;
@@ -145,6 +152,52 @@ fn separation_finds_the_cracked_sun_tooth_modulo_the_planet_spacing() {
         "peak at {j} is {dist:.1} samples (mod 1/N) off the tooth-0 interval"
     );
     // And the impulse is the crack's: ≥ 5× the largest healthy residual sample.
+    assert!(
+        r[j].abs() > 5.0 * hr[hj].abs(),
+        "{} vs healthy {}",
+        r[j],
+        hr[hj]
+    );
+}
+
+/// With the sensor McFadden's separation assumes (McFadden 1991: on the ring where the
+/// planets pass, dominated by the nearest planet's ring mesh — `direct_path_gain` 0, only the
+/// planet-pass path), the separation puts the crack at its own sun angle, not modulo 1/N: the
+/// largest |residual| sample of the separated sun average lies in tooth 0's contact interval
+/// (241.4, 256] of the 256-sample average (derivation in the previous test's docs), within 3
+/// samples (⅓ tooth) circularly, and it is ≥ 5× the healthy run's largest residual sample.
+#[test]
+fn separation_puts_the_cracked_sun_tooth_at_its_angle_with_a_planet_pass_sensor() {
+    let params = GearSignalParams::new(ZS as u32);
+    let fault = ["crack:member=sun,depth=1.8mm,angle=60deg,tooth=0"];
+    let r = gear_signals(&sun_average_with(&fault, 0.0), &params)
+        .unwrap()
+        .residual;
+    let hr = gear_signals(&sun_average_with(&[], 0.0), &params)
+        .unwrap()
+        .residual;
+    let (j, hj) = (argmax_abs(&r), argmax_abs(&hr));
+    let m = SUN_SPR as f64;
+    let (lo, hi) = (m - 1.5974 * m / ZS as f64, m);
+    let x = j as f64;
+    let dist = if x >= lo && x <= hi {
+        0.0
+    } else {
+        let d = |a: f64, b: f64| {
+            let t = (a - b).rem_euclid(m);
+            t.min(m - t)
+        };
+        d(x, lo).min(d(x, hi))
+    };
+    println!(
+        "planet-pass sensor: peak |r| {:.4e} at sample {j} (tooth-0 interval ({lo:.1}, {hi}]), distance {dist:.1}; healthy peak {:.4e} at {hj}",
+        r[j].abs(),
+        hr[hj].abs()
+    );
+    assert!(
+        dist <= 3.0,
+        "peak at {j}, {dist:.1} samples off the tooth-0 interval"
+    );
     assert!(
         r[j].abs() > 5.0 * hr[hj].abs(),
         "{} vs healthy {}",

@@ -5,8 +5,8 @@
 //! sin θ_sens), at every output sample:
 //! ```text
 //! a_direct(t) = Σ_n w(θc(t) + ψn − θ_sens) · (F_rn(t) − F̄_rn) / m_h          planet-pass path
-//!             + n · R(θc) [q̈_r + 2Ωc J q̇_r − Ωc² q_r]                        ring motion, fixed frame
-//!             + n · R(θc) [k_s q_s + k_c q_c]_xy / m_h                          sun/carrier bearing forces
+//!             + g_d · n · R(θc) [q̈_r + 2Ωc J q̇_r − Ωc² q_r]                  ring motion, fixed frame
+//!             + g_d · n · R(θc) [k_s q_s + k_c q_c]_xy / m_h                    sun/carrier bearing forces
 //! w(φ)        = ((1 + cos φ)/2)^p                 transfer-path window, peaks as a planet passes (p = 2)
 //! a_sensor    = H_res ∗ a_direct,  H_res(s) = (2ζω_r s + ω_r²)/(s² + 2ζω_r s + ω_r²)
 //! ```
@@ -14,7 +14,9 @@
 //! from the carrier frame to the housing frame, J the 90° rotation, m_h the effective housing
 //! mass (default: the ring mass). H_res is a base-excitation transmissibility (gain 1 at low
 //! frequency, 1/(2ζ) at the structural resonance f_r), discretised by the bilinear transform
-//! with prewarping at f_r. Additive white Gaussian noise sets the requested SNR:
+//! with prewarping at f_r. g_d (`direct_path_gain`, default 1) weighs the un-windowed paths:
+//! g_d = 0 is the sensor McFadden's vibration separation assumes (McFadden 1991: on the ring
+//! where the planets pass, its signal dominated by the nearest planet's ring mesh). Additive white Gaussian noise sets the requested SNR:
 //! σ² = mean(a_sensor²)/10^(SNR/10).
 
 use crate::random::Rng;
@@ -33,6 +35,9 @@ pub struct SensorSpec {
     pub resonance_damping: f64,
     /// Effective housing mass m_h, kg.
     pub housing_mass_kg: f64,
+    /// Gain g_d of the un-windowed paths (ring motion, sun/carrier bearing forces); 1 by
+    /// default, 0 for a sensor that sees only the planet-pass path (see the module docs).
+    pub direct_path_gain: f64,
 }
 
 impl SensorSpec {

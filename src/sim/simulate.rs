@@ -275,6 +275,7 @@ impl SimulationConfig {
                 resonance_hz: 3000.0,
                 resonance_damping: 0.05,
                 housing_mass_kg: 0.0,
+                direct_path_gain: 1.0,
             },
             samples_per_mesh: 64,
             max_omega_h: 2.0,
@@ -621,6 +622,13 @@ pub fn simulate(cfg: &SimulationConfig, progress: &mut dyn FnMut(f64)) -> Result
         Body::Carrier.offset(),
     );
     let (ks, kc) = (params.sun.k_x, params.carrier.k_x);
+    let g_d = cfg.sensor.direct_path_gain;
+    if !g_d.is_finite() {
+        return Err(Error::invalid(
+            "sensor.direct_path_gain",
+            format!("must be finite, got {g_d}"),
+        ));
+    }
     let m_h = if cfg.sensor.housing_mass_kg > 0.0 {
         cfg.sensor.housing_mass_kg
     } else {
@@ -673,7 +681,7 @@ pub fn simulate(cfg: &SimulationConfig, progress: &mut dyn FnMut(f64)) -> Result
             cs * (ax + bx) - sn * (ay + by),
             sn * (ax + bx) + cs * (ay + by),
         );
-        direct.push(gx * nx + gy * ny);
+        direct.push(g_d * (gx * nx + gy * ny));
         for (d, &j) in comp_data.iter_mut().zip(&comps) {
             d.push(qd[j]);
         }
