@@ -29,7 +29,12 @@
 //!   true input; Σ F_sn (which reaches the housing only through the sun and carrier bearing
 //!   terms) is the second input of the MISO model.
 //! * The ring-motion and bearing terms are seen in the rotating carrier frame (not LTI), but
-//!   they are orders of magnitude below the force term here: the fit is > 99.9 %.
+//!   they are orders of magnitude below the force term here.
+//! * The simulator records at 2·fs and decimates through a linear-phase anti-alias FIR
+//!   (src/sim/decimate.rs), the same for forces and acceleration, so the path at fs is the
+//!   2·fs sensor biquad seen through decimation: second order only below ≈ 0.45 fs. The
+//!   one-step fit is therefore 98.8 % (it was 99.9999 % with point sampling); > 98 % is
+//!   required.
 //!
 //! ## Expected values
 //! The simulator discretises H_res by the bilinear transform prewarped at f_r. The plain
@@ -135,7 +140,7 @@ fn arx_from_simulated_mesh_forces_finds_the_sensor_path_resonance() {
     let pred = model.predict(&u, &y).unwrap();
     let yy = model.preprocessed_output(&y).unwrap();
     let fit_pct = fit_percent(&yy[yy.len() - pred.len()..], &pred).unwrap();
-    assert!(fit_pct > 99.9, "one-step fit {fit_pct} %");
+    assert!(fit_pct > 98.0, "one-step fit {fit_pct} %");
 
     let tf = model.path(1, FS).unwrap(); // Σ F_rn → housing_accel
     let c = d2c(&tf, None).unwrap();

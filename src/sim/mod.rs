@@ -10,6 +10,7 @@
 //! | [`stiffness`] | time-varying mesh stiffness: potential-energy method, root crack, wear, Fourier and rectangular-wave stiffness |
 
 pub mod bearing;
+pub mod decimate;
 pub mod dynamics;
 pub mod planetary;
 pub mod sensor;

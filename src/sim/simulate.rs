@@ -345,11 +345,94 @@ fn cracked(member: &str, depth_m: f64, angle_rad: f64, tooth: u32) -> ToothFault
 
 /// Runs a simulation. `progress` is called with the completed fraction (0…1).
 ///
+/// The model is integrated and recorded at 2·fs, then every channel but the tach is
+/// low-pass filtered and decimated to fs ([`super::decimate`]): point sampling would fold the
+/// mesh-force products above fs/2 back into the band (measured: lines at every carrier-lattice
+/// line ± (fs mod fc), up to −8 dB re RMS in a healthy set). Noise is added after decimation;
+/// the tach is generated at fs.
+///
 /// # Errors
 /// [`Error::InvalidParameter`] for a gearbox without a planetary stage (or not ring-fixed,
 /// sun-input), a bad operating point, output name or fault; errors of the stiffness and
 /// model construction.
 pub fn simulate(cfg: &SimulationConfig, progress: &mut dyn FnMut(f64)) -> Result<Simulation> {
+    use super::decimate::{decimate_by_2, taps, HALF};
+    for (name, v) in [("fs", cfg.fs), ("duration", cfg.duration_s)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(Error::invalid(
+                name,
+                format!("must be finite and > 0, got {v}"),
+            ));
+        }
+    }
+    if !(cfg.warmup_s.is_finite() && cfg.warmup_s >= 0.0) {
+        return Err(Error::invalid(
+            "warmup",
+            format!("must be finite and ≥ 0 s, got {}", cfg.warmup_s),
+        ));
+    }
+    let n_warm = (cfg.warmup_s * cfg.fs).round() as usize;
+    let n_out = (cfg.duration_s * cfg.fs).round() as usize;
+    if n_out < 2 {
+        return Err(Error::invalid("duration", "fewer than 2 output samples"));
+    }
+    // Internal run at 2·fs (see super::decimate): internal sample HALF + 2j falls on output
+    // sample j's instant (n_warm + 1 + j)/fs; a warm-up shorter than the filter's half-length
+    // is padded with the first sample.
+    let mut inner = cfg.clone();
+    inner.fs = 2.0 * cfg.fs;
+    inner.snr_db = None;
+    inner.sensor.resonance_hz = cfg.sensor.resonance_hz.min(0.4 * cfg.fs);
+    let start = 2 * n_warm + 1;
+    let (n_warm_i, pad) = if start >= HALF {
+        (start - HALF, 0)
+    } else {
+        (0, HALF - start)
+    };
+    let n_i = 2 * (n_out - 1) + 2 * HALF + 1 - pad;
+    let raw = simulate_sampled(&inner, n_warm_i, n_i, progress)?;
+    let h = taps();
+    let last = raw.channels.len() - 1; // the tach, regenerated at fs below
+    let mut channels: Vec<Vec<f64>> = raw.channels[..last]
+        .iter()
+        .map(|c| {
+            let mut x = Vec::with_capacity(c.len() + pad);
+            x.resize(pad, c[0]);
+            x.extend_from_slice(c);
+            decimate_by_2(&x, &h, n_out)
+        })
+        .collect();
+    let mut rng = Rng::new(cfg.seed);
+    if let Some(snr) = cfg.snr_db {
+        if !snr.is_finite() {
+            return Err(Error::invalid("snr", format!("must be finite, got {snr}")));
+        }
+        add_noise(&mut channels[0], snr, &mut rng);
+    }
+    let kin = &raw.truth.kinematics;
+    channels.push(tach(
+        n_out,
+        cfg.fs,
+        (n_warm + 1) as f64 / cfg.fs,
+        kin.input_hz,
+        0.05,
+        5.0,
+    ));
+    let mut truth = raw.truth;
+    truth.fs = cfg.fs;
+    truth.duration_s = n_out as f64 / cfg.fs;
+    truth.snr_db = cfg.snr_db;
+    Ok(Simulation { channels, truth })
+}
+
+/// The model integrated and point-sampled at `cfg.fs`: `n_warm` samples of warm-up, then
+/// `n_out` recorded samples (no noise; [`simulate`] adds it after decimation).
+fn simulate_sampled(
+    cfg: &SimulationConfig,
+    n_warm: usize,
+    n_out: usize,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Simulation> {
     for (name, v) in [
         ("rpm", cfg.rpm),
         ("duration", cfg.duration_s),
@@ -602,11 +685,6 @@ pub fn simulate(cfg: &SimulationConfig, progress: &mut dyn FnMut(f64)) -> Result
     // Integration.
     let dt_out = 1.0 / cfg.fs;
     let (h, sub) = model.stable_step(dt_out, cfg.max_omega_h);
-    let n_warm = (cfg.warmup_s * cfg.fs).round() as usize;
-    let n_out = (cfg.duration_s * cfg.fs).round() as usize;
-    if n_out < 2 {
-        return Err(Error::invalid("duration", "fewer than 2 output samples"));
-    }
     let dof = model.dof();
     let mut y = model.static_equilibrium()?;
     let mut rk = Rk4::new(2 * dof);
@@ -733,13 +811,6 @@ pub fn simulate(cfg: &SimulationConfig, progress: &mut dyn FnMut(f64)) -> Result
     }
     let res_hz = cfg.sensor.resonance_hz.min(0.4 * cfg.fs);
     Biquad::transmissibility(res_hz, cfg.sensor.resonance_damping, cfg.fs).filter(&mut direct);
-    let mut rng = Rng::new(cfg.seed);
-    if let Some(snr) = cfg.snr_db {
-        if !snr.is_finite() {
-            return Err(Error::invalid("snr", format!("must be finite, got {snr}")));
-        }
-        add_noise(&mut direct, snr, &mut rng);
-    }
     // Tach on the input shaft, on the recorded time axis t_j = (n_warm + j + 1)/fs.
     let tach_ch = tach(
         recorded,
