@@ -150,11 +150,12 @@ pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
             } else if reference.judges(name) {
                 // Without a machine baseline: shown against its own null distribution (the
                 // noise model; value and threshold in −log₁₀ p, reference 0 = p of 1) but not
-                // judged. Simulated *healthy* planetary sets at light load already carry
-                // strong off-lattice lines (measured: 8 of 50 healthy validation cases below
-                // α, some at p < 1e-200), so on its own it would raise false alarms from 4 %
-                // to 18 %; against a baseline of the same machine it is judged like any
-                // other feature.
+                // judged: a healthy planetary set run near a mesh resonance loses contact in
+                // its backlash and rattles off the lattice (measured: the helicopter preset at
+                // 980 r/min, dynamic sun-mesh force −158…12 504 N about a 4 968 N mean), so
+                // on its own it flags 3 of 50 healthy validation cases (6 %, against 1 %
+                // nominal); against a baseline of the same machine at the same speed it is
+                // judged like any other feature.
                 ev.push(Evidence {
                     owner: owner.clone(),
                     feature: name.to_string(),
