@@ -242,7 +242,10 @@ mod tests {
             let v = 1.0 / (9.0 * k);
             let z = (f64::cbrt(x) - (1.0 - v)) / v.sqrt();
             let approx = -0.5 * z * z - (z * (2.0 * std::f64::consts::PI).sqrt()).ln();
-            assert!((approx - exact).abs() < 0.05 * exact.abs(), "x {x}: {approx} vs {exact}");
+            assert!(
+                (approx - exact).abs() < 0.05 * exact.abs(),
+                "x {x}: {approx} vs {exact}"
+            );
         }
         assert!(ln_gamma_sf(&g, k, 6.0) < ln_gamma_sf(&g, k, 4.0));
     }
