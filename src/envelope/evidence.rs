@@ -6,7 +6,14 @@ use serde::{Deserialize, Serialize};
 
 use super::fault_bands::{FaultFamily, FaultKind};
 use crate::gearbox::Kinematics;
+use crate::spectral::peaks::{is_local_max, peak_at};
 use crate::spectral::{find_peaks, Peak, Spectrum};
+
+thread_local! {
+    /// Reused buffer for the floor bins of [`line_evidence_peak`] (one allocation per thread
+    /// instead of one per line).
+    static FLOOR_SCRATCH: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
+}
 
 /// The rotation frequencies (Hz, positive) of every shaft of `k`: the lines whose harmonics
 /// [`fault_evidence`] masks.
@@ -198,24 +205,34 @@ pub(crate) fn line_evidence_peak(
     let a = a.max(1);
     let lo = a.saturating_sub(floor_bins).max(1);
     let hi = (b + floor_bins).min(len);
-    let mut floor: Vec<f64> = (lo..a)
-        .chain(b..hi)
-        .filter(|&k| free(k))
-        .map(|k| spectrum.values[k])
-        .collect();
-    if floor.len() < 10 {
-        return None;
-    }
-    // Median by selection (O(m)): the upper middle element, and for even m the largest of
-    // the lower half.
-    let m = floor.len();
-    let (lower, &mut upper, _) = floor.select_nth_unstable_by(m / 2, |x, y| x.total_cmp(y));
-    let median = if m % 2 == 1 {
-        upper
-    } else {
-        let below = lower.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        0.5 * (below + upper)
-    };
+    let median = FLOOR_SCRATCH.with_borrow_mut(|floor| {
+        floor.clear();
+        match mask {
+            None => {
+                floor.extend_from_slice(&spectrum.values[lo..a]);
+                floor.extend_from_slice(&spectrum.values[b.min(hi)..hi]);
+            }
+            Some(_) => floor.extend(
+                (lo..a)
+                    .chain(b..hi)
+                    .filter(|&k| free(k))
+                    .map(|k| spectrum.values[k]),
+            ),
+        }
+        if floor.len() < 10 {
+            return None;
+        }
+        // Median by selection (O(m)): the upper middle element, and for even m the largest
+        // of the lower half.
+        let m = floor.len();
+        let (lower, &mut upper, _) = floor.select_nth_unstable_by(m / 2, |x, y| x.total_cmp(y));
+        Some(if m % 2 == 1 {
+            upper
+        } else {
+            let below = lower.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            0.5 * (below + upper)
+        })
+    })?;
     let searched = (a..b).filter(|&k| free(k)).count();
     if searched == 0 {
         return None;
@@ -230,14 +247,20 @@ pub(crate) fn line_evidence_peak(
                 best
             }
         });
-    let peak = find_peaks(
-        spectrum,
-        1,
-        Some((spectrum.frequencies[a], spectrum.frequencies[b - 1])),
-    )
-    .first()
-    .filter(|p| p.bin == kmax)
-    .copied();
+    // The strongest local maximum of the band (find_peaks) is the strongest bin when that bin
+    // is a local maximum, and otherwise another bin. Without a mask the strongest bin is
+    // `kmax`, so the test is direct; with one, a masked bin may be stronger: ask find_peaks.
+    let peak = match mask {
+        None => is_local_max(spectrum, kmax).then(|| peak_at(spectrum, kmax)),
+        Some(_) => find_peaks(
+            spectrum,
+            1,
+            Some((spectrum.frequencies[a], spectrum.frequencies[b - 1])),
+        )
+        .first()
+        .filter(|p| p.bin == kmax)
+        .copied(),
+    };
     let found_hz = peak.map_or(spectrum.frequencies[kmax], |p| p.frequency);
     let ratio = if median > 0.0 {
         amp / median

@@ -44,7 +44,7 @@
 
 mod amplitude;
 mod detrend;
-mod peaks;
+pub(crate) mod peaks;
 mod plan;
 mod segments;
 mod spectrum;

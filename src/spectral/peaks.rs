@@ -115,7 +115,6 @@ pub fn find_peaks(spectrum: &Spectrum, n: usize, band: Option<(f64, f64)>) -> Ve
 /// Whether bin `k` of `spectrum` is a local maximum in the sense of [`find_peaks`]
 /// (`m[k−1] < m[k] ≥ m[k+1]`, a missing neighbour at either end counting as lower).
 /// Power kinds compare the bin values themselves (√ is monotone). `k` must be in range.
-#[allow(dead_code)]
 pub(crate) fn is_local_max(spectrum: &Spectrum, k: usize) -> bool {
     let v = &spectrum.values;
     let mag = |k: usize| -> f64 {
@@ -133,7 +132,6 @@ pub(crate) fn is_local_max(spectrum: &Spectrum, k: usize) -> bool {
 
 /// The [`Peak`] of bin `k` (in range) refined as in [`find_peaks`]: the one code path
 /// behind every peak it reports, for callers that have already chosen the bin.
-#[allow(dead_code)] // used by the sideband fast path (next commit)
 pub(crate) fn peak_at(spectrum: &Spectrum, k: usize) -> Peak {
     refined_peak(spectrum, k, bins_per_window_bin(spectrum))
 }

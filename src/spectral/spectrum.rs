@@ -79,9 +79,45 @@ impl Spectrum {
 
     /// Index range `a..b` of the bins with `lo ≤ f ≤ hi`.
     pub fn band_indices(&self, lo: f64, hi: f64) -> (usize, usize) {
-        let a = self.frequencies.partition_point(|&f| f < lo);
-        let b = self.frequencies.partition_point(|&f| f <= hi).max(a);
+        // Same result as a binary search over all bins (`partition_point`), started at the
+        // bin the uniform grid predicts and widened only when the guess is off.
+        let a = self.partition_near(|f| f < lo, lo);
+        let b = self.partition_near(|f| f <= hi, hi).max(a);
         (a, b)
+    }
+
+    /// `frequencies.partition_point(pred)` for a predicate true below `x` on the (ascending)
+    /// axis: looks first within a few bins of the grid's guess `(x − f₀)/Δf`.
+    fn partition_near(&self, pred: impl Fn(f64) -> bool, x: f64) -> usize {
+        const NEAR: usize = 8;
+        let f = &self.frequencies;
+        let n = f.len();
+        let guess = match f.first() {
+            Some(&f0) if self.resolution > 0.0 => ((x - f0) / self.resolution).ceil(),
+            _ => f64::NAN,
+        };
+        if !guess.is_finite() {
+            return f.partition_point(|&v| pred(v));
+        }
+        let g = guess.clamp(0.0, n as f64) as usize;
+        if g < n && pred(f[g]) {
+            // The partition point is after g.
+            let end = (g + 1 + NEAR).min(n);
+            let p = g + 1 + f[g + 1..end].partition_point(|&v| pred(v));
+            if p < end || end == n {
+                p
+            } else {
+                end + f[end..].partition_point(|&v| pred(v))
+            }
+        } else {
+            // The partition point is at or before g.
+            let start = g.saturating_sub(NEAR);
+            if start == 0 || pred(f[start - 1]) {
+                start + f[start..g].partition_point(|&v| pred(v))
+            } else {
+                f[..start].partition_point(|&v| pred(v))
+            }
+        }
     }
 
     /// Index of the bin nearest to `f` (Hz); `None` for an empty spectrum or non-finite `f`.
@@ -121,4 +157,62 @@ pub struct CrossSpectrum {
     pub fs: f64,
     /// Segment length, samples.
     pub nperseg: usize,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spectrum(frequencies: Vec<f64>, resolution: f64) -> Spectrum {
+        Spectrum {
+            values: vec![0.0; frequencies.len()],
+            frequencies,
+            kind: SpectrumKind::AmplitudePeak,
+            window: Window::Hann,
+            resolution,
+            enbw_hz: 1.5,
+            fs: 1.0,
+            nperseg: 1,
+        }
+    }
+
+    #[test]
+    fn band_indices_equal_full_binary_search() {
+        // Brute force: the plain partition_point over all bins, on a uniform grid, on grids
+        // the stated resolution mispredicts (stretched, non-uniform, offset), and empty.
+        let uniform: Vec<f64> = (0..500).map(|k| k as f64 * 0.1).collect();
+        let stretched: Vec<f64> = (0..500).map(|k| k as f64 * 0.37).collect();
+        let warped: Vec<f64> = (0..500)
+            .map(|k| 3.0 + (k as f64).powf(1.3) * 0.05)
+            .collect();
+        let cases = [
+            spectrum(uniform.clone(), 0.1),
+            spectrum(stretched, 0.1),
+            spectrum(warped, 0.1),
+            spectrum(uniform, 0.0),
+            spectrum(vec![2.0, 2.0, 2.0, 5.0], 1.0),
+            spectrum(Vec::new(), 0.1),
+        ];
+        let probes: Vec<f64> = (-40..2200)
+            .map(|i| i as f64 * 0.0913)
+            .chain([
+                0.1 * 17.0,
+                0.1 * 250.0,
+                2.0,
+                5.0,
+                f64::NAN,
+                f64::INFINITY,
+                -f64::INFINITY,
+            ])
+            .collect();
+        for s in &cases {
+            for &lo in probes.iter().step_by(7) {
+                for &hi in probes.iter().step_by(5) {
+                    let a = s.frequencies.partition_point(|&f| f < lo);
+                    let b = s.frequencies.partition_point(|&f| f <= hi).max(a);
+                    assert_eq!(s.band_indices(lo, hi), (a, b), "lo {lo} hi {hi}");
+                }
+            }
+        }
+    }
 }
