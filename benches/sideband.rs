@@ -13,6 +13,14 @@
 //! cargo bench --bench sideband -- --sample-size 10
 //! python3 tools/bench_scipy_sideband.py      # the same work in numpy/scipy, for the ratio
 //! ```
+//!
+//! Figures (2 shared cores, load average ≈ 5; scipy 1.17.1, numpy 2.4.6; the scipy script run
+//! right before and right after `cargo bench --bench sideband -- --sample-size 10 "families
+//! only"`, 2026-12-13): "families only" 385 µs [364, 423] with scipy's search-only best
+//! 5.60 / 5.23 ms; 337 µs [311, 383] with 5.37 / 5.30 ms (medians 10.1 / 5.6 ms). Ratio to
+//! scipy's best: 12–16× (≥ 12× taking criterion's upper bound), against the 5× target.
+//! Before the exact Hann refinement (closed-form least squares instead of grid + golden
+//! section) and the direct local-maximum test: 1.67 ms vs scipy's best 5.2 / 5.1 ms (≈ 3×).
 
 use std::f64::consts::PI;
 use std::hint::black_box;

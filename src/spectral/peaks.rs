@@ -40,7 +40,10 @@ pub struct Peak {
 /// O((πν/N)²)) and the leakage of the tone's negative-frequency image, so the amplitude and
 /// frequency are recovered for any offset between bins: tested to 0.1 % / 0.01 bin for the
 /// flat-top and 0.5 % for Hann over offsets 0…1 bin (Hann's uncorrected worst case is −15 %).
-/// For Hann the fit reproduces the closed form `δ = (2α − 1)/(α + 1)`, `α = m[k+1]/m[k]`.
+/// For Hann without zero padding the fit is solved exactly (no search; see `refine_hann`:
+/// the stationary points are the roots of a quartic) and reproduces the closed form
+/// `δ = (2α − 1)/(α + 1)`, `α = m[k+1]/m[k]`, for a single tone; other windows and padded
+/// spectra use a 64-point grid and golden-section search.
 /// Bins at the ends of the spectrum are reported uncorrected. Close tones (within a main lobe)
 /// bias each other; noise biases the fit by roughly its share of the bin.
 ///
@@ -317,7 +320,7 @@ fn monotone_root(
     lo: f64,
     hi: f64,
 ) -> Option<f64> {
-    if !(lo < hi) {
+    if lo.partial_cmp(&hi) != Some(std::cmp::Ordering::Less) {
         return None;
     }
     let (flo, fhi) = (f(lo), f(hi));
