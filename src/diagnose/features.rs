@@ -17,7 +17,9 @@ use crate::order::{order_spectrum_with, resample_to_angle_with, AngleSignal};
 use crate::order::{ResampleOptions, ShaftAngle};
 use crate::sideband::{sideband_families, Family, SidebandParams};
 use crate::spectral::{AmplitudeScaling, Planner, Spectrum, Window};
-use crate::tsa::{gear_signals_with, time_synchronous_average_with, GearSignalParams};
+use crate::tsa::{
+    gear_signals_with, time_synchronous_average_cached, GearSignalParams, SplineCache,
+};
 use crate::{Error, Result, Signal};
 
 /// Features of one gear member.
@@ -179,8 +181,10 @@ pub fn features_of_angle_signal_with(
     let mut known: Vec<f64> = members.iter().map(|m| m.period_order).collect();
     known.push(1.0);
     let mut out = Vec::with_capacity(members.len());
+    // One NaN check and one spline prefilter of the record for every member's TSA.
+    let mut cache = SplineCache::new(x);
     for m in members {
-        let mut f = member_features(planner, x, &spectrum, m, stages_n)?;
+        let mut f = member_features(planner, &mut cache, x, &spectrum, m, stages_n)?;
         let others: Vec<f64> = known
             .iter()
             .copied()
@@ -230,6 +234,7 @@ pub fn features_of_angle_signal_with(
 
 fn member_features(
     planner: &mut Planner,
+    cache: &mut SplineCache<'_>,
     x: &AngleSignal,
     spectrum: &Spectrum,
     m: &GearMember,
@@ -241,7 +246,7 @@ fn member_features(
         .next_power_of_two()
         .max((8 * m.teeth as usize).next_power_of_two())
         .min(1 << 16);
-    let tsa = time_synchronous_average_with(planner, x, m.period_order, spr_out)?;
+    let tsa = time_synchronous_average_cached(planner, cache, m.period_order, spr_out)?;
     if tsa.revolutions < 2 {
         return Err(Error::TooShort {
             analysis: format!(

@@ -154,6 +154,58 @@ pub fn time_synchronous_average_with(
     ratio: f64,
     samples_per_rev_out: usize,
 ) -> Result<Tsa> {
+    time_synchronous_average_cached(
+        planner,
+        &mut SplineCache::new(x),
+        ratio,
+        samples_per_rev_out,
+    )
+}
+
+/// An angle signal with its NaN check and cubic-spline prefilter done at most once, shared
+/// by several TSAs of the same record (one per gear member): both depend only on the
+/// samples, not on the target shaft.
+#[derive(Debug)]
+pub(crate) struct SplineCache<'a> {
+    x: &'a AngleSignal,
+    finite: bool,
+    spline: Option<CubicSpline>,
+}
+
+impl<'a> SplineCache<'a> {
+    /// A cache over `x`; nothing is computed until a TSA needs it.
+    pub(crate) fn new(x: &'a AngleSignal) -> Self {
+        SplineCache {
+            x,
+            finite: false,
+            spline: None,
+        }
+    }
+
+    fn check_finite(&mut self) -> Result<()> {
+        if !self.finite {
+            check_finite("x", &self.x.samples)?;
+            self.finite = true;
+        }
+        Ok(())
+    }
+
+    fn spline(&mut self) -> &CubicSpline {
+        let x = self.x;
+        self.spline
+            .get_or_insert_with(|| CubicSpline::new(&x.samples))
+    }
+}
+
+/// [`time_synchronous_average_with`] of the signal of `cache`, reusing (or building once)
+/// its finite check and spline prefilter. Same result as the uncached function.
+pub(crate) fn time_synchronous_average_cached(
+    planner: &mut Planner,
+    cache: &mut SplineCache<'_>,
+    ratio: f64,
+    samples_per_rev_out: usize,
+) -> Result<Tsa> {
+    let x = cache.x;
     if samples_per_rev_out < 4 {
         return Err(Error::invalid(
             "samples_per_rev",
@@ -161,7 +213,7 @@ pub fn time_synchronous_average_with(
         ));
     }
     let (first, revs) = whole_revolutions(x, ratio)?;
-    check_finite("x", &x.samples)?;
+    cache.check_finite()?;
     let spr_in = x.samples_per_rev as f64;
     let density = spr_in / ratio;
     let m = samples_per_rev_out;
@@ -172,7 +224,7 @@ pub fn time_synchronous_average_with(
     // the interpolant equals the samples there, so no spline is needed.
     let offset = x.start_rev * spr_in;
     let on_grid = (step - 1.0).abs() < 1e-12 && (offset - offset.round()).abs() < 1e-9;
-    let spline = (!on_grid).then(|| CubicSpline::new(&x.samples));
+    let spline = if on_grid { None } else { Some(cache.spline()) };
     let mut mean = vec![0.0; mi];
     let mut m2 = vec![0.0; mi];
     let mut row = vec![0.0; mi];
@@ -204,7 +256,7 @@ pub fn time_synchronous_average_with(
             *mu += d * inv;
             *s2 += d * (v - *mu);
         };
-        match &spline {
+        match spline {
             None => {
                 let i0 = p0.round().max(0.0) as usize;
                 row.copy_from_slice(&x.samples[i0..i0 + mi]);
