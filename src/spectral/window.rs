@@ -60,6 +60,10 @@ pub enum Window {
     BlackmanHarris,
 }
 
+/// Length from which periodic coefficients are computed by angle addition
+/// ([`Window::cosine_sum_periodic_fast`]) rather than one `cos` per sample and term.
+const FAST_PERIODIC_MIN: usize = 1 << 16;
+
 const RECT: [f64; 1] = [1.0];
 const HANN: [f64; 2] = [0.5, 0.5];
 const HAMMING: [f64; 2] = [0.54, 0.46];
@@ -121,6 +125,9 @@ impl Window {
         if n <= 1 {
             return vec![1.0; n];
         }
+        if n >= FAST_PERIODIC_MIN {
+            return self.cosine_sum_periodic_fast(n);
+        }
         self.cosine_sum(n, n as f64)
     }
 
@@ -142,6 +149,49 @@ impl Window {
             return vec![1.0; n];
         }
         self.cosine_sum(n, (n - 1) as f64)
+    }
+
+    /// The periodic window by angle addition instead of a `cos` per sample and term:
+    ///
+    /// ```text
+    /// θ = 2π (b + j) / N,  b = multiple of B, 0 ≤ j < B
+    /// cos θ = cos θ_b cos θ_j − sin θ_b sin θ_j,   sin θ = sin θ_b cos θ_j + cos θ_b sin θ_j
+    /// (cos kθ, sin kθ) = (cos θ + i sin θ)^k  for the terms k ≥ 2
+    /// ```
+    ///
+    /// with `cos θ_j, sin θ_j` from a table of B entries and `cos θ_b, sin θ_b` computed
+    /// directly once per block: each factor is correctly rounded to ≈ 1 ulp, so every
+    /// coefficient is within a few 10⁻¹⁶ of the direct formula with no error build-up along
+    /// the window (tested against it below).
+    fn cosine_sum_periodic_fast(&self, n: usize) -> Vec<f64> {
+        const BLOCK: usize = 2048;
+        let a = self.cosine_terms();
+        let nf = n as f64;
+        let table: Vec<(f64, f64)> = (0..BLOCK.min(n))
+            .map(|j| (2.0 * PI * j as f64 / nf).sin_cos())
+            .map(|(s, c)| (c, s))
+            .collect();
+        let mut out = Vec::with_capacity(n);
+        let mut b = 0;
+        while b < n {
+            let (sb, cb) = (2.0 * PI * b as f64 / nf).sin_cos();
+            let len = BLOCK.min(n - b);
+            out.extend(table[..len].iter().map(|&(cj, sj)| {
+                let c = cb * cj - sb * sj;
+                let s = sb * cj + cb * sj;
+                let mut w = a[0];
+                let (mut ck, mut sk) = (c, s);
+                for (k, ak) in a.iter().enumerate().skip(1) {
+                    if k > 1 {
+                        (ck, sk) = (ck * c - sk * s, sk * c + ck * s);
+                    }
+                    w += if k % 2 == 0 { ak * ck } else { -ak * ck };
+                }
+                w
+            }));
+            b += len;
+        }
+        out
     }
 
     fn cosine_sum(&self, n: usize, period: f64) -> Vec<f64> {
@@ -354,6 +404,30 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn long_periodic_windows_equal_the_direct_cosine_formula() {
+        // The angle-addition path against w[n] = Σ (−1)^k a_k cos(2π k n / N) evaluated
+        // directly, at lengths that are not multiples of the block (prime, odd, 3 M samples).
+        for n in [FAST_PERIODIC_MIN, 65_537, 1_000_003, 3_000_017] {
+            for w in Window::ALL {
+                let fast = w.coefficients(n);
+                let direct = w.cosine_sum(n, n as f64);
+                assert_eq!(fast.len(), n);
+                let worst = fast
+                    .iter()
+                    .zip(&direct)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max);
+                assert!(worst < 2e-15, "{w:?} n {n}: max |Δ| {worst:e}");
+            }
+        }
+        // Exact landmarks of the periodic Hann window: 0 at n = 0, 1 at N/2, ½ at N/4.
+        let n = 1 << 20;
+        let h = Window::Hann.coefficients(n);
+        assert_eq!(h[0], 0.0);
+        assert!((h[n / 2] - 1.0).abs() < 1e-16 && (h[n / 4] - 0.5).abs() < 1e-16);
     }
 
     /// Closed forms for periodic cosine-sum windows (sums of cos over a full period vanish).
