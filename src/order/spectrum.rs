@@ -6,8 +6,7 @@ use serde::Serialize;
 use super::angle::ShaftAngle;
 use super::resample::AngleSignal;
 use crate::spectral::{
-    amplitude_spectrum_with, periodogram_with, AmplitudeScaling, Detrend, PeriodogramParams,
-    Planner, Scaling, Spectrum, SpectrumKind, Window,
+    amplitude_spectrum_padded_with, AmplitudeScaling, Planner, Spectrum, Window,
 };
 use crate::{Error, Result};
 
@@ -83,32 +82,7 @@ pub fn order_spectrum_with(
     while !is_5_smooth(n_fft_rev * spr) {
         n_fft_rev += 1;
     }
-    if n_fft_rev == n_rev {
-        return amplitude_spectrum_with(planner, x, spr as f64, window, scaling);
-    }
-    let p = PeriodogramParams {
-        window,
-        nfft: Some(n_fft_rev * spr),
-        detrend: Detrend::None,
-        scaling: Scaling::Spectrum,
-    };
-    let mut s = periodogram_with(planner, x, spr as f64, &p)?;
-    let last = s.values.len() - 1;
-    let even = (n_fft_rev * spr).is_multiple_of(2);
-    for (k, v) in s.values.iter_mut().enumerate() {
-        let edge = k == 0 || (even && k == last);
-        // power A²/2 (interior) or A² (DC, Nyquist) → amplitude
-        *v = match (edge, scaling) {
-            (true, _) => v.max(0.0).sqrt(),
-            (false, AmplitudeScaling::Peak) => (2.0 * v.max(0.0)).sqrt(),
-            (false, AmplitudeScaling::Rms) => v.max(0.0).sqrt(),
-        };
-    }
-    s.kind = match scaling {
-        AmplitudeScaling::Peak => SpectrumKind::AmplitudePeak,
-        AmplitudeScaling::Rms => SpectrumKind::AmplitudeRms,
-    };
-    Ok(s)
+    amplitude_spectrum_padded_with(planner, x, n_fft_rev * spr, spr as f64, window, scaling)
 }
 
 fn is_5_smooth(mut n: usize) -> bool {

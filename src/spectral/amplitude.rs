@@ -62,7 +62,6 @@ pub fn amplitude_spectrum(
 ///
 /// # Errors
 /// As [`amplitude_spectrum`].
-#[allow(clippy::eq_op)] // `v − v`: 0 for finite v, NaN for NaN/Inf (the finite check)
 pub fn amplitude_spectrum_with(
     planner: &mut Planner,
     x: &[f64],
@@ -70,8 +69,24 @@ pub fn amplitude_spectrum_with(
     window: Window,
     scaling: AmplitudeScaling,
 ) -> Result<Spectrum> {
+    amplitude_spectrum_padded_with(planner, x, x.len(), fs, window, scaling)
+}
+
+/// [`amplitude_spectrum_with`] of `x` zero-padded to `nfft ≥ len(x)` samples (window over
+/// the data, correction by its Σw): bins `k · fs / nfft`, `nperseg = len(x)`, the amplitude
+/// form of `periodogram(x, nfft, Spectrum scaling)`. `nfft` below `len(x)` is raised to it.
+#[allow(clippy::eq_op)] // `v − v`: 0 for finite v, NaN for NaN/Inf (the finite check)
+pub(crate) fn amplitude_spectrum_padded_with(
+    planner: &mut Planner,
+    x: &[f64],
+    nfft: usize,
+    fs: f64,
+    window: Window,
+    scaling: AmplitudeScaling,
+) -> Result<Spectrum> {
     check_fs(fs)?;
     let n = x.len();
+    let nfft = nfft.max(n);
     if n == 0 {
         return Err(Error::TooShort {
             analysis: "amplitude spectrum".into(),
@@ -81,16 +96,18 @@ pub fn amplitude_spectrum_with(
     }
     let w = planner.window(window, n);
     let (sum_w, sum_w2) = planner.window_sums(window, n);
-    let fft = planner.forward(n);
+    let fft = planner.forward(nfft);
     // Work buffers from the planner's pool (no page faults, no zeroing: every element is
-    // written before it is read). realfft uses its input as scratch, hence the copy.
-    let mut input = planner.real_work(n);
+    // written before it is read; only the padding is zeroed). realfft uses its input as
+    // scratch, hence the copy.
+    let mut input = planner.real_work(nfft);
+    input[n..].fill(0.0);
     // Windowed copy and finite check in one pass (`v − v` is 0 for finite v, else NaN;
     // 8 independent lanes so the loop vectorises); the error's index comes from a rescan.
     let mut acc = [0.0f64; 8];
     let mut tail = 0.0;
     {
-        let mut d = input.chunks_exact_mut(8);
+        let mut d = input[..n].chunks_exact_mut(8);
         let mut xs = x.chunks_exact(8);
         let mut ws = w.chunks_exact(8);
         for ((d, xs), ws) in (&mut d).zip(&mut xs).zip(&mut ws) {
@@ -111,7 +128,7 @@ pub fn amplitude_spectrum_with(
             .err()
             .unwrap_or_else(|| Error::Internal("non-finite sample not found".into())));
     }
-    let mut out = planner.complex_work(n / 2 + 1);
+    let mut out = planner.complex_work(nfft / 2 + 1);
     let mut scratch = planner.complex_work(fft.get_scratch_len());
     let done = fft.process_with_scratch(&mut input, &mut out, &mut scratch);
     planner.recycle_real(input);
@@ -133,20 +150,20 @@ pub fn amplitude_spectrum_with(
         .collect();
     let edge = 1.0 / sum_w;
     values[0] = (out[0].re * out[0].re + out[0].im * out[0].im).sqrt() * edge;
-    if n.is_multiple_of(2) && n > 1 {
-        let z = out[n / 2];
-        values[n / 2] = (z.re * z.re + z.im * z.im).sqrt() * edge;
+    if nfft.is_multiple_of(2) && nfft > 1 {
+        let z = out[nfft / 2];
+        values[nfft / 2] = (z.re * z.re + z.im * z.im).sqrt() * edge;
     }
     planner.recycle_complex(out);
     Ok(Spectrum {
-        frequencies: bin_frequencies(values.len(), fs, n),
+        frequencies: bin_frequencies(values.len(), fs, nfft),
         values,
         kind: match scaling {
             AmplitudeScaling::Peak => SpectrumKind::AmplitudePeak,
             AmplitudeScaling::Rms => SpectrumKind::AmplitudeRms,
         },
         window,
-        resolution: fs / n as f64,
+        resolution: fs / nfft as f64,
         enbw_hz: fs * sum_w2 / (sum_w * sum_w),
         fs,
         nperseg: n,

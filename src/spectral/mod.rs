@@ -52,6 +52,7 @@ mod welch;
 mod window;
 mod zoom;
 
+pub(crate) use amplitude::amplitude_spectrum_padded_with;
 pub use amplitude::{
     amplitude_spectrum, amplitude_spectrum_with, periodogram, periodogram_with, AmplitudeScaling,
     PeriodogramParams,
