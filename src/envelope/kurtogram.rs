@@ -1,6 +1,7 @@
 //! [`fast_kurtogram`]: Antoni's fast kurtogram (1/3-binary tree of quasi-analytic filters).
 
 use std::f64::consts::PI;
+use std::ops::Mul;
 
 use realfft::num_complex::Complex;
 use serde::Serialize;
@@ -101,20 +102,76 @@ impl Bank {
     }
 }
 
-/// `filter(h, 1, x)` sampled at `offset, offset + step, …` (causal, zero initial state).
-fn filter_decimate(h: &[C], x: &[C], step: usize, offset: usize) -> Vec<C> {
-    let mut out = Vec::with_capacity(x.len() / step + 1);
-    let mut n = offset;
-    while n < x.len() {
+/// `filter(h, 1, x)` sampled at `offset, offset + STEP, …` (causal, zero initial state), into
+/// `out` (cleared first). `x` is complex, or real for the real level-0 signal (a real sample
+/// times a tap gives the same product as the complex sample `x + 0i`, so the outputs are
+/// equal). Interior outputs are formed four at a time (independent accumulators hide the
+/// add latency), each still summed over the taps in index order: the values equal those of
+/// the one-output-at-a-time loop.
+fn filter_decimate<X, const STEP: usize>(h: &[C], x: &[X], offset: usize, out: &mut Vec<C>)
+where
+    X: Copy,
+    C: Mul<X, Output = C>,
+{
+    out.clear();
+    out.reserve(x.len() / STEP + 1);
+    let taps = h.len();
+    let one = |n: usize| -> C {
         let mut acc = C::new(0.0, 0.0);
-        let taps = h.len().min(n + 1);
-        for (i, hv) in h[..taps].iter().enumerate() {
-            acc += hv * x[n - i];
+        for (hv, &xv) in h[..taps.min(n + 1)].iter().zip(x[..=n].iter().rev()) {
+            acc += *hv * xv;
         }
-        out.push(acc);
-        n += step;
+        acc
+    };
+    let mut n = offset;
+    while n < x.len() && n + 1 < taps {
+        out.push(one(n));
+        n += STEP;
     }
-    out
+    while n + 3 * STEP < x.len() {
+        let w = &x[n + 1 - taps..n + 3 * STEP + 1];
+        let mut acc = [C::new(0.0, 0.0); 4];
+        let lanes = h
+            .iter()
+            .zip(w[..taps].iter().rev())
+            .zip(w[STEP..STEP + taps].iter().rev())
+            .zip(w[2 * STEP..2 * STEP + taps].iter().rev())
+            .zip(w[3 * STEP..3 * STEP + taps].iter().rev());
+        for ((((hv, &x0), &x1), &x2), &x3) in lanes {
+            acc[0] += *hv * x0;
+            acc[1] += *hv * x1;
+            acc[2] += *hv * x2;
+            acc[3] += *hv * x3;
+        }
+        out.extend_from_slice(&acc);
+        n += 4 * STEP;
+    }
+    while n < x.len() {
+        out.push(one(n));
+        n += STEP;
+    }
+}
+
+/// Antoni's `kurt(x, 'kurt2')` of a real sequence: `E(x − x̄)⁴ / (E(x − x̄)²)² − 3`, computed
+/// as [`kurt`] of `x + 0i` (same operations on the real parts, so the same value).
+fn kurt_real(x: &[f64]) -> f64 {
+    if x.is_empty() {
+        return 0.0;
+    }
+    let n = x.len() as f64;
+    let mean = x.iter().fold(0.0, |a, v| a + v) / n;
+    let (mut e2, mut e4) = (0.0, 0.0);
+    for v in x {
+        let a = (v - mean) * (v - mean);
+        e2 += a;
+        e4 += a * a;
+    }
+    e2 /= n;
+    e4 /= n;
+    if e2 < f64::EPSILON {
+        return 0.0;
+    }
+    e4 / (e2 * e2) - 3.0
 }
 
 /// Antoni's `kurt(x, 'kurt2')`: `E|x − x̄|⁴ / (E|x − x̄|²)² − 2` (complex) or `− 3` (real).
@@ -148,29 +205,44 @@ struct Tree<'a> {
     dbfb: Vec<Vec<f64>>,
     /// `tbfb[k][j]`: kurtosis of band j of level k + log₂3 (3·2^k bands).
     tbfb: Vec<Vec<f64>>,
+    /// `halves[k]`: the two half-band signals of the current band of level k.
+    halves: Vec<[Vec<C>; 2]>,
+    /// Output of one third-band filter.
+    third: Vec<C>,
 }
 
 impl Tree<'_> {
+    /// Kurtosis of the band `(k ≥ 1, j)` with complex signal `z`, then its children.
     fn node(&mut self, z: &[C], k: usize, j: usize) {
-        let skip = if k == 0 { 0 } else { WARMUP };
-        self.dbfb[k][j] = kurt(z.get(skip..).unwrap_or(&[]), k == 0);
+        self.dbfb[k][j] = kurt(z.get(WARMUP..).unwrap_or(&[]), false);
+        self.children(z, k, j);
+    }
+
+    /// The thirds of band `(k, j)` and the recursion into its halves. Work buffers are per
+    /// level and reused across the bands of that level (depth-first: the halves of level k+1
+    /// are done before the next band of level k needs them again).
+    fn children<X>(&mut self, z: &[X], k: usize, j: usize)
+    where
+        X: Copy,
+        C: Mul<X, Output = C>,
+    {
         if k + 2 <= self.nlevel {
             for (i, h) in self.bank.h3.iter().enumerate() {
-                let y = filter_decimate(h, z, 3, 2);
-                self.tbfb[k][3 * j + i] = kurt(y.get(WARMUP..).unwrap_or(&[]), false);
+                filter_decimate::<X, 3>(h, z, 2, &mut self.third);
+                self.tbfb[k][3 * j + i] = kurt(self.third.get(WARMUP..).unwrap_or(&[]), false);
             }
         }
         if k < self.nlevel {
-            let a = filter_decimate(&self.bank.h, z, 2, 1);
-            let mut d = filter_decimate(&self.bank.g, z, 2, 1);
+            let [mut a, mut d] = std::mem::take(&mut self.halves[k]);
+            filter_decimate::<X, 2>(&self.bank.h, z, 1, &mut a);
+            filter_decimate::<X, 2>(&self.bank.g, z, 1, &mut d);
             // Shift the high band down to [0, r/4]: d[m] · (−1)^(m+1).
-            for (m, v) in d.iter_mut().enumerate() {
-                if m % 2 == 0 {
-                    *v = -*v;
-                }
+            for v in d.iter_mut().step_by(2) {
+                *v = -*v;
             }
             self.node(&a, k + 1, 2 * j);
             self.node(&d, k + 1, 2 * j + 1);
+            self.halves[k] = [a, d];
         }
     }
 }
@@ -246,15 +318,19 @@ pub fn fast_kurtogram(x: &[f64], fs: f64, nlevel: usize) -> Result<Kurtogram> {
         ));
     }
     let mean = x.iter().sum::<f64>() / x.len() as f64;
-    let z: Vec<C> = x.iter().map(|&v| C::new(v - mean, 0.0)).collect();
+    let z: Vec<f64> = x.iter().map(|&v| v - mean).collect();
     let bank = Bank::new();
     let mut tree = Tree {
         bank: &bank,
         nlevel,
         dbfb: (0..=nlevel).map(|k| vec![0.0; 1 << k]).collect(),
         tbfb: (0..nlevel).map(|k| vec![0.0; 3 << k]).collect(),
+        halves: (0..nlevel).map(|_| [Vec::new(), Vec::new()]).collect(),
+        third: Vec::new(),
     };
-    tree.node(&z, 0, 0);
+    // Level 0 is the real signal itself.
+    tree.dbfb[0][0] = kurt_real(&z);
+    tree.children(&z, 0, 0);
 
     let ncol = 3usize << nlevel;
     let log3 = 3f64.log2();
@@ -366,6 +442,47 @@ mod tests {
                 assert!((g - w).abs() < 1e-14, "{g} vs {w}");
             }
         }
+    }
+
+    #[test]
+    fn filter_decimate_equals_the_convolution_sum() {
+        // y[n] = Σ_{i ≤ n} h[i] x[n − i] at n = offset, offset + step, … (MATLAB `filter`
+        // with zero initial state, then decimation), summed in tap order as written here.
+        let bank = Bank::new();
+        let direct = |h: &[C], x: &[C], step: usize, offset: usize| -> Vec<C> {
+            (offset..x.len())
+                .step_by(step)
+                .map(|n| {
+                    let mut acc = C::new(0.0, 0.0);
+                    for i in 0..h.len().min(n + 1) {
+                        acc += h[i] * x[n - i];
+                    }
+                    acc
+                })
+                .collect()
+        };
+        let mut rng = crate::random::Rng::new(3);
+        let mut out = Vec::new();
+        for len in [0, 1, 5, 16, 17, 24, 25, 26, 40, 101, 1000] {
+            let xc: Vec<C> = (0..len)
+                .map(|_| C::new(rng.normal(), rng.normal()))
+                .collect();
+            let xr: Vec<f64> = (0..len).map(|_| rng.normal()).collect();
+            let xr_c: Vec<C> = xr.iter().map(|&v| C::new(v, 0.0)).collect();
+            for h in [&bank.h, &bank.g, &bank.h3[1]] {
+                filter_decimate::<C, 2>(h, &xc, 1, &mut out);
+                assert_eq!(out, direct(h, &xc, 2, 1), "complex, step 2, len {len}");
+                filter_decimate::<C, 3>(h, &xc, 2, &mut out);
+                assert_eq!(out, direct(h, &xc, 3, 2), "complex, step 3, len {len}");
+                filter_decimate::<f64, 2>(h, &xr, 1, &mut out);
+                assert_eq!(out, direct(h, &xr_c, 2, 1), "real, step 2, len {len}");
+                filter_decimate::<f64, 3>(h, &xr, 2, &mut out);
+                assert_eq!(out, direct(h, &xr_c, 3, 2), "real, step 3, len {len}");
+            }
+        }
+        let r: Vec<f64> = (0..999).map(|_| rng.normal()).collect();
+        let rc: Vec<C> = r.iter().map(|&v| C::new(v, 0.0)).collect();
+        assert_eq!(kurt_real(&r), kurt(&rc, true));
     }
 
     #[test]
