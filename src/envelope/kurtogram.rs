@@ -51,9 +51,68 @@ impl Kurtogram {
 
 /// The analysis filters of the tree (Antoni's `Fast_kurtogram.m`).
 struct Bank {
+    // The complex taps as Antoni writes them: the reference the tests check the
+    // modulated forms below against.
+    #[cfg_attr(not(test), allow(dead_code))]
     h: Vec<C>,
+    #[cfg_attr(not(test), allow(dead_code))]
     g: Vec<C>,
+    #[cfg_attr(not(test), allow(dead_code))]
     h3: [Vec<C>; 3],
+    /// The same filters as real prototypes with a modulation (what the tree runs).
+    h_mod: ModFilter,
+    g_mod: ModFilter,
+    h3_mod: [ModFilter; 3],
+}
+
+/// A filter with taps `gain · e^{jωi} · p[i]`, `p` real, `ω = 2π·m/P` (`rot[m] = e^{jωm}`).
+/// Filtering by it equals demodulating, filtering by the real `p`, and remodulating:
+///
+/// ```text
+/// y[n] = Σ_i gain e^{jωi} p[i] x[n−i] = gain · e^{jωn} · Σ_i p[i] u[n−i],   u[m] = e^{−jωm} x[m]
+/// ```
+///
+/// — a real tap times a complex sample is 2 multiplies instead of 4; the demodulation costs
+/// one complex multiply per input sample and the remodulation one per (decimated) output.
+struct ModFilter {
+    p: Vec<f64>,
+    rot: Vec<C>,
+    /// `gain · rot[m]`.
+    out_rot: Vec<C>,
+}
+
+impl ModFilter {
+    /// `cycles_per_sample = m / period` exactly.
+    fn new(p: Vec<f64>, m: usize, period: usize, gain: C) -> ModFilter {
+        let rot = (0..period)
+            .map(|k| C::from_polar(1.0, 2.0 * PI * ((k * m) % period) as f64 / period as f64))
+            .collect::<Vec<C>>();
+        let out_rot = rot.iter().map(|r| gain * r).collect();
+        ModFilter { p, rot, out_rot }
+    }
+
+    /// `filter(taps, 1, x)` sampled at `offset, offset + STEP, …` into `out`, by way of the
+    /// demodulated `u` (scratch).
+    fn run<X, const STEP: usize>(&self, x: &[X], offset: usize, u: &mut Vec<C>, out: &mut Vec<C>)
+    where
+        X: Copy,
+        C: Mul<X, Output = C>,
+    {
+        let period = self.rot.len();
+        u.clear();
+        u.extend(
+            x.iter()
+                .zip(self.rot.iter().cycle())
+                .map(|(&v, r)| r.conj() * v),
+        );
+        filter_decimate::<f64, C, STEP>(&self.p, u, offset, out);
+        let mut k = offset % period;
+        for y in out.iter_mut() {
+            // (the `C: Mul<X>` bound would otherwise pick the wrong `*`)
+            *y = <C as Mul<C>>::mul(self.out_rot[k], *y);
+            k = (k + STEP) % period;
+        }
+    }
 }
 
 /// MATLAB `fir1(n, wc)` (Hamming window, unit DC gain) = scipy `firwin(n + 1, wc)`.
@@ -98,7 +157,21 @@ impl Bank {
             modulate(&h1, 0.25 / 3.0 + 1.0 / 6.0),
             modulate(&h1, 0.25 / 3.0 + 1.0 / 3.0),
         ];
-        Bank { h, g, h3 }
+        // h = fir1(16, 0.4) · e^{j2π n/8}; g[i] = −(−1)^i h[15−i] = −e^{j2π·15/8} · e^{j2π·3i/8}
+        // · h0[15−i]; the thirds h1 · e^{j2π(1+2k)i/12}.
+        let h0 = fir1(16, 0.4);
+        let g0: Vec<f64> = (0..16).map(|i| h0[15 - i]).collect();
+        let h_mod = ModFilter::new(h0, 1, 8, C::new(1.0, 0.0));
+        let g_mod = ModFilter::new(g0, 3, 8, -C::from_polar(1.0, 2.0 * PI * 15.0 / 8.0));
+        let h3_mod = [0, 1, 2].map(|k| ModFilter::new(h1.clone(), 1 + 2 * k, 12, C::new(1.0, 0.0)));
+        Bank {
+            h,
+            g,
+            h3,
+            h_mod,
+            g_mod,
+            h3_mod,
+        }
     }
 }
 
@@ -108,10 +181,10 @@ impl Bank {
 /// equal). Interior outputs are formed four at a time (independent accumulators hide the
 /// add latency), each still summed over the taps in index order: the values equal those of
 /// the one-output-at-a-time loop.
-fn filter_decimate<X, const STEP: usize>(h: &[C], x: &[X], offset: usize, out: &mut Vec<C>)
+fn filter_decimate<H, X, const STEP: usize>(h: &[H], x: &[X], offset: usize, out: &mut Vec<C>)
 where
+    H: Copy + Mul<X, Output = C>,
     X: Copy,
-    C: Mul<X, Output = C>,
 {
     out.clear();
     out.reserve(x.len() / STEP + 1);
@@ -209,6 +282,8 @@ struct Tree<'a> {
     halves: Vec<[Vec<C>; 2]>,
     /// Output of one third-band filter.
     third: Vec<C>,
+    /// The demodulated input of the filter being run.
+    demod: Vec<C>,
 }
 
 impl Tree<'_> {
@@ -227,15 +302,15 @@ impl Tree<'_> {
         C: Mul<X, Output = C>,
     {
         if k + 2 <= self.nlevel {
-            for (i, h) in self.bank.h3.iter().enumerate() {
-                filter_decimate::<X, 3>(h, z, 2, &mut self.third);
+            for (i, h) in self.bank.h3_mod.iter().enumerate() {
+                h.run::<X, 3>(z, 2, &mut self.demod, &mut self.third);
                 self.tbfb[k][3 * j + i] = kurt(self.third.get(WARMUP..).unwrap_or(&[]), false);
             }
         }
         if k < self.nlevel {
             let [mut a, mut d] = std::mem::take(&mut self.halves[k]);
-            filter_decimate::<X, 2>(&self.bank.h, z, 1, &mut a);
-            filter_decimate::<X, 2>(&self.bank.g, z, 1, &mut d);
+            self.bank.h_mod.run::<X, 2>(z, 1, &mut self.demod, &mut a);
+            self.bank.g_mod.run::<X, 2>(z, 1, &mut self.demod, &mut d);
             // Shift the high band down to [0, r/4]: d[m] · (−1)^(m+1).
             for v in d.iter_mut().step_by(2) {
                 *v = -*v;
@@ -327,6 +402,7 @@ pub fn fast_kurtogram(x: &[f64], fs: f64, nlevel: usize) -> Result<Kurtogram> {
         tbfb: (0..nlevel).map(|k| vec![0.0; 3 << k]).collect(),
         halves: (0..nlevel).map(|_| [Vec::new(), Vec::new()]).collect(),
         third: Vec::new(),
+        demod: Vec::new(),
     };
     // Level 0 is the real signal itself.
     tree.dbfb[0][0] = kurt_real(&z);
@@ -470,14 +546,49 @@ mod tests {
             let xr: Vec<f64> = (0..len).map(|_| rng.normal()).collect();
             let xr_c: Vec<C> = xr.iter().map(|&v| C::new(v, 0.0)).collect();
             for h in [&bank.h, &bank.g, &bank.h3[1]] {
-                filter_decimate::<C, 2>(h, &xc, 1, &mut out);
+                filter_decimate::<C, C, 2>(h, &xc, 1, &mut out);
                 assert_eq!(out, direct(h, &xc, 2, 1), "complex, step 2, len {len}");
-                filter_decimate::<C, 3>(h, &xc, 2, &mut out);
+                filter_decimate::<C, C, 3>(h, &xc, 2, &mut out);
                 assert_eq!(out, direct(h, &xc, 3, 2), "complex, step 3, len {len}");
-                filter_decimate::<f64, 2>(h, &xr, 1, &mut out);
+                filter_decimate::<C, f64, 2>(h, &xr, 1, &mut out);
                 assert_eq!(out, direct(h, &xr_c, 2, 1), "real, step 2, len {len}");
-                filter_decimate::<f64, 3>(h, &xr, 2, &mut out);
+                filter_decimate::<C, f64, 3>(h, &xr, 2, &mut out);
                 assert_eq!(out, direct(h, &xr_c, 3, 2), "real, step 3, len {len}");
+            }
+        }
+        // The demodulate → real prototype → remodulate path the tree runs: the same outputs
+        // to rounding (|Δ| ≤ 1e-13 · Σ|h||x|-scale).
+        let mut u = Vec::new();
+        let pairs = [
+            (&bank.h, &bank.h_mod),
+            (&bank.g, &bank.g_mod),
+            (&bank.h3[0], &bank.h3_mod[0]),
+            (&bank.h3[1], &bank.h3_mod[1]),
+            (&bank.h3[2], &bank.h3_mod[2]),
+        ];
+        let xc: Vec<C> = (0..777)
+            .map(|_| C::new(rng.normal(), rng.normal()))
+            .collect();
+        let xr: Vec<f64> = (0..777).map(|_| rng.normal()).collect();
+        let xr_c: Vec<C> = xr.iter().map(|&v| C::new(v, 0.0)).collect();
+        for (taps, m) in pairs {
+            for (step, offset) in [(2, 1), (3, 2)] {
+                let want_c = direct(taps, &xc, step, offset);
+                let want_r = direct(taps, &xr_c, step, offset);
+                let mut got_r = Vec::new();
+                if step == 2 {
+                    m.run::<C, 2>(&xc, offset, &mut u, &mut out);
+                    m.run::<f64, 2>(&xr, offset, &mut u, &mut got_r);
+                } else {
+                    m.run::<C, 3>(&xc, offset, &mut u, &mut out);
+                    m.run::<f64, 3>(&xr, offset, &mut u, &mut got_r);
+                }
+                for (got, want) in [(&out, &want_c), (&got_r, &want_r)] {
+                    assert_eq!(got.len(), want.len());
+                    for (a, b) in got.iter().zip(want.iter()) {
+                        assert!((a - b).norm() < 1e-13, "{a} vs {b}");
+                    }
+                }
             }
         }
         let r: Vec<f64> = (0..999).map(|_| rng.normal()).collect();
