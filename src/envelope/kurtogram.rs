@@ -1,6 +1,7 @@
 //! [`fast_kurtogram`]: Antoni's fast kurtogram (1/3-binary tree of quasi-analytic filters).
 
 use std::f64::consts::PI;
+use std::ops::Mul;
 
 use realfft::num_complex::Complex;
 use serde::Serialize;
@@ -50,9 +51,68 @@ impl Kurtogram {
 
 /// The analysis filters of the tree (Antoni's `Fast_kurtogram.m`).
 struct Bank {
+    // The complex taps as Antoni writes them: the reference the tests check the
+    // modulated forms below against.
+    #[cfg_attr(not(test), allow(dead_code))]
     h: Vec<C>,
+    #[cfg_attr(not(test), allow(dead_code))]
     g: Vec<C>,
+    #[cfg_attr(not(test), allow(dead_code))]
     h3: [Vec<C>; 3],
+    /// The same filters as real prototypes with a modulation (what the tree runs).
+    h_mod: ModFilter,
+    g_mod: ModFilter,
+    h3_mod: [ModFilter; 3],
+}
+
+/// A filter with taps `gain · e^{jωi} · p[i]`, `p` real, `ω = 2π·m/P` (`rot[m] = e^{jωm}`).
+/// Filtering by it equals demodulating, filtering by the real `p`, and remodulating:
+///
+/// ```text
+/// y[n] = Σ_i gain e^{jωi} p[i] x[n−i] = gain · e^{jωn} · Σ_i p[i] u[n−i],   u[m] = e^{−jωm} x[m]
+/// ```
+///
+/// — a real tap times a complex sample is 2 multiplies instead of 4; the demodulation costs
+/// one complex multiply per input sample and the remodulation one per (decimated) output.
+struct ModFilter {
+    p: Vec<f64>,
+    rot: Vec<C>,
+    /// `gain · rot[m]`.
+    out_rot: Vec<C>,
+}
+
+impl ModFilter {
+    /// `cycles_per_sample = m / period` exactly.
+    fn new(p: Vec<f64>, m: usize, period: usize, gain: C) -> ModFilter {
+        let rot = (0..period)
+            .map(|k| C::from_polar(1.0, 2.0 * PI * ((k * m) % period) as f64 / period as f64))
+            .collect::<Vec<C>>();
+        let out_rot = rot.iter().map(|r| gain * r).collect();
+        ModFilter { p, rot, out_rot }
+    }
+
+    /// `filter(taps, 1, x)` sampled at `offset, offset + STEP, …` into `out`, by way of the
+    /// demodulated `u` (scratch).
+    fn run<X, const STEP: usize>(&self, x: &[X], offset: usize, u: &mut Vec<C>, out: &mut Vec<C>)
+    where
+        X: Copy,
+        C: Mul<X, Output = C>,
+    {
+        let period = self.rot.len();
+        u.clear();
+        u.extend(
+            x.iter()
+                .zip(self.rot.iter().cycle())
+                .map(|(&v, r)| r.conj() * v),
+        );
+        filter_decimate::<f64, C, STEP>(&self.p, u, offset, out);
+        let mut k = offset % period;
+        for y in out.iter_mut() {
+            // (the `C: Mul<X>` bound would otherwise pick the wrong `*`)
+            *y = <C as Mul<C>>::mul(self.out_rot[k], *y);
+            k = (k + STEP) % period;
+        }
+    }
 }
 
 /// MATLAB `fir1(n, wc)` (Hamming window, unit DC gain) = scipy `firwin(n + 1, wc)`.
@@ -97,24 +157,94 @@ impl Bank {
             modulate(&h1, 0.25 / 3.0 + 1.0 / 6.0),
             modulate(&h1, 0.25 / 3.0 + 1.0 / 3.0),
         ];
-        Bank { h, g, h3 }
+        // h = fir1(16, 0.4) · e^{j2π n/8}; g[i] = −(−1)^i h[15−i] = −e^{j2π·15/8} · e^{j2π·3i/8}
+        // · h0[15−i]; the thirds h1 · e^{j2π(1+2k)i/12}.
+        let h0 = fir1(16, 0.4);
+        let g0: Vec<f64> = (0..16).map(|i| h0[15 - i]).collect();
+        let h_mod = ModFilter::new(h0, 1, 8, C::new(1.0, 0.0));
+        let g_mod = ModFilter::new(g0, 3, 8, -C::from_polar(1.0, 2.0 * PI * 15.0 / 8.0));
+        let h3_mod = [0, 1, 2].map(|k| ModFilter::new(h1.clone(), 1 + 2 * k, 12, C::new(1.0, 0.0)));
+        Bank {
+            h,
+            g,
+            h3,
+            h_mod,
+            g_mod,
+            h3_mod,
+        }
     }
 }
 
-/// `filter(h, 1, x)` sampled at `offset, offset + step, …` (causal, zero initial state).
-fn filter_decimate(h: &[C], x: &[C], step: usize, offset: usize) -> Vec<C> {
-    let mut out = Vec::with_capacity(x.len() / step + 1);
-    let mut n = offset;
-    while n < x.len() {
+/// `filter(h, 1, x)` sampled at `offset, offset + STEP, …` (causal, zero initial state), into
+/// `out` (cleared first). `x` is complex, or real for the real level-0 signal (a real sample
+/// times a tap gives the same product as the complex sample `x + 0i`, so the outputs are
+/// equal). Interior outputs are formed four at a time (independent accumulators hide the
+/// add latency), each still summed over the taps in index order: the values equal those of
+/// the one-output-at-a-time loop.
+fn filter_decimate<H, X, const STEP: usize>(h: &[H], x: &[X], offset: usize, out: &mut Vec<C>)
+where
+    H: Copy + Mul<X, Output = C>,
+    X: Copy,
+{
+    out.clear();
+    out.reserve(x.len() / STEP + 1);
+    let taps = h.len();
+    let one = |n: usize| -> C {
         let mut acc = C::new(0.0, 0.0);
-        let taps = h.len().min(n + 1);
-        for (i, hv) in h[..taps].iter().enumerate() {
-            acc += hv * x[n - i];
+        for (hv, &xv) in h[..taps.min(n + 1)].iter().zip(x[..=n].iter().rev()) {
+            acc += *hv * xv;
         }
-        out.push(acc);
-        n += step;
+        acc
+    };
+    let mut n = offset;
+    while n < x.len() && n + 1 < taps {
+        out.push(one(n));
+        n += STEP;
     }
-    out
+    while n + 3 * STEP < x.len() {
+        let w = &x[n + 1 - taps..n + 3 * STEP + 1];
+        let mut acc = [C::new(0.0, 0.0); 4];
+        let lanes = h
+            .iter()
+            .zip(w[..taps].iter().rev())
+            .zip(w[STEP..STEP + taps].iter().rev())
+            .zip(w[2 * STEP..2 * STEP + taps].iter().rev())
+            .zip(w[3 * STEP..3 * STEP + taps].iter().rev());
+        for ((((hv, &x0), &x1), &x2), &x3) in lanes {
+            acc[0] += *hv * x0;
+            acc[1] += *hv * x1;
+            acc[2] += *hv * x2;
+            acc[3] += *hv * x3;
+        }
+        out.extend_from_slice(&acc);
+        n += 4 * STEP;
+    }
+    while n < x.len() {
+        out.push(one(n));
+        n += STEP;
+    }
+}
+
+/// Antoni's `kurt(x, 'kurt2')` of a real sequence: `E(x − x̄)⁴ / (E(x − x̄)²)² − 3`, computed
+/// as [`kurt`] of `x + 0i` (same operations on the real parts, so the same value).
+fn kurt_real(x: &[f64]) -> f64 {
+    if x.is_empty() {
+        return 0.0;
+    }
+    let n = x.len() as f64;
+    let mean = x.iter().fold(0.0, |a, v| a + v) / n;
+    let (mut e2, mut e4) = (0.0, 0.0);
+    for v in x {
+        let a = (v - mean) * (v - mean);
+        e2 += a;
+        e4 += a * a;
+    }
+    e2 /= n;
+    e4 /= n;
+    if e2 < f64::EPSILON {
+        return 0.0;
+    }
+    e4 / (e2 * e2) - 3.0
 }
 
 /// Antoni's `kurt(x, 'kurt2')`: `E|x − x̄|⁴ / (E|x − x̄|²)² − 2` (complex) or `− 3` (real).
@@ -148,29 +278,46 @@ struct Tree<'a> {
     dbfb: Vec<Vec<f64>>,
     /// `tbfb[k][j]`: kurtosis of band j of level k + log₂3 (3·2^k bands).
     tbfb: Vec<Vec<f64>>,
+    /// `halves[k]`: the two half-band signals of the current band of level k.
+    halves: Vec<[Vec<C>; 2]>,
+    /// Output of one third-band filter.
+    third: Vec<C>,
+    /// The demodulated input of the filter being run.
+    demod: Vec<C>,
 }
 
 impl Tree<'_> {
+    /// Kurtosis of the band `(k ≥ 1, j)` with complex signal `z`, then its children.
     fn node(&mut self, z: &[C], k: usize, j: usize) {
-        let skip = if k == 0 { 0 } else { WARMUP };
-        self.dbfb[k][j] = kurt(z.get(skip..).unwrap_or(&[]), k == 0);
+        self.dbfb[k][j] = kurt(z.get(WARMUP..).unwrap_or(&[]), false);
+        self.children(z, k, j);
+    }
+
+    /// The thirds of band `(k, j)` and the recursion into its halves. Work buffers are per
+    /// level and reused across the bands of that level (depth-first: the halves of level k+1
+    /// are done before the next band of level k needs them again).
+    fn children<X>(&mut self, z: &[X], k: usize, j: usize)
+    where
+        X: Copy,
+        C: Mul<X, Output = C>,
+    {
         if k + 2 <= self.nlevel {
-            for (i, h) in self.bank.h3.iter().enumerate() {
-                let y = filter_decimate(h, z, 3, 2);
-                self.tbfb[k][3 * j + i] = kurt(y.get(WARMUP..).unwrap_or(&[]), false);
+            for (i, h) in self.bank.h3_mod.iter().enumerate() {
+                h.run::<X, 3>(z, 2, &mut self.demod, &mut self.third);
+                self.tbfb[k][3 * j + i] = kurt(self.third.get(WARMUP..).unwrap_or(&[]), false);
             }
         }
         if k < self.nlevel {
-            let a = filter_decimate(&self.bank.h, z, 2, 1);
-            let mut d = filter_decimate(&self.bank.g, z, 2, 1);
+            let [mut a, mut d] = std::mem::take(&mut self.halves[k]);
+            self.bank.h_mod.run::<X, 2>(z, 1, &mut self.demod, &mut a);
+            self.bank.g_mod.run::<X, 2>(z, 1, &mut self.demod, &mut d);
             // Shift the high band down to [0, r/4]: d[m] · (−1)^(m+1).
-            for (m, v) in d.iter_mut().enumerate() {
-                if m % 2 == 0 {
-                    *v = -*v;
-                }
+            for v in d.iter_mut().step_by(2) {
+                *v = -*v;
             }
             self.node(&a, k + 1, 2 * j);
             self.node(&d, k + 1, 2 * j + 1);
+            self.halves[k] = [a, d];
         }
     }
 }
@@ -246,15 +393,20 @@ pub fn fast_kurtogram(x: &[f64], fs: f64, nlevel: usize) -> Result<Kurtogram> {
         ));
     }
     let mean = x.iter().sum::<f64>() / x.len() as f64;
-    let z: Vec<C> = x.iter().map(|&v| C::new(v - mean, 0.0)).collect();
+    let z: Vec<f64> = x.iter().map(|&v| v - mean).collect();
     let bank = Bank::new();
     let mut tree = Tree {
         bank: &bank,
         nlevel,
         dbfb: (0..=nlevel).map(|k| vec![0.0; 1 << k]).collect(),
         tbfb: (0..nlevel).map(|k| vec![0.0; 3 << k]).collect(),
+        halves: (0..nlevel).map(|_| [Vec::new(), Vec::new()]).collect(),
+        third: Vec::new(),
+        demod: Vec::new(),
     };
-    tree.node(&z, 0, 0);
+    // Level 0 is the real signal itself.
+    tree.dbfb[0][0] = kurt_real(&z);
+    tree.children(&z, 0, 0);
 
     let ncol = 3usize << nlevel;
     let log3 = 3f64.log2();
@@ -366,6 +518,82 @@ mod tests {
                 assert!((g - w).abs() < 1e-14, "{g} vs {w}");
             }
         }
+    }
+
+    #[test]
+    fn filter_decimate_equals_the_convolution_sum() {
+        // y[n] = Σ_{i ≤ n} h[i] x[n − i] at n = offset, offset + step, … (MATLAB `filter`
+        // with zero initial state, then decimation), summed in tap order as written here.
+        let bank = Bank::new();
+        let direct = |h: &[C], x: &[C], step: usize, offset: usize| -> Vec<C> {
+            (offset..x.len())
+                .step_by(step)
+                .map(|n| {
+                    let mut acc = C::new(0.0, 0.0);
+                    for i in 0..h.len().min(n + 1) {
+                        acc += h[i] * x[n - i];
+                    }
+                    acc
+                })
+                .collect()
+        };
+        let mut rng = crate::random::Rng::new(3);
+        let mut out = Vec::new();
+        for len in [0, 1, 5, 16, 17, 24, 25, 26, 40, 101, 1000] {
+            let xc: Vec<C> = (0..len)
+                .map(|_| C::new(rng.normal(), rng.normal()))
+                .collect();
+            let xr: Vec<f64> = (0..len).map(|_| rng.normal()).collect();
+            let xr_c: Vec<C> = xr.iter().map(|&v| C::new(v, 0.0)).collect();
+            for h in [&bank.h, &bank.g, &bank.h3[1]] {
+                filter_decimate::<C, C, 2>(h, &xc, 1, &mut out);
+                assert_eq!(out, direct(h, &xc, 2, 1), "complex, step 2, len {len}");
+                filter_decimate::<C, C, 3>(h, &xc, 2, &mut out);
+                assert_eq!(out, direct(h, &xc, 3, 2), "complex, step 3, len {len}");
+                filter_decimate::<C, f64, 2>(h, &xr, 1, &mut out);
+                assert_eq!(out, direct(h, &xr_c, 2, 1), "real, step 2, len {len}");
+                filter_decimate::<C, f64, 3>(h, &xr, 2, &mut out);
+                assert_eq!(out, direct(h, &xr_c, 3, 2), "real, step 3, len {len}");
+            }
+        }
+        // The demodulate → real prototype → remodulate path the tree runs: the same outputs
+        // to rounding (|Δ| ≤ 1e-13 · Σ|h||x|-scale).
+        let mut u = Vec::new();
+        let pairs = [
+            (&bank.h, &bank.h_mod),
+            (&bank.g, &bank.g_mod),
+            (&bank.h3[0], &bank.h3_mod[0]),
+            (&bank.h3[1], &bank.h3_mod[1]),
+            (&bank.h3[2], &bank.h3_mod[2]),
+        ];
+        let xc: Vec<C> = (0..777)
+            .map(|_| C::new(rng.normal(), rng.normal()))
+            .collect();
+        let xr: Vec<f64> = (0..777).map(|_| rng.normal()).collect();
+        let xr_c: Vec<C> = xr.iter().map(|&v| C::new(v, 0.0)).collect();
+        for (taps, m) in pairs {
+            for (step, offset) in [(2, 1), (3, 2)] {
+                let want_c = direct(taps, &xc, step, offset);
+                let want_r = direct(taps, &xr_c, step, offset);
+                let mut got_r = Vec::new();
+                if step == 2 {
+                    m.run::<C, 2>(&xc, offset, &mut u, &mut out);
+                    m.run::<f64, 2>(&xr, offset, &mut u, &mut got_r);
+                } else {
+                    m.run::<C, 3>(&xc, offset, &mut u, &mut out);
+                    m.run::<f64, 3>(&xr, offset, &mut u, &mut got_r);
+                }
+                for (got, want) in [(&out, &want_c), (&got_r, &want_r)] {
+                    assert_eq!(got.len(), want.len());
+                    for (a, b) in got.iter().zip(want.iter()) {
+                        assert!((a - b).norm() < 1e-13, "{a} vs {b}");
+                    }
+                }
+            }
+        }
+        let r: Vec<f64> = (0..999).map(|_| rng.normal()).collect();
+        let rc: Vec<C> = r.iter().map(|&v| C::new(v, 0.0)).collect();
+        assert_eq!(kurt_real(&r), kurt(&rc, true));
     }
 
     #[test]
