@@ -88,6 +88,26 @@ fn cracked() -> &'static Vec<f64> {
     C.get_or_init(|| sun_average(&["crack:member=sun,depth=1.8mm,angle=60deg,tooth=0"]))
 }
 
+/// Distance of `x` from the arc [`lo`, `hi`] on a circle of circumference `period` (all
+/// reduced modulo `period`; the arc runs upward from `lo` and may wrap); 0 inside.
+fn arc_distance(x: f64, lo: f64, hi: f64, period: f64) -> f64 {
+    let red = |v: f64| v.rem_euclid(period);
+    let (x, l, h) = (red(x), red(lo), red(hi));
+    let inside = if l <= h {
+        x >= l && x <= h
+    } else {
+        x >= l || x <= h
+    };
+    if inside {
+        return 0.0;
+    }
+    let d = |a: f64, b: f64| {
+        let t = (a - b).rem_euclid(period);
+        t.min(period - t)
+    };
+    d(x, l).min(d(x, h))
+}
+
 fn argmax_abs(x: &[f64]) -> usize {
     (0..x.len())
         .max_by(|&a, &b| x[a].abs().total_cmp(&x[b].abs()))
@@ -129,23 +149,8 @@ fn separation_finds_the_cracked_sun_tooth_modulo_the_planet_spacing() {
     let m = SUN_SPR as f64;
     let spacing = m / 3.0;
     let (lo, hi) = (m - 1.5974 * m / ZS as f64, m);
-    // circular distance, modulo `spacing`, of sample j from [lo, hi]
-    let red = |x: f64| x.rem_euclid(spacing);
-    let (jl, l, h) = (red(j as f64), red(lo), red(hi));
-    let inside = if l <= h {
-        jl >= l && jl <= h
-    } else {
-        jl >= l || jl <= h
-    };
-    let dist = if inside {
-        0.0
-    } else {
-        let d = |a: f64, b: f64| {
-            let x = (a - b).rem_euclid(spacing);
-            x.min(spacing - x)
-        };
-        d(jl, l).min(d(jl, h))
-    };
+    let (jl, l, h) = (j as f64 % spacing, lo % spacing, hi % spacing);
+    let dist = arc_distance(j as f64, lo, hi, spacing);
     println!("contact interval ({lo:.1}, {hi}] mod {spacing:.2}: ({l:.1}, {h:.1}]; peak mod = {jl:.1}, distance {dist:.1}");
     assert!(
         dist <= 3.0,
@@ -179,16 +184,7 @@ fn separation_puts_the_cracked_sun_tooth_at_its_angle_with_a_planet_pass_sensor(
     let (j, hj) = (argmax_abs(&r), argmax_abs(&hr));
     let m = SUN_SPR as f64;
     let (lo, hi) = (m - 1.5974 * m / ZS as f64, m);
-    let x = j as f64;
-    let dist = if x >= lo && x <= hi {
-        0.0
-    } else {
-        let d = |a: f64, b: f64| {
-            let t = (a - b).rem_euclid(m);
-            t.min(m - t)
-        };
-        d(x, lo).min(d(x, hi))
-    };
+    let dist = arc_distance(j as f64, lo, hi, m);
     println!(
         "planet-pass sensor: peak |r| {:.4e} at sample {j} (tooth-0 interval ({lo:.1}, {hi}]), distance {dist:.1}; healthy peak {:.4e} at {hj}",
         r[j].abs(),
