@@ -40,11 +40,13 @@ pub struct Kurtogram {
 }
 
 impl Kurtogram {
-    /// The best band `(fc − bw/2, fc + bw/2)`, Hz.
+    /// The best band `(fc − bw/2, fc + bw/2)`, Hz, inside `[0, fs/2]` (an edge band's
+    /// computed limit can land a rounding step beyond it).
     pub fn best_band(&self) -> (f64, f64) {
+        let nyq = self.fs / 2.0;
         (
-            self.fc - self.bandwidth / 2.0,
-            self.fc + self.bandwidth / 2.0,
+            (self.fc - self.bandwidth / 2.0).clamp(0.0, nyq),
+            (self.fc + self.bandwidth / 2.0).clamp(0.0, nyq),
         )
     }
 }
@@ -462,6 +464,33 @@ pub fn fast_kurtogram(x: &[f64], fs: f64, nlevel: usize) -> Result<Kurtogram> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn best_band_of_the_top_edge_band_stays_at_nyquist() {
+        // Level log₂3 at fs = 25.6 kHz: bands of fs/6; the top one, band 2, is centred at
+        // 2.5·fs/6 and its computed upper edge is 12 800.000000000002 Hz (seen in `diagnose`,
+        // where the envelope then refused the band).
+        let level = 3f64.log2();
+        let fs = 25_600.0;
+        let bandwidth = fs / 2f64.powf(level + 1.0);
+        let fc = 2.5 * bandwidth;
+        assert!(fc + bandwidth / 2.0 > fs / 2.0, "the rounding case itself");
+        let k = Kurtogram {
+            nlevel: 1,
+            fs,
+            levels: vec![level],
+            kurtosis: vec![vec![1.0]],
+            frequencies: vec![fc],
+            best_row: 0,
+            best_level: level,
+            best_kurtosis: 1.0,
+            fc,
+            bandwidth,
+        };
+        let (lo, hi) = k.best_band();
+        assert_eq!(hi, fs / 2.0);
+        assert!((lo - 2.0 * bandwidth).abs() < 1e-9);
+    }
 
     #[test]
     fn quasi_analytic_filters_cover_their_bands() {
