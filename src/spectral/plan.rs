@@ -30,8 +30,10 @@ use super::window::Window;
 /// assert!((w.iter().sum::<f64>() - 512.0).abs() < 1e-9);
 /// ```
 pub struct Planner {
-    real: RealFftPlanner<f64>,
-    complex: FftPlanner<f64>,
+    forward: HashMap<usize, Arc<dyn RealToComplex<f64>>>,
+    inverse: HashMap<usize, Arc<dyn ComplexToReal<f64>>>,
+    complex_forward: HashMap<usize, Arc<dyn Fft<f64>>>,
+    complex_inverse: HashMap<usize, Arc<dyn Fft<f64>>>,
     windows: HashMap<(Window, usize), Arc<[f64]>>,
     window_sums: HashMap<(Window, usize), (f64, f64)>,
     threads: usize,
@@ -72,8 +74,10 @@ impl Planner {
     /// over fixed blocks of segments and added in order.
     pub fn with_threads(threads: usize) -> Self {
         Planner {
-            real: RealFftPlanner::new(),
-            complex: FftPlanner::new(),
+            forward: HashMap::new(),
+            inverse: HashMap::new(),
+            complex_forward: HashMap::new(),
+            complex_inverse: HashMap::new(),
             windows: HashMap::new(),
             window_sums: HashMap::new(),
             threads: threads.max(1),
@@ -87,26 +91,49 @@ impl Planner {
         self.threads
     }
 
+    // Each length is planned by a fresh rustfft/realfft planner and cached here. A shared
+    // rustfft planner is history-dependent: its AVX planner re-bases a new plan on the largest
+    // already-cached FFT among the plan's sub-lengths (`replan_with_cache`), so the
+    // decomposition of length N (and its last-digit rounding) depended on which lengths this
+    // planner had transformed before. A fresh planner per length gives every length one plan.
+
     /// The forward real-to-complex FFT of length `n` (unnormalised, `n/2 + 1` outputs).
+    ///
+    /// The plan depends only on `n` (never on what the planner planned before), so results
+    /// are bit-identical for a fresh and a reused planner.
     pub fn forward(&mut self, n: usize) -> Arc<dyn RealToComplex<f64>> {
-        self.real.plan_fft_forward(n)
+        self.forward
+            .entry(n)
+            .or_insert_with(|| RealFftPlanner::new().plan_fft_forward(n))
+            .clone()
     }
 
     /// The inverse complex-to-real FFT of length `n` (unnormalised, `n/2 + 1` inputs whose
-    /// DC and, for even `n`, Nyquist imaginary parts must be zero).
-    /// The inverse complex-to-real FFT of length `n` (unnormalised, `n/2 + 1` inputs).
+    /// DC and, for even `n`, Nyquist imaginary parts must be zero). The plan depends only on
+    /// `n`.
     pub fn inverse(&mut self, n: usize) -> Arc<dyn ComplexToReal<f64>> {
-        self.real.plan_fft_inverse(n)
+        self.inverse
+            .entry(n)
+            .or_insert_with(|| RealFftPlanner::new().plan_fft_inverse(n))
+            .clone()
     }
 
-    /// The forward complex FFT of length `n` (unnormalised, `e^{−j2πkn/N}`).
+    /// The forward complex FFT of length `n` (unnormalised, `e^{−j2πkn/N}`). The plan depends
+    /// only on `n`.
     pub fn complex_forward(&mut self, n: usize) -> Arc<dyn Fft<f64>> {
-        self.complex.plan_fft_forward(n)
+        self.complex_forward
+            .entry(n)
+            .or_insert_with(|| FftPlanner::new().plan_fft_forward(n))
+            .clone()
     }
 
-    /// The inverse complex FFT of length `n` (unnormalised, `e^{+j2πkn/N}`).
+    /// The inverse complex FFT of length `n` (unnormalised, `e^{+j2πkn/N}`). The plan depends
+    /// only on `n`.
     pub fn complex_inverse(&mut self, n: usize) -> Arc<dyn Fft<f64>> {
-        self.complex.plan_fft_inverse(n)
+        self.complex_inverse
+            .entry(n)
+            .or_insert_with(|| FftPlanner::new().plan_fft_inverse(n))
+            .clone()
     }
 
     /// A zeroed complex work buffer of length `n`, reusing one returned by
