@@ -163,29 +163,21 @@ pub fn run(a: DiagnoseArgs, format: Format, out: &mut dyn Write) -> anyhow::Resu
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
         .clamp(1, files.len());
-    // A fresh planner per file, so that a file's report does not depend on which files the
-    // worker ran before it (pooled buffers and caches).
-    let reports: Vec<FileReport> = parallel_map(
-        files.len(),
-        jobs,
-        || (),
-        |_, i| {
-            let planner = &mut Planner::new();
-            let path = &files[i];
-            let r = ctx
-                .prepare(planner, path, blind_teeth)
-                .and_then(|(sig, st)| Ok(diagnose_with(planner, &sig, &st, &reference, segment)?));
-            let (diagnosis, error) = match r {
-                Ok(d) => (Some(d), None),
-                Err(e) => (None, Some(format!("{e:#}"))),
-            };
-            FileReport {
-                file: path.display().to_string(),
-                diagnosis,
-                error,
-            }
-        },
-    );
+    let reports: Vec<FileReport> = parallel_map(files.len(), jobs, Planner::new, |planner, i| {
+        let path = &files[i];
+        let r = ctx
+            .prepare(planner, path, blind_teeth)
+            .and_then(|(sig, st)| Ok(diagnose_with(planner, &sig, &st, &reference, segment)?));
+        let (diagnosis, error) = match r {
+            Ok(d) => (Some(d), None),
+            Err(e) => (None, Some(format!("{e:#}"))),
+        };
+        FileReport {
+            file: path.display().to_string(),
+            diagnosis,
+            error,
+        }
+    });
     let failed = reports.iter().filter(|r| r.error.is_some()).count();
     match format {
         Format::Json => emit_json(out, &reports)?,

@@ -168,14 +168,9 @@ pub fn validate(
     jobs: usize,
 ) -> Result<ValidationReport> {
     draw_case(seed, 0, snr_db, pool)?;
-    // A fresh planner per case: its pooled buffers and caches then never depend on which
-    // cases a worker thread ran before, so the report does not depend on the scheduling.
-    let results: Vec<CaseResult> = parallel_map(
-        cases,
-        jobs,
-        || (),
-        |_, i| run_case(&mut Planner::new(), seed, i, snr_db, pool, reference),
-    );
+    let results: Vec<CaseResult> = parallel_map(cases, jobs, Planner::new, |planner, i| {
+        run_case(planner, seed, i, snr_db, pool, reference)
+    });
     let idx = |l: &str| LABELS.iter().position(|x| *x == l);
     let mut confusion = [[0usize; 3]; 3];
     let mut correct = 0;
