@@ -2,11 +2,14 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::baseband::{circular_filter_with, BandFilter};
 use super::hilbert::envelope_with;
-use crate::filter::{butter, sosfiltfilt, sosfiltfilt_into, BType, PadType, Sos};
+use crate::filter::{butter, sosfiltfilt, sosfiltfilt_into, BType, PadType, PowerGain, Sos};
 use crate::signal::{check_finite, check_fs};
+use crate::spectral::fourstep::{FourStep, RealFourStep, FOUR_STEP_MIN};
 use crate::spectral::{
-    amplitude_spectrum_with, check_finite_fast, AmplitudeScaling, Planner, Spectrum, Window,
+    amplitude_spectrum_with, bin_frequencies, check_finite_fast, AmplitudeScaling, Complex,
+    Planner, Spectrum, SpectrumKind, Window,
 };
 use crate::{Error, Result};
 
@@ -151,4 +154,176 @@ pub fn envelope_spectrum_with(
     let s = amplitude_spectrum_with(planner, &e, fs, params.window, AmplitudeScaling::Peak);
     planner.recycle_real(e);
     s
+}
+
+/// [`envelope_spectrum_with`] with the zero-phase band-pass applied where `filter` says:
+/// [`BandFilter::Time`] is exactly [`envelope_spectrum_with`] (scipy's `sosfiltfilt` with
+/// odd-padded edges); [`BandFilter::Frequency`] multiplies the record's DFT bins by the
+/// forward–backward response `|H(f_k)|²` (zero phase, circular edges) inside the Hilbert
+/// transform, with no time-domain filter:
+///
+/// ```text
+/// X = RFFT(x),  a = IFFT(c_k·|H(k·fs/N)|²·X[k] for 0 ≤ k ≤ N/2, 0 above)   (c_k = 2, 1 at DC/Nyquist)
+/// e = |a| − mean |a|,   E = amplitude_spectrum(e, fs, window, Peak)        (full band, N/2 + 1 bins)
+/// ```
+///
+/// `a` is the analytic signal of the circularly band-passed record, so the two modes differ
+/// only where the filter's edge transients live (a few hundred samples at each end for a
+/// 4th-order band-pass; see [`envelope_spectrum_to_using`](super::envelope_spectrum_to_using)):
+/// the envelope spectra agree to ~1e-8 of their peak above bin 1 with a Hann window, and the DC and
+/// first bin move by the change in the envelope mean (tests/envelope.rs). From
+/// 2^18 samples (even `N` with a factor ≤ √N) the Frequency mode's three transforms run as
+/// four-step FFTs split over [`Planner::threads`] threads, with results bit-identical for
+/// every thread count.
+///
+/// # Errors
+/// As [`envelope_spectrum`]; the Frequency mode needs only one sample.
+///
+/// # Example
+/// ```
+/// use gearscope::envelope::{envelope_spectrum_using, BandFilter, EnvelopeParams};
+/// use gearscope::spectral::Planner;
+/// use std::f64::consts::PI;
+/// // 2 kHz carrier, 40 % AM at 50 Hz: both modes read 0.4 at 50 Hz (theory).
+/// let fs = 10_000.0;
+/// let x: Vec<f64> = (0..10_000)
+///     .map(|i| {
+///         let t = i as f64 / fs;
+///         (1.0 + 0.4 * (2.0 * PI * 50.0 * t).cos()) * (2.0 * PI * 2000.0 * t).cos()
+///     })
+///     .collect();
+/// let p = EnvelopeParams { band: Some((1500.0, 2500.0)), ..Default::default() };
+/// let mut planner = Planner::new();
+/// for f in [BandFilter::Frequency, BandFilter::Time] {
+///     let s = envelope_spectrum_using(&mut planner, &x, fs, &p, f).unwrap();
+///     assert!((s.value_at(50.0).unwrap() - 0.4).abs() < 1e-3);
+/// }
+/// ```
+pub fn envelope_spectrum_using(
+    planner: &mut Planner,
+    x: &[f64],
+    fs: f64,
+    params: &EnvelopeParams,
+    filter: BandFilter,
+) -> Result<Spectrum> {
+    check_fs(fs)?;
+    let sos = design(fs, params)?;
+    let (Some(sos), BandFilter::Frequency) = (sos, filter) else {
+        return envelope_spectrum_with(planner, x, fs, params);
+    };
+    check_finite_fast("x", x)?;
+    let n = x.len();
+    let plans = if n >= FOUR_STEP_MIN {
+        RealFourStep::new(planner, n).zip(FourStep::new(planner, n, true))
+    } else {
+        None
+    };
+    let Some((rfft, ifft)) = plans else {
+        // Short or odd records: the same circular filter and envelope by the planner's FFTs.
+        let y = circular_filter_with(planner, &sos, x)?;
+        let e = envelope_with(planner, &y);
+        planner.recycle_real(y);
+        let e = e?;
+        let s = amplitude_spectrum_with(planner, &e, fs, params.window, AmplitudeScaling::Peak);
+        planner.recycle_real(e);
+        return s;
+    };
+    Ok(four_step_pipeline(
+        planner,
+        &rfft,
+        &ifft,
+        x,
+        fs,
+        &sos,
+        params.window,
+    ))
+}
+
+/// The Frequency-mode pipeline of [`envelope_spectrum_using`] on four-step FFTs (`N` even,
+/// ≥ [`FOUR_STEP_MIN`]). Buffers: the one-sided spectrum, two complex and one real record
+/// from the planner's pool; the forward transforms use halves of the complex ones.
+fn four_step_pipeline(
+    planner: &mut Planner,
+    rfft: &RealFourStep,
+    ifft: &FourStep,
+    x: &[f64],
+    fs: f64,
+    sos: &Sos,
+    window: Window,
+) -> Spectrum {
+    let threads = planner.threads();
+    let n = x.len();
+    let h = n / 2;
+    let gain = PowerGain::new(sos);
+    let mut spec = planner.complex_work(h + 1);
+    let mut big1 = planner.complex_work(n);
+    let mut big2 = planner.complex_work(n);
+    // Analytic spectrum of the band-passed record, with the inverse FFT's 1/N: 2|H|²X/N
+    // inside, |H|²X/N at DC and Nyquist (halving is exact).
+    let two_n = 2.0 / n as f64;
+    {
+        let (z, w1) = big1.split_at_mut(h);
+        rfft.run(
+            |j| x[j],
+            |v, c| v * (two_n * gain.at_cos(c)),
+            (z, w1, &mut big2[..h]),
+            &mut spec,
+            threads,
+        );
+    }
+    spec[0] *= 0.5;
+    spec[h] *= 0.5;
+    // |a| straight out of the inverse transform's last transpose.
+    let mut e = planner.real_work(n);
+    {
+        let s: &[Complex<f64>] = &spec;
+        ifft.run(
+            |k| if k <= h { s[k] } else { Complex::new(0.0, 0.0) },
+            |a| (a.re * a.re + a.im * a.im).sqrt(),
+            (&mut big1, &mut big2),
+            &mut e,
+            threads,
+        );
+    }
+    planner.recycle_complex(spec);
+    let mut lanes = [0.0f64; 8];
+    let mut chunks = e.chunks_exact(8);
+    for c in &mut chunks {
+        for j in 0..8 {
+            lanes[j] += c[j];
+        }
+    }
+    let tail: f64 = chunks.remainder().iter().sum();
+    let mean = (lanes.iter().sum::<f64>() + tail) / n as f64;
+    // Window, mean removal and the amplitude scaling fused into the spectrum's transform.
+    let w = planner.window(window, n);
+    let (sum_w, sum_w2) = planner.window_sums(window, n);
+    let mut values = vec![0.0; h + 1];
+    {
+        let (z, w1) = big1.split_at_mut(h);
+        let (e, w) = (&e, &w);
+        let interior = 2.0 / sum_w;
+        rfft.run(
+            |j| (e[j] - mean) * w[j],
+            |v, _| (v.re * v.re + v.im * v.im).sqrt() * interior,
+            (z, w1, &mut big2[..h]),
+            &mut values,
+            threads,
+        );
+    }
+    values[0] *= 0.5;
+    values[h] *= 0.5;
+    planner.recycle_real(e);
+    planner.recycle_complex(big1);
+    planner.recycle_complex(big2);
+    Spectrum {
+        frequencies: bin_frequencies(h + 1, fs, n),
+        values,
+        kind: SpectrumKind::AmplitudePeak,
+        window,
+        resolution: fs / n as f64,
+        enbw_hz: fs * sum_w2 / (sum_w * sum_w),
+        fs,
+        nperseg: n,
+    }
 }

@@ -44,6 +44,7 @@
 
 mod amplitude;
 mod detrend;
+pub(crate) mod fourstep;
 pub(crate) mod peaks;
 mod plan;
 mod segments;
@@ -52,11 +53,11 @@ mod welch;
 mod window;
 mod zoom;
 
-pub(crate) use amplitude::amplitude_spectrum_padded_with;
 pub use amplitude::{
     amplitude_spectrum, amplitude_spectrum_with, periodogram, periodogram_with, AmplitudeScaling,
     PeriodogramParams,
 };
+pub(crate) use amplitude::{amplitude_spectrum_padded_with, bin_frequencies};
 pub use detrend::{detrend, detrend_in_place, Detrend};
 pub use peaks::{find_peaks, Peak};
 pub use plan::Planner;
