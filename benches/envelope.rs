@@ -57,25 +57,22 @@ fn bench_envelope(c: &mut Criterion) {
         "pipeline 2^22 (bandpass 4, sosfiltfilt, hilbert, spectrum)",
         |b| b.iter(|| envelope_spectrum_with(&mut planner, black_box(&x), FS, &params).unwrap()),
     );
-    for threads in [1, 2] {
-        let mut p = Planner::with_threads(threads);
-        envelope_spectrum_using(&mut p, &x, FS, &params, BandFilter::Frequency).unwrap();
-        g.bench_function(
-            format!("pipeline 2^22 full band, |H|^2 on bins, four-step FFTs, {threads} thread(s)"),
-            |b| {
-                b.iter(|| {
-                    envelope_spectrum_using(
-                        &mut p,
-                        black_box(&x),
-                        FS,
-                        &params,
-                        BandFilter::Frequency,
-                    )
-                    .unwrap()
-                })
-            },
-        );
-    }
+    envelope_spectrum_using(&mut planner, &x, FS, &params, BandFilter::Frequency).unwrap();
+    g.bench_function(
+        "pipeline 2^22 full band (bandpass 4 as |H|^2 on bins in the hilbert FFTs, spectrum)",
+        |b| {
+            b.iter(|| {
+                envelope_spectrum_using(
+                    &mut planner,
+                    black_box(&x),
+                    FS,
+                    &params,
+                    BandFilter::Frequency,
+                )
+                .unwrap()
+            })
+        },
+    );
     envelope_spectrum_to_with(&mut planner, &x, FS, &params, 1000.0).unwrap();
     g.bench_function(
         "pipeline to 1 kHz 2^22 (bandpass 4 as |H|^2 on bins, baseband hilbert, spectrum)",

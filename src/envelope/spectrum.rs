@@ -2,14 +2,13 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::baseband::{circular_filter_with, BandFilter};
+use super::baseband::BandFilter;
 use super::hilbert::envelope_with;
 use crate::filter::{butter, sosfiltfilt, sosfiltfilt_into, BType, PadType, PowerGain, Sos};
 use crate::signal::{check_finite, check_fs};
-use crate::spectral::fourstep::{FourStep, RealFourStep, FOUR_STEP_MIN};
 use crate::spectral::{
-    amplitude_spectrum_with, bin_frequencies, check_finite_fast, AmplitudeScaling, Complex,
-    Planner, Spectrum, SpectrumKind, Window,
+    amplitude_spectrum_offset_with, amplitude_spectrum_with, check_finite_fast, AmplitudeScaling,
+    Complex, Planner, Spectrum, Window,
 };
 use crate::{Error, Result};
 
@@ -170,14 +169,15 @@ pub fn envelope_spectrum_with(
 /// `a` is the analytic signal of the circularly band-passed record, so the two modes differ
 /// only where the filter's edge transients live (a few hundred samples at each end for a
 /// 4th-order band-pass; see [`envelope_spectrum_to_using`](super::envelope_spectrum_to_using)):
-/// the envelope spectra agree to ~1e-8 of their peak above bin 1 with a Hann window, and the DC and
-/// first bin move by the change in the envelope mean (tests/envelope.rs). From
-/// 2^18 samples (even `N` with a factor ≤ √N) the Frequency mode's three transforms run as
-/// four-step FFTs split over [`Planner::threads`] threads, with results bit-identical for
-/// every thread count.
+/// with a Hann window the envelope spectra agree to ~1e-6 of their peak above bin 1 (edge
+/// samples carry a weight ≈ (πn/N)²), and the DC and first bin move by the change in the
+/// envelope mean (tests/envelope.rs). The Frequency
+/// mode costs three transforms of `N` (a real forward, a complex inverse, the spectrum's real
+/// forward) and no IIR pass; single-threaded.
 ///
 /// # Errors
-/// As [`envelope_spectrum`]; the Frequency mode needs only one sample.
+/// As [`envelope_spectrum`]; [`Error::TooShort`] for empty `x` (the Frequency mode needs
+/// only one sample).
 ///
 /// # Example
 /// ```
@@ -213,117 +213,68 @@ pub fn envelope_spectrum_using(
     };
     check_finite_fast("x", x)?;
     let n = x.len();
-    let plans = if n >= FOUR_STEP_MIN {
-        RealFourStep::new(planner, n).zip(FourStep::new(planner, n, true))
-    } else {
-        None
-    };
-    let Some((rfft, ifft)) = plans else {
-        // Short or odd records: the same circular filter and envelope by the planner's FFTs.
-        let y = circular_filter_with(planner, &sos, x)?;
-        let e = envelope_with(planner, &y);
-        planner.recycle_real(y);
-        let e = e?;
-        let s = amplitude_spectrum_with(planner, &e, fs, params.window, AmplitudeScaling::Peak);
-        planner.recycle_real(e);
-        return s;
-    };
-    Ok(four_step_pipeline(
-        planner,
-        &rfft,
-        &ifft,
-        x,
-        fs,
-        &sos,
-        params.window,
-    ))
-}
-
-/// The Frequency-mode pipeline of [`envelope_spectrum_using`] on four-step FFTs (`N` even,
-/// ≥ [`FOUR_STEP_MIN`]). Buffers: the one-sided spectrum, two complex and one real record
-/// from the planner's pool; the forward transforms use halves of the complex ones.
-fn four_step_pipeline(
-    planner: &mut Planner,
-    rfft: &RealFourStep,
-    ifft: &FourStep,
-    x: &[f64],
-    fs: f64,
-    sos: &Sos,
-    window: Window,
-) -> Spectrum {
-    let threads = planner.threads();
-    let n = x.len();
+    if n == 0 {
+        return Err(Error::TooShort {
+            analysis: "envelope spectrum".into(),
+            needed: 1,
+            got: 0,
+        });
+    }
+    let fwd = planner.forward(n);
+    let inv = planner.complex_inverse(n);
     let h = n / 2;
-    let gain = PowerGain::new(sos);
-    let mut spec = planner.complex_work(h + 1);
-    let mut big1 = planner.complex_work(n);
-    let mut big2 = planner.complex_work(n);
-    // Analytic spectrum of the band-passed record, with the inverse FFT's 1/N: 2|H|²X/N
-    // inside, |H|²X/N at DC and Nyquist (halving is exact).
+    // Analytic spectrum of the band-passed record with the inverse FFT's 1/N, written by the
+    // real FFT straight into the first N/2 + 1 bins of the complex buffer: 2|H|²X/N inside,
+    // |H|²X/N at DC and (even N) Nyquist, 0 on the negative frequencies.
+    let mut buf = planner.real_copy(x);
+    let mut a = planner.complex_work(n);
+    let mut scratch =
+        planner.complex_work(fwd.get_scratch_len().max(inv.get_outofplace_scratch_len()));
+    let done = fwd.process_with_scratch(&mut buf, &mut a[..=h], &mut scratch);
+    if let Err(e) = done {
+        planner.recycle_real(buf);
+        planner.recycle_complex(a);
+        planner.recycle_complex(scratch);
+        return Err(Error::Internal(format!("real FFT: {e}")));
+    }
     let two_n = 2.0 / n as f64;
-    {
-        let (z, w1) = big1.split_at_mut(h);
-        rfft.run(
-            |j| x[j],
-            |v, c| v * (two_n * gain.at_cos(c)),
-            (z, w1, &mut big2[..h]),
-            &mut spec,
-            threads,
-        );
+    a[..=h].iter_mut().for_each(|v| *v *= two_n);
+    PowerGain::new(&sos).apply_on_bins(&mut a[..=h], 0, n);
+    a[0] *= 0.5;
+    if n.is_multiple_of(2) {
+        a[h] *= 0.5;
     }
-    spec[0] *= 0.5;
-    spec[h] *= 0.5;
-    // |a| straight out of the inverse transform's last transpose.
-    let mut e = planner.real_work(n);
-    {
-        let s: &[Complex<f64>] = &spec;
-        ifft.run(
-            |k| if k <= h { s[k] } else { Complex::new(0.0, 0.0) },
-            |a| (a.re * a.re + a.im * a.im).sqrt(),
-            (&mut big1, &mut big2),
-            &mut e,
-            threads,
-        );
-    }
-    planner.recycle_complex(spec);
+    a[h + 1..].fill(Complex::new(0.0, 0.0));
+    let mut z = planner.complex_work(n);
+    inv.process_outofplace_with_scratch(&mut a, &mut z, &mut scratch);
+    planner.recycle_complex(a);
+    planner.recycle_complex(scratch);
+    // e = |z| − mean |z| (8 lanes: the sum vectorises), in the real buffer.
     let mut lanes = [0.0f64; 8];
-    let mut chunks = e.chunks_exact(8);
-    for c in &mut chunks {
-        for j in 0..8 {
-            lanes[j] += c[j];
+    {
+        let mut es = buf.chunks_exact_mut(8);
+        let mut zs = z.chunks_exact(8);
+        for (e, z) in (&mut es).zip(&mut zs) {
+            for j in 0..8 {
+                e[j] = (z[j].re * z[j].re + z[j].im * z[j].im).sqrt();
+                lanes[j] += e[j];
+            }
+        }
+        for (e, z) in es.into_remainder().iter_mut().zip(zs.remainder()) {
+            *e = (z.re * z.re + z.im * z.im).sqrt();
+            lanes[0] += *e;
         }
     }
-    let tail: f64 = chunks.remainder().iter().sum();
-    let mean = (lanes.iter().sum::<f64>() + tail) / n as f64;
-    // Window, mean removal and the amplitude scaling fused into the spectrum's transform.
-    let w = planner.window(window, n);
-    let (sum_w, sum_w2) = planner.window_sums(window, n);
-    let mut values = vec![0.0; h + 1];
-    {
-        let (z, w1) = big1.split_at_mut(h);
-        let (e, w) = (&e, &w);
-        let interior = 2.0 / sum_w;
-        rfft.run(
-            |j| (e[j] - mean) * w[j],
-            |v, _| (v.re * v.re + v.im * v.im).sqrt() * interior,
-            (z, w1, &mut big2[..h]),
-            &mut values,
-            threads,
-        );
-    }
-    values[0] *= 0.5;
-    values[h] *= 0.5;
-    planner.recycle_real(e);
-    planner.recycle_complex(big1);
-    planner.recycle_complex(big2);
-    Spectrum {
-        frequencies: bin_frequencies(h + 1, fs, n),
-        values,
-        kind: SpectrumKind::AmplitudePeak,
-        window,
-        resolution: fs / n as f64,
-        enbw_hz: fs * sum_w2 / (sum_w * sum_w),
+    planner.recycle_complex(z);
+    let mean = lanes.iter().sum::<f64>() / n as f64;
+    let s = amplitude_spectrum_offset_with(
+        planner,
+        &buf,
+        mean,
         fs,
-        nperseg: n,
-    }
+        params.window,
+        AmplitudeScaling::Peak,
+    );
+    planner.recycle_real(buf);
+    s
 }

@@ -82,7 +82,15 @@ pub fn order_spectrum_with(
     while !is_5_smooth(n_fft_rev * spr) {
         n_fft_rev += 1;
     }
-    amplitude_spectrum_padded_with(planner, x, n_fft_rev * spr, spr as f64, window, scaling)
+    amplitude_spectrum_padded_with(
+        planner,
+        x,
+        n_fft_rev * spr,
+        spr as f64,
+        window,
+        scaling,
+        0.0,
+    )
 }
 
 fn is_5_smooth(mut n: usize) -> bool {

@@ -69,12 +69,26 @@ pub fn amplitude_spectrum_with(
     window: Window,
     scaling: AmplitudeScaling,
 ) -> Result<Spectrum> {
-    amplitude_spectrum_padded_with(planner, x, x.len(), fs, window, scaling)
+    amplitude_spectrum_padded_with(planner, x, x.len(), fs, window, scaling, 0.0)
+}
+
+/// [`amplitude_spectrum_with`] of `x − offset`, the subtraction fused into the windowing
+/// pass (for `offset = 0` the values are those of [`amplitude_spectrum_with`] bit for bit).
+pub(crate) fn amplitude_spectrum_offset_with(
+    planner: &mut Planner,
+    x: &[f64],
+    offset: f64,
+    fs: f64,
+    window: Window,
+    scaling: AmplitudeScaling,
+) -> Result<Spectrum> {
+    amplitude_spectrum_padded_with(planner, x, x.len(), fs, window, scaling, offset)
 }
 
 /// [`amplitude_spectrum_with`] of `x` zero-padded to `nfft ≥ len(x)` samples (window over
 /// the data, correction by its Σw): bins `k · fs / nfft`, `nperseg = len(x)`, the amplitude
 /// form of `periodogram(x, nfft, Spectrum scaling)`. `nfft` below `len(x)` is raised to it.
+/// `offset` is subtracted from every sample before windowing (`(x − offset)·w`).
 #[allow(clippy::eq_op)] // `v − v`: 0 for finite v, NaN for NaN/Inf (the finite check)
 pub(crate) fn amplitude_spectrum_padded_with(
     planner: &mut Planner,
@@ -83,6 +97,7 @@ pub(crate) fn amplitude_spectrum_padded_with(
     fs: f64,
     window: Window,
     scaling: AmplitudeScaling,
+    offset: f64,
 ) -> Result<Spectrum> {
     check_fs(fs)?;
     let n = x.len();
@@ -113,13 +128,13 @@ pub(crate) fn amplitude_spectrum_padded_with(
         for ((d, xs), ws) in (&mut d).zip(&mut xs).zip(&mut ws) {
             for j in 0..8 {
                 acc[j] += xs[j] - xs[j];
-                d[j] = xs[j] * ws[j];
+                d[j] = (xs[j] - offset) * ws[j];
             }
         }
         let (d, xs, ws) = (d.into_remainder(), xs.remainder(), ws.remainder());
         for ((d, &v), &w) in d.iter_mut().zip(xs).zip(ws) {
             tail += v - v;
-            *d = v * w;
+            *d = (v - offset) * w;
         }
     }
     if !(tail == 0.0 && acc.iter().all(|&a| a == 0.0)) {

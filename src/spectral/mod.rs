@@ -44,7 +44,6 @@
 
 mod amplitude;
 mod detrend;
-pub(crate) mod fourstep;
 pub(crate) mod peaks;
 mod plan;
 mod segments;
@@ -57,7 +56,7 @@ pub use amplitude::{
     amplitude_spectrum, amplitude_spectrum_with, periodogram, periodogram_with, AmplitudeScaling,
     PeriodogramParams,
 };
-pub(crate) use amplitude::{amplitude_spectrum_padded_with, bin_frequencies};
+pub(crate) use amplitude::{amplitude_spectrum_offset_with, amplitude_spectrum_padded_with};
 pub use detrend::{detrend, detrend_in_place, Detrend};
 pub use peaks::{find_peaks, Peak};
 pub use plan::Planner;
