@@ -31,8 +31,8 @@ use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use gearscope::envelope::{
-    envelope_spectrum_to_using, envelope_spectrum_to_with, envelope_spectrum_using,
-    envelope_spectrum_with, envelope_with, BandFilter, EnvelopeParams,
+    envelope_spectrum_to_using, envelope_spectrum_to_with, envelope_spectrum_with, envelope_with,
+    BandFilter, EnvelopeParams,
 };
 use gearscope::filter::{butter, sosfiltfilt, BType};
 use gearscope::random::Rng;
@@ -56,22 +56,6 @@ fn bench_envelope(c: &mut Criterion) {
     g.bench_function(
         "pipeline 2^22 (bandpass 4, sosfiltfilt, hilbert, spectrum)",
         |b| b.iter(|| envelope_spectrum_with(&mut planner, black_box(&x), FS, &params).unwrap()),
-    );
-    envelope_spectrum_using(&mut planner, &x, FS, &params, BandFilter::Frequency).unwrap();
-    g.bench_function(
-        "pipeline 2^22 full band (bandpass 4 as |H|^2 on bins in the hilbert FFTs, spectrum)",
-        |b| {
-            b.iter(|| {
-                envelope_spectrum_using(
-                    &mut planner,
-                    black_box(&x),
-                    FS,
-                    &params,
-                    BandFilter::Frequency,
-                )
-                .unwrap()
-            })
-        },
     );
     envelope_spectrum_to_with(&mut planner, &x, FS, &params, 1000.0).unwrap();
     g.bench_function(

@@ -435,94 +435,20 @@ fn frequency_domain_envelope_spectrum_matches_time_domain_and_am_theory() {
 }
 
 #[test]
-fn full_band_frequency_mode_equals_the_analytic_envelope_of_the_filtered_tones() {
-    // On whole periods the circular |H|² filter is exact: carrier bin kc and sidebands
-    // kc ± km pass with gains g0, g±, so the analytic signal of the filtered record is
-    // a[t] = g0 e^{iωc t} + (m/2)(g+ e^{i(ωc+ωm)t} + g− e^{i(ωc−ωm)t}); its envelope |a| is
-    // formed here in closed form and its Hann spectrum compared bin by bin. Even and odd N.
+fn envelope_spectrum_is_the_spectrum_of_the_mean_removed_envelope_bit_for_bit() {
+    // The mean subtraction is fused into the spectrum's windowing pass: same operations,
+    // same rounding as the three documented steps done one after another.
     let fs = 48_000.0;
-    let p = EnvelopeParams {
-        band: Some((3000.0, 7000.0)),
-        ..Default::default()
-    };
-    let sos =
-        gearscope::filter::butter(4, &[3000.0, 7000.0], gearscope::filter::BType::Bandpass, fs)
-            .unwrap();
-    let mut planner = gearscope::spectral::Planner::new();
-    for n in [48_000usize, 48_001] {
-        let df = fs / n as f64;
-        let (kc, km, m) = (5000usize, 250usize, 0.4);
-        let w = |k: usize| 2.0 * PI * k as f64 / n as f64;
-        let x: Vec<f64> = (0..n)
-            .map(|i| (1.0 + m * (w(km) * i as f64).cos()) * (w(kc) * i as f64).cos())
-            .collect();
-        let g = |k: usize| sos.power_gain(k as f64 * df, fs);
-        let (g0, gp, gm) = (g(kc), g(kc + km), g(kc - km));
-        let env: Vec<f64> = (0..n)
-            .map(|i| {
-                let t = i as f64;
-                let re = g0 * (w(kc) * t).cos()
-                    + 0.5 * m * (gp * (w(kc + km) * t).cos() + gm * (w(kc - km) * t).cos());
-                let im = g0 * (w(kc) * t).sin()
-                    + 0.5 * m * (gp * (w(kc + km) * t).sin() + gm * (w(kc - km) * t).sin());
-                (re * re + im * im).sqrt()
-            })
-            .collect();
-        let mean = env.iter().sum::<f64>() / n as f64;
-        let e: Vec<f64> = env.iter().map(|v| v - mean).collect();
-        let want = amplitude_spectrum(&e, fs, Window::Hann, AmplitudeScaling::Peak).unwrap();
-        let got = envelope_spectrum_using(&mut planner, &x, fs, &p, BandFilter::Frequency).unwrap();
-        assert_eq!(got.values.len(), want.values.len());
-        assert_eq!(got.frequencies, want.frequencies);
-        let err = got
-            .values
-            .iter()
-            .zip(&want.values)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
-        assert!(err < 1e-10, "n = {n}: max |ΔE| = {err:e}");
-        // the envelope line at the modulation frequency is there (depth 0.4, gains ≈ 1)
-        assert!(got.values[km] > 0.3, "n = {n}: {}", got.values[km]);
-    }
-}
-
-#[test]
-fn full_band_frequency_and_time_modes_agree_away_from_the_edges() {
-    // Gaussian noise, 2^19 samples, 4th-order 2–6 kHz band-pass at 48 kHz. sosfiltfilt (odd
-    // padding) and the circular |H|² filter differ only within the edge transients (impulse
-    // response of |H|² decays like its slowest pole), where the Hann window is tiny,
-    // w[n] ≈ (πn/N)² (≈ 1.4e-6 at n = 200), so |ΔE[k]| ≤ (4/N)·Σ_edges w[n]|Δe[n]| is far
-    // below the noise-envelope lines: bins k ≥ 2 agree to 3e-6 of the spectrum's peak
-    // (measured 5.9e-7; the bound is the edge-weighted sum, not a rounding level); bins 0
-    // and 1 (the Hann window's own DFT) also carry the change of the envelope mean, at most
-    // ~(edge samples / N)·max|e| ≈ 1e-3 of the envelope's rms.
-    let n = 1 << 19;
-    let fs = 48_000.0;
-    let mut rng = Rng::new(7);
-    let x: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
+    let mut rng = Rng::new(11);
+    let x: Vec<f64> = (0..30_001).map(|_| rng.normal()).collect();
     let p = EnvelopeParams {
         band: Some((2000.0, 6000.0)),
         ..Default::default()
     };
-    let mut planner = gearscope::spectral::Planner::new();
-    let f = envelope_spectrum_using(&mut planner, &x, fs, &p, BandFilter::Frequency).unwrap();
-    let t = envelope_spectrum_using(&mut planner, &x, fs, &p, BandFilter::Time).unwrap();
-    let t2 = envelope_spectrum_with(&mut planner, &x, fs, &p).unwrap();
-    assert_eq!(t.values, t2.values, "Time mode is envelope_spectrum_with");
-    let peak = t.values.iter().copied().fold(0.0, f64::max);
-    let inner = f.values[2..]
-        .iter()
-        .zip(&t.values[2..])
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
-    assert!(inner < 3e-6 * peak, "bins ≥ 2: {inner:e} vs peak {peak:e}");
-    for k in 0..2 {
-        assert!((f.values[k] - t.values[k]).abs() < 1e-3, "bin {k}");
-    }
-    eprintln!(
-        "bins ≥ 2: max |ΔE| / peak = {:e}; bins 0, 1: {:e} {:e}",
-        inner / peak,
-        (f.values[0] - t.values[0]).abs(),
-        (f.values[1] - t.values[1]).abs()
-    );
+    let y = band_limit(&x, fs, &p).unwrap();
+    let e = envelope(&y).unwrap();
+    let want = amplitude_spectrum(&e, fs, Window::Hann, AmplitudeScaling::Peak).unwrap();
+    let got = envelope_spectrum(&x, fs, &p).unwrap();
+    let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&got.values), bits(&want.values));
 }

@@ -19,7 +19,7 @@ use crate::filter::{PowerGain, Sos};
 use crate::order::next_fast_len;
 use crate::signal::check_fs;
 use crate::spectral::{
-    amplitude_spectrum_with, check_finite_fast, AmplitudeScaling, Planner, Spectrum,
+    amplitude_spectrum_with, check_finite_fast, AmplitudeScaling, Complex, Planner, Spectrum,
 };
 use crate::{Error, Result};
 
@@ -266,43 +266,24 @@ pub fn band_limit_circular(x: &[f64], fs: f64, params: &EnvelopeParams) -> Resul
     let Some(sos) = sos else {
         return Ok(x.to_vec());
     };
-    circular_filter_with(&mut Planner::new(), &sos, x)
-}
-
-/// `IRFFT(|H(f_k)|²·RFFT(x))` for non-empty finite `x`, in a buffer from the planner's pool.
-pub(crate) fn circular_filter_with(
-    planner: &mut Planner,
-    sos: &Sos,
-    x: &[f64],
-) -> Result<Vec<f64>> {
-    let n = x.len();
+    let mut planner = Planner::new();
     let fwd = planner.forward(n);
     let inv = planner.inverse(n);
-    let mut y = planner.real_copy(x);
-    let mut spec = planner.complex_work(n / 2 + 1);
-    let mut scratch = planner.complex_work(fwd.get_scratch_len().max(inv.get_scratch_len()));
-    let mut run = || -> Result<()> {
-        fwd.process_with_scratch(&mut y, &mut spec, &mut scratch)
-            .map_err(|e| Error::Internal(format!("real FFT: {e}")))?;
-        PowerGain::new(sos).apply_on_bins(&mut spec, 0, n);
-        let scale = 1.0 / n as f64;
-        spec.iter_mut().for_each(|c| *c *= scale);
-        // The inverse real FFT needs real DC and (even n) Nyquist bins: |H|² is real, so they are.
-        spec[0].im = 0.0;
-        if n.is_multiple_of(2) {
-            spec[n / 2].im = 0.0;
-        }
-        inv.process_with_scratch(&mut spec, &mut y, &mut scratch)
-            .map_err(|e| Error::Internal(format!("inverse real FFT: {e}")))
-    };
-    let done = run();
-    planner.recycle_complex(spec);
-    planner.recycle_complex(scratch);
-    match done {
-        Ok(()) => Ok(y),
-        Err(e) => {
-            planner.recycle_real(y);
-            Err(e)
-        }
+    let mut y = x.to_vec();
+    let mut spec = fwd.make_output_vec();
+    let mut scratch =
+        vec![Complex::new(0.0, 0.0); fwd.get_scratch_len().max(inv.get_scratch_len())];
+    fwd.process_with_scratch(&mut y, &mut spec, &mut scratch)
+        .map_err(|e| Error::Internal(format!("real FFT: {e}")))?;
+    PowerGain::new(&sos).apply_on_bins(&mut spec, 0, n);
+    let scale = 1.0 / n as f64;
+    spec.iter_mut().for_each(|c| *c *= scale);
+    // The inverse real FFT needs real DC and (even n) Nyquist bins: |H|² is real, so they are.
+    spec[0].im = 0.0;
+    if n.is_multiple_of(2) {
+        spec[n / 2].im = 0.0;
     }
+    inv.process_with_scratch(&mut spec, &mut y, &mut scratch)
+        .map_err(|e| Error::Internal(format!("inverse real FFT: {e}")))?;
+    Ok(y)
 }

@@ -132,6 +132,14 @@ pub fn envelope(x: &[f64]) -> Result<Vec<f64>> {
 /// # Errors
 /// As [`hilbert`].
 pub fn envelope_with(planner: &mut Planner, x: &[f64]) -> Result<Vec<f64>> {
+    let (mut a, mean) = magnitude_and_mean(planner, x)?;
+    a.iter_mut().for_each(|v| *v -= mean);
+    Ok(a)
+}
+
+/// `(|hilbert(x)|, mean |hilbert(x)|)`: [`envelope_with`] before the mean is subtracted, in a
+/// buffer from the planner's pool (for callers that fuse the subtraction into a later pass).
+pub(crate) fn magnitude_and_mean(planner: &mut Planner, x: &[f64]) -> Result<(Vec<f64>, f64)> {
     let mut a = quadrature(planner, x)?;
     let mut sum = 0.0;
     for (q, &re) in a.iter_mut().zip(x) {
@@ -139,6 +147,5 @@ pub fn envelope_with(planner: &mut Planner, x: &[f64]) -> Result<Vec<f64>> {
         sum += *q;
     }
     let mean = sum / a.len() as f64;
-    a.iter_mut().for_each(|v| *v -= mean);
-    Ok(a)
+    Ok((a, mean))
 }

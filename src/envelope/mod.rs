@@ -31,6 +31,4 @@ pub(crate) use evidence::{line_evidence_peak, ln_chi2_sf_even};
 pub use fault_bands::{bearing_fault_families, FaultFamily, FaultKind, FaultLine, FAULT_HARMONICS};
 pub use hilbert::{envelope, envelope_with, hilbert, hilbert_with};
 pub use kurtogram::{fast_kurtogram, Kurtogram};
-pub use spectrum::{
-    band_limit, envelope_spectrum, envelope_spectrum_using, envelope_spectrum_with, EnvelopeParams,
-};
+pub use spectrum::{band_limit, envelope_spectrum, envelope_spectrum_with, EnvelopeParams};

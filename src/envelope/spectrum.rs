@@ -2,13 +2,11 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::baseband::BandFilter;
-use super::hilbert::envelope_with;
-use crate::filter::{butter, sosfiltfilt, sosfiltfilt_into, BType, PadType, PowerGain, Sos};
+use super::hilbert::magnitude_and_mean;
+use crate::filter::{butter, sosfiltfilt, sosfiltfilt_into, BType, PadType, Sos};
 use crate::signal::{check_finite, check_fs};
 use crate::spectral::{
-    amplitude_spectrum_offset_with, amplitude_spectrum_with, check_finite_fast, AmplitudeScaling,
-    Complex, Planner, Spectrum, Window,
+    amplitude_spectrum_offset_with, check_finite_fast, AmplitudeScaling, Planner, Spectrum, Window,
 };
 use crate::{Error, Result};
 
@@ -145,136 +143,21 @@ pub fn envelope_spectrum_with(
         )?),
         None => None,
     };
-    let e = envelope_with(planner, y.as_deref().unwrap_or(x));
+    // |a| and its mean; `|a| − mean` is formed inside the spectrum's windowing pass (the same
+    // subtraction, one pass over the record fewer).
+    let e = magnitude_and_mean(planner, y.as_deref().unwrap_or(x));
     if let Some(y) = y {
         planner.recycle_real(y);
     }
-    let e = e?;
-    let s = amplitude_spectrum_with(planner, &e, fs, params.window, AmplitudeScaling::Peak);
-    planner.recycle_real(e);
-    s
-}
-
-/// [`envelope_spectrum_with`] with the zero-phase band-pass applied where `filter` says:
-/// [`BandFilter::Time`] is exactly [`envelope_spectrum_with`] (scipy's `sosfiltfilt` with
-/// odd-padded edges); [`BandFilter::Frequency`] multiplies the record's DFT bins by the
-/// forward–backward response `|H(f_k)|²` (zero phase, circular edges) inside the Hilbert
-/// transform, with no time-domain filter:
-///
-/// ```text
-/// X = RFFT(x),  a = IFFT(c_k·|H(k·fs/N)|²·X[k] for 0 ≤ k ≤ N/2, 0 above)   (c_k = 2, 1 at DC/Nyquist)
-/// e = |a| − mean |a|,   E = amplitude_spectrum(e, fs, window, Peak)        (full band, N/2 + 1 bins)
-/// ```
-///
-/// `a` is the analytic signal of the circularly band-passed record, so the two modes differ
-/// only where the filter's edge transients live (a few hundred samples at each end for a
-/// 4th-order band-pass; see [`envelope_spectrum_to_using`](super::envelope_spectrum_to_using)):
-/// with a Hann window the envelope spectra agree to ~1e-6 of their peak above bin 1 (edge
-/// samples carry a weight ≈ (πn/N)²), and the DC and first bin move by the change in the
-/// envelope mean (tests/envelope.rs). The Frequency
-/// mode costs three transforms of `N` (a real forward, a complex inverse, the spectrum's real
-/// forward) and no IIR pass; single-threaded.
-///
-/// # Errors
-/// As [`envelope_spectrum`]; [`Error::TooShort`] for empty `x` (the Frequency mode needs
-/// only one sample).
-///
-/// # Example
-/// ```
-/// use gearscope::envelope::{envelope_spectrum_using, BandFilter, EnvelopeParams};
-/// use gearscope::spectral::Planner;
-/// use std::f64::consts::PI;
-/// // 2 kHz carrier, 40 % AM at 50 Hz: both modes read 0.4 at 50 Hz (theory).
-/// let fs = 10_000.0;
-/// let x: Vec<f64> = (0..10_000)
-///     .map(|i| {
-///         let t = i as f64 / fs;
-///         (1.0 + 0.4 * (2.0 * PI * 50.0 * t).cos()) * (2.0 * PI * 2000.0 * t).cos()
-///     })
-///     .collect();
-/// let p = EnvelopeParams { band: Some((1500.0, 2500.0)), ..Default::default() };
-/// let mut planner = Planner::new();
-/// for f in [BandFilter::Frequency, BandFilter::Time] {
-///     let s = envelope_spectrum_using(&mut planner, &x, fs, &p, f).unwrap();
-///     assert!((s.value_at(50.0).unwrap() - 0.4).abs() < 1e-3);
-/// }
-/// ```
-pub fn envelope_spectrum_using(
-    planner: &mut Planner,
-    x: &[f64],
-    fs: f64,
-    params: &EnvelopeParams,
-    filter: BandFilter,
-) -> Result<Spectrum> {
-    check_fs(fs)?;
-    let sos = design(fs, params)?;
-    let (Some(sos), BandFilter::Frequency) = (sos, filter) else {
-        return envelope_spectrum_with(planner, x, fs, params);
-    };
-    check_finite_fast("x", x)?;
-    let n = x.len();
-    if n == 0 {
-        return Err(Error::TooShort {
-            analysis: "envelope spectrum".into(),
-            needed: 1,
-            got: 0,
-        });
-    }
-    let fwd = planner.forward(n);
-    let inv = planner.complex_inverse(n);
-    let h = n / 2;
-    // Analytic spectrum of the band-passed record with the inverse FFT's 1/N, written by the
-    // real FFT straight into the first N/2 + 1 bins of the complex buffer: 2|H|²X/N inside,
-    // |H|²X/N at DC and (even N) Nyquist, 0 on the negative frequencies.
-    let mut buf = planner.real_copy(x);
-    let mut a = planner.complex_work(n);
-    let mut scratch =
-        planner.complex_work(fwd.get_scratch_len().max(inv.get_outofplace_scratch_len()));
-    let done = fwd.process_with_scratch(&mut buf, &mut a[..=h], &mut scratch);
-    if let Err(e) = done {
-        planner.recycle_real(buf);
-        planner.recycle_complex(a);
-        planner.recycle_complex(scratch);
-        return Err(Error::Internal(format!("real FFT: {e}")));
-    }
-    let two_n = 2.0 / n as f64;
-    a[..=h].iter_mut().for_each(|v| *v *= two_n);
-    PowerGain::new(&sos).apply_on_bins(&mut a[..=h], 0, n);
-    a[0] *= 0.5;
-    if n.is_multiple_of(2) {
-        a[h] *= 0.5;
-    }
-    a[h + 1..].fill(Complex::new(0.0, 0.0));
-    let mut z = planner.complex_work(n);
-    inv.process_outofplace_with_scratch(&mut a, &mut z, &mut scratch);
-    planner.recycle_complex(a);
-    planner.recycle_complex(scratch);
-    // e = |z| − mean |z| (8 lanes: the sum vectorises), in the real buffer.
-    let mut lanes = [0.0f64; 8];
-    {
-        let mut es = buf.chunks_exact_mut(8);
-        let mut zs = z.chunks_exact(8);
-        for (e, z) in (&mut es).zip(&mut zs) {
-            for j in 0..8 {
-                e[j] = (z[j].re * z[j].re + z[j].im * z[j].im).sqrt();
-                lanes[j] += e[j];
-            }
-        }
-        for (e, z) in es.into_remainder().iter_mut().zip(zs.remainder()) {
-            *e = (z.re * z.re + z.im * z.im).sqrt();
-            lanes[0] += *e;
-        }
-    }
-    planner.recycle_complex(z);
-    let mean = lanes.iter().sum::<f64>() / n as f64;
+    let (a, mean) = e?;
     let s = amplitude_spectrum_offset_with(
         planner,
-        &buf,
+        &a,
         mean,
         fs,
         params.window,
         AmplitudeScaling::Peak,
     );
-    planner.recycle_real(buf);
+    planner.recycle_real(a);
     s
 }
