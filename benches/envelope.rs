@@ -26,6 +26,31 @@
 //! The full-rate pipeline needs three 2^22 transforms (Hilbert forward and inverse, spectrum)
 //! plus the IIR passes, so it stays near 3× scipy single-threaded; the band-limited one needs
 //! one, and is the bearing-diagnosis path.
+//!
+//! ### 2026-12-13, 14:45–14:56 UTC (env-full): the ≥ 5× target was not reached
+//!
+//! Load (`uptime`) 3.7–5.7 on the 2 vCPUs throughout (another session building), so every
+//! figure is ~1.2–1.5× the quiet-machine one and 2 threads cannot be shown to help. Same
+//! commands as above; scipy right after ours in each sitting. All single-threaded.
+//!
+//! | what | ours | scipy 1.17.1, same sitting | ratio |
+//! |---|---|---|---|
+//! | full pipeline 2^22 (sosfiltfilt; mean removal fused into the spectrum pass) | 288–334 ms (3 sittings; 317 ms at load 5.7→4.2) | best 1022–1170 ms | **3.2–4.1×** |
+//! | to 1 kHz, `|H|²` on bins | 111–118 ms | `pipeline_to` best 518–527 ms | 4.5–4.7× |
+//! | sosfiltfilt / hilbert / amplitude spectrum | 76 / 150 / 100 ms | 195 / 922 / 407 ms | — |
+//!
+//! Evaluated and dropped (commits 6de45a3, d44b97e; measured in these sittings):
+//! - full band with the band-pass as `|H|²` on the bins inside the Hilbert transform (rfft,
+//!   one complex inverse FFT of 2^22, no IIR): 316 / 356 ms against 288 / 334 ms for the
+//!   sosfiltfilt pipeline run in the same sittings. The Time pipeline gets `Re a = y` free and
+//!   needs only a real inverse for `Im a`; the Frequency form must also invert `y`, and the
+//!   2^22 complex inverse (≈ 2 real ones) costs more than the 4-section IIR pass it replaces.
+//! - four-step (Bailey) FFTs split over scoped threads (bit-identical for any thread count,
+//!   1e-12 against rustfft and the DFT sum): 2^22 complex in 210–320 ms against rustfft's
+//!   112–170 ms, 2 threads no faster under this load; each 64 MB transpose took 40–77 ms against
+//!   a 16–21 ms copy. Faster 2-thread figures would need a quiet machine and a transpose near
+//!   copy speed; scipy's pipeline is single-threaded, so a ≥ 5× reached that way would be a
+//!   2-thread figure.
 
 use std::hint::black_box;
 
