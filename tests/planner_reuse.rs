@@ -48,7 +48,7 @@ fn signal(n: usize) -> Vec<f64> {
 /// The lengths that divide `n` (≥ 10, < n), largest first: the sub-FFTs a mixed-radix plan
 /// of `n` may be built on.
 fn divisors(n: usize) -> Vec<usize> {
-    (10..n).rev().filter(|d| n % d == 0).collect()
+    (10..n).rev().filter(|d| n.is_multiple_of(*d)).collect()
 }
 
 #[test]
