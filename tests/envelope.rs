@@ -433,3 +433,22 @@ fn frequency_domain_envelope_spectrum_matches_time_domain_and_am_theory() {
         assert!(e.to_string().contains('x'), "{e}");
     }
 }
+
+#[test]
+fn envelope_spectrum_is_the_spectrum_of_the_mean_removed_envelope_bit_for_bit() {
+    // The mean subtraction is fused into the spectrum's windowing pass: same operations,
+    // same rounding as the three documented steps done one after another.
+    let fs = 48_000.0;
+    let mut rng = Rng::new(11);
+    let x: Vec<f64> = (0..30_001).map(|_| rng.normal()).collect();
+    let p = EnvelopeParams {
+        band: Some((2000.0, 6000.0)),
+        ..Default::default()
+    };
+    let y = band_limit(&x, fs, &p).unwrap();
+    let e = envelope(&y).unwrap();
+    let want = amplitude_spectrum(&e, fs, Window::Hann, AmplitudeScaling::Peak).unwrap();
+    let got = envelope_spectrum(&x, fs, &p).unwrap();
+    let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&got.values), bits(&want.values));
+}

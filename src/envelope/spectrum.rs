@@ -2,11 +2,11 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::hilbert::envelope_with;
+use super::hilbert::magnitude_and_mean;
 use crate::filter::{butter, sosfiltfilt, sosfiltfilt_into, BType, PadType, Sos};
 use crate::signal::{check_finite, check_fs};
 use crate::spectral::{
-    amplitude_spectrum_with, check_finite_fast, AmplitudeScaling, Planner, Spectrum, Window,
+    amplitude_spectrum_offset_with, check_finite_fast, AmplitudeScaling, Planner, Spectrum, Window,
 };
 use crate::{Error, Result};
 
@@ -143,12 +143,21 @@ pub fn envelope_spectrum_with(
         )?),
         None => None,
     };
-    let e = envelope_with(planner, y.as_deref().unwrap_or(x));
+    // |a| and its mean; `|a| − mean` is formed inside the spectrum's windowing pass (the same
+    // subtraction, one pass over the record fewer).
+    let e = magnitude_and_mean(planner, y.as_deref().unwrap_or(x));
     if let Some(y) = y {
         planner.recycle_real(y);
     }
-    let e = e?;
-    let s = amplitude_spectrum_with(planner, &e, fs, params.window, AmplitudeScaling::Peak);
-    planner.recycle_real(e);
+    let (a, mean) = e?;
+    let s = amplitude_spectrum_offset_with(
+        planner,
+        &a,
+        mean,
+        fs,
+        params.window,
+        AmplitudeScaling::Peak,
+    );
+    planner.recycle_real(a);
     s
 }

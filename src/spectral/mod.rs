@@ -52,11 +52,11 @@ mod welch;
 mod window;
 mod zoom;
 
-pub(crate) use amplitude::amplitude_spectrum_padded_with;
 pub use amplitude::{
     amplitude_spectrum, amplitude_spectrum_with, periodogram, periodogram_with, AmplitudeScaling,
     PeriodogramParams,
 };
+pub(crate) use amplitude::{amplitude_spectrum_offset_with, amplitude_spectrum_padded_with};
 pub use detrend::{detrend, detrend_in_place, Detrend};
 pub use peaks::{find_peaks, Peak};
 pub use plan::Planner;
