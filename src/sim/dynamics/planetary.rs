@@ -335,22 +335,23 @@ impl LinearOperator {
         kb - if i == j { self.centripetal[i] } else { 0.0 }
     }
 
-    /// out −= (K_b − Ωc² K_Ω) q + (Ωc G + β K_b) q̇, with y = [q, q̇].
+    /// out = force − (K_b − Ωc² K_Ω) q − (Ωc G + β K_b) q̇, with y = [q, q̇] (forces in N;
+    /// written in one pass rather than copying `force` first).
     #[inline]
-    fn sub_mul(&mut self, y: &[f64], out: &mut [f64]) {
+    fn force_minus(&mut self, force: &[f64], y: &[f64], out: &mut [f64]) {
         let n = self.dof;
-        assert!(y.len() >= 2 * n && out.len() >= n);
+        assert!(y.len() >= 2 * n && out.len() >= n && force.len() >= n);
         let (q, qd) = y.split_at(n);
         for ((z, a), b) in self.z.iter_mut().zip(q).zip(qd) {
             *z = a + self.beta * b;
         }
         if let Some(st) = &self.structured {
-            // out −= K_b z − Ωc² K_Ω q + Ωc G q̇ (z = q + β q̇), K_b z on the stack.
+            // out = force − (K_b z − Ωc² K_Ω q) − Ωc G q̇ (z = q + β q̇), K_b z on the stack.
             let mut kz = [0.0; 64];
             if n <= kz.len() {
                 st.mul(&self.z, &mut kz[..n]);
                 for i in 0..n {
-                    out[i] -= kz[i] - self.centripetal[i] * q[i];
+                    out[i] = force[i] - (kz[i] - self.centripetal[i] * q[i]);
                 }
                 for &(i, j, v) in &self.gyro {
                     out[i as usize] -= v * qd[j as usize];
@@ -366,7 +367,7 @@ impl LinearOperator {
                 // SAFETY: every column index was built < dof (see `new`) and z.len() == dof.
                 acc += v * unsafe { *z.get_unchecked(*c as usize) };
             }
-            *o -= acc;
+            *o = force[i] - acc;
         }
         for &(i, j, v) in &self.gyro {
             out[i as usize] -= v * qd[j as usize];
@@ -419,9 +420,11 @@ pub struct PlanetaryModel {
     work: Vec<f64>,
     /// Contact force of every mesh at the last [`OdeSystem::rhs`] call, N.
     last_forces: Vec<f64>,
-    /// Stiffness and transmission error of every mesh, cached for `cache_t`.
-    cache: Vec<(f64, f64)>,
-    cache_t: f64,
+    /// Stiffness and transmission error of every mesh at the times `cache_t` (two slots).
+    cache: [Vec<(f64, f64)>; 2],
+    cache_t: [f64; 2],
+    /// The slot the next cache miss overwrites (the older one).
+    cache_next: usize,
 }
 
 impl PlanetaryModel {
@@ -546,8 +549,9 @@ impl PlanetaryModel {
             omega_min,
             work: vec![0.0; dof],
             last_forces: vec![0.0; 2 * n],
-            cache: vec![(0.0, 0.0); 2 * n],
-            cache_t: f64::NAN,
+            cache: [vec![(0.0, 0.0); 2 * n], vec![(0.0, 0.0); 2 * n]],
+            cache_t: [f64::NAN; 2],
+            cache_next: 0,
         })
     }
 
@@ -620,20 +624,28 @@ impl OdeSystem for PlanetaryModel {
         let (dq, dqd) = dy.split_at_mut(n);
         dq.copy_from_slice(qd);
         let f = &mut self.work;
-        f.copy_from_slice(&self.force);
-        self.linear.sub_mul(y, f);
-        // The RK4 stages repeat t + h/2: the stiffness tables are read once per distinct time.
-        if t != self.cache_t {
-            for (c, m) in self.cache.iter_mut().zip(&self.meshes) {
+        self.linear.force_minus(&self.force, y, f);
+        // The RK4 stages repeat t + h/2 and t + h, and the dense-output midpoint revisits
+        // t + h/2 after t + h: the stiffness tables are read once per distinct time, with the
+        // two most recent times cached (slot `cache_next` is the older one, replaced next).
+        let slot = if t == self.cache_t[0] {
+            0
+        } else if t == self.cache_t[1] {
+            1
+        } else {
+            let s = self.cache_next;
+            for (c, m) in self.cache[s].iter_mut().zip(&self.meshes) {
                 *c = m.state_at(t);
             }
-            self.cache_t = t;
-        }
+            self.cache_t[s] = t;
+            self.cache_next = 1 - s;
+            s
+        };
         assert!(q.len() >= n && qd.len() >= n && f.len() >= n);
         for ((m, &(k, e)), out) in self
             .meshes
             .iter()
-            .zip(&self.cache)
+            .zip(&self.cache[slot])
             .zip(self.last_forces.iter_mut())
         {
             let (mut d, mut dd) = (0.0, 0.0);
@@ -666,7 +678,7 @@ mod tests {
     use crate::random::Rng;
 
     /// The structure-aware K_b product against the dense matrices of [`PlanetaryMatrices`]
-    /// (an independent computation): out = F − (K_b − Ωc² K_Ω) q − (Ωc G + β K_b) q̇.
+    /// (an independent computation): out = F − (K_b − Ωc² K_Ω) q − (Ωc G + β K_b) q̇, F = 0.
     #[test]
     fn structured_linear_operator_matches_the_dense_matrices() {
         for (name, n) in [("xiao2020", 3usize), ("dds", 4)] {
@@ -700,7 +712,7 @@ mod tests {
             let want =
                 -(kb - m.centripetal() * (w * w)) * &q - (m.gyroscopic() * w + kb * beta) * &qd;
             let mut out = vec![0.0; dof];
-            op.sub_mul(&y, &mut out);
+            op.force_minus(&vec![0.0; dof], &y, &mut out);
             let scale = want.iter().fold(0.0f64, |a, v| a.max(v.abs()));
             for i in 0..dof {
                 assert!(
