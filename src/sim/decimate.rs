@@ -32,9 +32,13 @@ pub fn taps() -> Vec<f64> {
             let m = k as f64 - HALF as f64;
             let x = m / HALF as f64;
             let w = bessel_i0(beta * (1.0 - x * x).max(0.0).sqrt()) / i0b;
-            // ideal low-pass at 0.25 of the internal rate: 2·0.25·sinc(2·0.25·m)
+            // ideal low-pass at 0.25 of the internal rate: 2·0.25·sinc(2·0.25·m), zero at
+            // every even m ≠ 0 (a half-band filter; set exactly, where sin(π·m/2) rounds to
+            // ~1e-16·m instead of 0)
             let s = if m == 0.0 {
                 0.5
+            } else if (k + HALF) % 2 == 0 {
+                0.0
             } else {
                 (std::f64::consts::PI * 0.5 * m).sin() / (std::f64::consts::PI * m)
             };
@@ -46,13 +50,28 @@ pub fn taps() -> Vec<f64> {
     h
 }
 
-/// Output sample j = Σ_m h_m·x[2j + m], j = 0 … n_out − 1 (x must hold 2(n_out − 1) + TAPS
-/// samples; output j is centred on x[2j + HALF]).
+/// Output sample j = Σ_m h_m·x[2j + m], j = 0 … n_out − 1 (output j is centred on
+/// x[2j + HALF] for the [`taps`] of length `TAPS`). x must hold 2(n_out − 1) + h.len()
+/// samples; with fewer, only the outputs x supports are returned.
+///
+/// Zero taps are skipped: the [`taps`] are a half-band design (every tap at an even offset
+/// from the centre but the centre is exactly 0), so 73 of the 145 taps multiply a sample.
 pub fn decimate_by_2(x: &[f64], h: &[f64], n_out: usize) -> Vec<f64> {
-    (0..n_out)
+    let nonzero: Vec<(usize, f64)> = h
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| **v != 0.0)
+        .map(|(m, v)| (m, *v))
+        .collect();
+    let n = if x.len() < h.len() {
+        0
+    } else {
+        n_out.min((x.len() - h.len()) / 2 + 1)
+    };
+    (0..n)
         .map(|j| {
             let s = &x[2 * j..2 * j + h.len()];
-            s.iter().zip(h).map(|(a, b)| a * b).sum()
+            nonzero.iter().map(|&(m, v)| s[m] * v).sum()
         })
         .collect()
 }
@@ -99,6 +118,14 @@ mod tests {
         for i in 0..=450 {
             let f = 0.275 + 0.225 * i as f64 / 450.0;
             assert!(gain(&h, f) < 1e-5, "stopband {f}: {}", gain(&h, f));
+        }
+        // Half-band: every tap at an even offset from the centre but the centre is 0.
+        for (k, v) in h.iter().enumerate() {
+            if k != HALF && (k + HALF) % 2 == 0 {
+                assert_eq!(*v, 0.0, "tap {k}");
+            } else {
+                assert!(*v != 0.0, "tap {k}");
+            }
         }
         // I0 against tables: I0(1) = 1.266065877752008, I0(10) = 2815.716628466254.
         assert!((bessel_i0(1.0) - 1.266065877752008).abs() < 1e-14);
