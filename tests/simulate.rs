@@ -389,3 +389,86 @@ fn cli_simulate_outputs_mesh_forces() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The integration scheme against a fine-step reference (xiao2020, 1000 r/min, 1 s at
+/// 51.2 kHz, no noise). The simulator takes one RK4 step per output period H = 1/fs when
+/// ω_max·H ≤ 2 and gets the in-between internal-rate sample (t + H/2) by dense output
+/// ([`gearscope::sim::dynamics::Rk4::interval_with_midpoint`]). Compared with stepping at
+/// H/2 (the scheme before dense output: `max_omega_h` = 1 forces 2 steps per H here) and a
+/// reference with ≥ 9 steps per H (`max_omega_h` = 1/8), on the housing acceleration: the
+/// relative RMS error of the record and of the carrier-lattice lines near 1× and 2× fm.
+///
+/// Measured (2026-12-13): record 1.37e-2 (H/2 steps: 1.02e-3), below 5 kHz 7.1e-3 (6.4e-4),
+/// lattice lines 7.7e-4 (2.0e-4). The error of the step H is ≈ 13× that of H/2 (RK4's
+/// global error ∝ h⁴: 16×); the dense output itself adds little (it is O(h⁴) too). The step
+/// H is the simulator's step before the anti-aliased 2·fs recording; `max_omega_h` = 1
+/// restores H/2 here. The bounds below guard these figures with a margin of ≈ 1.5–2.5.
+#[test]
+fn dense_output_against_a_fine_step_reference() {
+    let fs = 51_200.0;
+    let run = |m: f64| {
+        let mut cfg = SimulationConfig::new(preset("xiao2020").unwrap());
+        cfg.fs = fs;
+        cfg.max_omega_h = m;
+        let sim = simulate(&cfg, &mut |_| {}).unwrap();
+        (sim.channels[0].clone(), sim.truth.step_s * fs)
+    };
+    let (new, h_new) = run(2.0);
+    let (old, h_old) = run(1.0);
+    let (fine, h_fine) = run(0.125);
+    assert_eq!(h_new, 1.0, "one step per output period");
+    assert!(
+        (h_old - 0.5).abs() < 1e-12,
+        "two steps per output period: {h_old}"
+    );
+    assert!(h_fine <= 1.0 / 9.0 + 1e-12, "{h_fine}");
+    let rms = |x: &[f64]| (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt();
+    let rel = |a: &[f64]| {
+        let d: Vec<f64> = a.iter().zip(&fine).map(|(x, y)| x - y).collect();
+        rms(&d) / rms(&fine)
+    };
+    let (e_new, e_old) = (rel(&new), rel(&old));
+    let fc = xiao_fc();
+    let lines = |x: &[f64]| {
+        let s = spectrum(x, fs);
+        [66, 69, 72, 75, 78, 141, 144, 147]
+            .map(|k| line(&s, k as f64 * fc, 1.0))
+            .to_vec()
+    };
+    let lf = lines(&fine);
+    let line_err = |x: &[f64]| {
+        let l = lines(x);
+        let d: Vec<f64> = l.iter().zip(&lf).map(|(a, b)| a - b).collect();
+        rms(&d) / rms(&lf)
+    };
+    let (l_new, l_old) = (line_err(&new), line_err(&old));
+    // Where the record error lies: its share below 5 kHz (relative to the reference there).
+    let band = |x: &[f64], lo: f64, hi: f64| {
+        let s = spectrum(x, fs);
+        let (_, v) = s.band(lo, hi);
+        v.iter().map(|a| a * a).sum::<f64>().sqrt()
+    };
+    let low = |a: &[f64]| {
+        let d: Vec<f64> = a.iter().zip(&fine).map(|(x, y)| x - y).collect();
+        band(&d, 0.0, 5000.0) / band(&fine, 0.0, 5000.0)
+    };
+    eprintln!(
+        "below 5 kHz: new {:.3e}, old {:.3e}; above 5 kHz share of the reference energy {:.3e}",
+        low(&new),
+        low(&old),
+        band(&fine, 5000.0, fs / 2.0) / band(&fine, 0.0, fs / 2.0)
+    );
+    eprintln!(
+        "steps per H: new {h_new}, old {h_old}, fine {h_fine}; relative RMS error of the \
+         record: new {e_new:.3e}, old {e_old:.3e}; of the lattice lines: new {l_new:.3e}, \
+         old {l_old:.3e}"
+    );
+    assert!(
+        e_new < 2e-2 && l_new < 2e-3,
+        "new scheme: {e_new:e}, {l_new:e}"
+    );
+    assert!(
+        e_old < 2e-3 && l_old < 5e-4,
+        "H/2 steps: {e_old:e}, {l_old:e}"
+    );
+}

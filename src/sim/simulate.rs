@@ -345,8 +345,11 @@ fn cracked(member: &str, depth_m: f64, angle_rad: f64, tooth: u32) -> ToothFault
 
 /// Runs a simulation. `progress` is called with the completed fraction (0…1).
 ///
-/// The model is integrated and recorded at 2·fs, then every channel but the tach is
-/// low-pass filtered and decimated to fs ([`super::decimate`]): point sampling would fold the
+/// The model is recorded at 2·fs, then every channel but the tach is low-pass filtered and
+/// decimated to fs ([`super::decimate`]). It is integrated with RK4 steps h = 1/(sub·fs),
+/// sub the fewest with ω_max·h ≤ `max_omega_h` (sub = 1 for xiao2020 at 51.2 kHz and the
+/// default bound 2); the in-between sample comes from the dense output of the steps
+/// ([`Rk4::interval_with_midpoint`]). Point sampling at fs would fold the
 /// mesh-force products above fs/2 back into the band (measured: lines at every carrier-lattice
 /// line ± (fs mod fc), up to −8 dB re RMS in a healthy set). Noise is added after decimation;
 /// the tach is generated at fs.
@@ -682,18 +685,22 @@ fn simulate_sampled(
     names.push("tach".into());
     units.push("V".into());
 
-    // Integration.
+    // Integration: one RK4 interval H = 2/fs per pair of recorded samples, recorded sample i
+    // at t = (i + 1)/fs. Sample 2p is the midpoint of interval p (dense output, see
+    // Rk4::interval_with_midpoint), sample 2p + 1 its end. The simulator records at twice the
+    // output rate (see `simulate`), so H is the output period: stepping per recorded sample
+    // would double the rhs calls (8 per output sample instead of 5) for no accuracy the
+    // decimated output can show (the dense output is O(h⁴), as RK4 itself).
     let dt_out = 1.0 / cfg.fs;
-    let (h, sub) = model.stable_step(dt_out, cfg.max_omega_h);
+    let (h, sub) = model.stable_step(2.0 * dt_out, cfg.max_omega_h);
     let dof = model.dof();
     let mut y = model.static_equilibrium()?;
     let mut rk = Rk4::new(2 * dof);
     let mut dy = vec![0.0; 2 * dof];
     // Contact force of every mesh (sun meshes, then ring meshes) at the recorded samples.
-    let mut mesh_force: Vec<Vec<f64>> = vec![Vec::with_capacity(n_out); 2 * n];
-    let mut direct = Vec::with_capacity(n_out);
-    let mut comp_data: Vec<Vec<f64>> = vec![Vec::with_capacity(n_out); comps.len()];
-    let mut force_sum = vec![0.0; 2 * n];
+    let mut mesh_force: Vec<Vec<f64>> = vec![vec![0.0; n_out]; 2 * n];
+    let mut direct = vec![0.0; n_out];
+    let mut comp_data: Vec<Vec<f64>> = vec![vec![0.0; n_out]; comps.len()];
     let (r, s, c) = (
         Body::Ring.offset(),
         Body::Sun.offset(),
@@ -714,58 +721,67 @@ fn simulate_sampled(
     };
     let omega_c = params.carrier_speed;
     let (nx, ny) = (cfg.sensor.angle_rad.cos(), cfg.sensor.angle_rad.sin());
-    // cos θc(t) and sin θc(t) at every recorded sample (reused by the window below).
-    let mut carrier_cs: Vec<(f64, f64)> = Vec::with_capacity(n_out);
+    // Ring acceleration plus bearing forces over the housing mass in the carrier frame (x, y),
+    // m/s², at every recorded sample; rotated into the housing frame after the integration.
+    let mut carrier_frame: Vec<(f64, f64)> = vec![(0.0, 0.0); n_out];
     let total = n_warm + n_out;
-    let mut t = 0.0;
-    model.rhs(t, &y, &mut dy);
-    for i in 0..total {
-        for j in 0..sub {
-            // dy holds f(t, y) at the start of the output interval (from the recording below).
-            if j == 0 {
-                rk.step_from(&mut model, t, h, &mut y, &dy);
-            } else {
-                rk.step(&mut model, t, h, &mut y);
-            }
-            t += h;
+    // Records sample i (state y, derivative f, mesh forces at that state).
+    let mut record = |i: usize, y: &[f64], f: &[f64], forces: &[f64]| {
+        if i < n_warm || i >= total {
+            return;
         }
-        // Exact sample time (no drift of the accumulated t).
-        t = (i + 1) as f64 * dt_out;
-        model.rhs(t, &y, &mut dy);
-        if i < n_warm {
-            continue;
-        }
-        if i % 4096 == 0 {
-            progress(i as f64 / total as f64);
-        }
+        let j = i - n_warm;
         let (q, qd) = y.split_at(dof);
-        let qdd = &dy[dof..];
-        let forces = model.last_mesh_forces();
-        for (acc, f) in force_sum.iter_mut().zip(forces) {
-            *acc += f;
-        }
+        let qdd = &f[dof..];
         for (rec, f) in mesh_force.iter_mut().zip(forces) {
-            rec.push(*f);
+            rec[j] = *f;
         }
-        // Ring motion and bearing forces, rotated into the housing frame.
-        let th = omega_c * t;
-        let (sn, cs) = th.sin_cos();
-        carrier_cs.push((cs, sn));
+        // Ring motion (carrier frame, with the Coriolis and centripetal terms) and bearing forces.
         let ax = qdd[r] - 2.0 * omega_c * qd[r + 1] - omega_c * omega_c * q[r];
         let ay = qdd[r + 1] + 2.0 * omega_c * qd[r] - omega_c * omega_c * q[r + 1];
         let bx = (ks * q[s] + kc * q[c]) / m_h;
         let by = (ks * q[s + 1] + kc * q[c + 1]) / m_h;
-        let (gx, gy) = (
-            cs * (ax + bx) - sn * (ay + by),
-            sn * (ax + bx) + cs * (ay + by),
+        carrier_frame[j] = (ax + bx, ay + by);
+        for (d, &k) in comp_data.iter_mut().zip(&comps) {
+            d[j] = qd[k];
+        }
+    };
+    model.rhs(0.0, &y, &mut dy);
+    let intervals = total.div_ceil(2);
+    for p in 0..intervals {
+        rk.interval_with_midpoint(
+            &mut model,
+            2.0 * p as f64 * dt_out,
+            h,
+            sub,
+            &mut y,
+            &mut dy,
+            |m, k, y, f| record(2 * p + k, y, f, m.last_mesh_forces()),
         );
-        direct.push(g_d * (gx * nx + gy * ny));
-        for (d, &j) in comp_data.iter_mut().zip(&comps) {
-            d.push(qd[j]);
+        if p % 2048 == 0 {
+            progress(p as f64 / intervals as f64);
         }
     }
     progress(1.0);
-    let recorded = direct.len();
+    let recorded = n_out;
+    // cos θc and sin θc at t_j = (n_warm + j + 1)/fs (reused by the window below), by angle
+    // addition θ + Ωc/fs from an exact value every 64 samples (rounding stays below 1e-14),
+    // and the carrier-frame vector rotated into the housing frame along the sensor direction.
+    let (sd, cd) = (omega_c * dt_out).sin_cos();
+    let mut carrier_cs: Vec<(f64, f64)> = Vec::with_capacity(n_out);
+    let (mut cs, mut sn) = (1.0, 0.0);
+    for (j, (d, &(px, py))) in direct.iter_mut().zip(&carrier_frame).enumerate() {
+        (cs, sn) = if j % 64 == 0 {
+            let (s, c) = (omega_c * (n_warm + j + 1) as f64 * dt_out).sin_cos();
+            (c, s)
+        } else {
+            (cs * cd - sn * sd, sn * cd + cs * sd)
+        };
+        carrier_cs.push((cs, sn));
+        let (gx, gy) = (cs * px - sn * py, sn * px + cs * py);
+        *d = g_d * (gx * nx + gy * ny);
+    }
+    let force_sum: Vec<f64> = mesh_force.iter().map(|v| v.iter().sum()).collect();
     let mean_mesh_force_n: Vec<f64> = force_sum.iter().map(|f| f / recorded as f64).collect();
     // Planet-pass path: windowed dynamic ring-mesh forces.
     // w(θc + ψk − θs) with cos(θc + a) = cos θc cos a − sin θc sin a, a = ψk − θs.
@@ -905,29 +921,39 @@ fn simulate_pair(
         mesh_damping_ratio: 0.05,
         bearing_damping_ratio: 0.02,
     })?;
+    // As the planetary stage: one RK4 interval H = 2/fs per pair of recorded samples (the
+    // midpoint by dense output), H/sub ≤ max_omega_h/ω_max.
     let dt_out = 1.0 / cfg.fs;
-    let sub = ((dt_out * model.omega_max() / cfg.max_omega_h).ceil() as usize).max(1);
-    let h = dt_out / sub as f64;
+    let big_h = 2.0 * dt_out;
+    let sub = ((big_h * model.omega_max() / cfg.max_omega_h).ceil() as usize).max(1);
+    let h = big_h / sub as f64;
     let mut y = model.static_equilibrium();
     let mut rk = Rk4::new(8);
-    let mut out = Vec::with_capacity(recorded);
-    let mut force = Vec::with_capacity(if record_mesh { recorded } else { 0 });
+    let mut out = vec![0.0; recorded];
+    let mut force = vec![0.0; if record_mesh { recorded } else { 0 }];
     let mut dy = [0.0; 8];
-    let mut t = 0.0;
-    for i in 0..n_warm + recorded {
-        for _ in 0..sub {
-            rk.step(&mut model, t, h, &mut y);
-            t += h;
-        }
-        t = (i + 1) as f64 * dt_out;
-        if i >= n_warm {
-            out.push(model.housing_force(&y) / housing_mass);
-            if record_mesh {
-                // The mesh force at the sample state (rhs has no side effect on the state).
-                model.rhs(t, &y, &mut dy);
-                force.push(model.last_mesh_force());
-            }
-        }
+    let total = n_warm + recorded;
+    model.rhs(0.0, &y, &mut dy);
+    for p in 0..total.div_ceil(2) {
+        rk.interval_with_midpoint(
+            &mut model,
+            p as f64 * big_h,
+            h,
+            sub,
+            &mut y,
+            &mut dy,
+            |m, k, y, _| {
+                let i = 2 * p + k;
+                if i < n_warm || i >= total {
+                    return;
+                }
+                out[i - n_warm] = m.housing_force(y) / housing_mass;
+                if record_mesh {
+                    // The rhs was just evaluated at this state.
+                    force[i - n_warm] = m.last_mesh_force();
+                }
+            },
+        );
     }
     // Only the dynamic part reaches the accelerometer.
     let mean = out.iter().sum::<f64>() / out.len().max(1) as f64;
