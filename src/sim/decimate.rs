@@ -37,7 +37,7 @@ pub fn taps() -> Vec<f64> {
             // ~1e-16·m instead of 0)
             let s = if m == 0.0 {
                 0.5
-            } else if (k + HALF) % 2 == 0 {
+            } else if (k + HALF).is_multiple_of(2) {
                 0.0
             } else {
                 (std::f64::consts::PI * 0.5 * m).sin() / (std::f64::consts::PI * m)
@@ -121,7 +121,7 @@ mod tests {
         }
         // Half-band: every tap at an even offset from the centre but the centre is 0.
         for (k, v) in h.iter().enumerate() {
-            if k != HALF && (k + HALF) % 2 == 0 {
+            if k != HALF && (k + HALF).is_multiple_of(2) {
                 assert_eq!(*v, 0.0, "tap {k}");
             } else {
                 assert!(*v != 0.0, "tap {k}");

@@ -758,7 +758,7 @@ fn simulate_sampled(
             &mut dy,
             |m, k, y, f| record(2 * p + k, y, f, m.last_mesh_forces()),
         );
-        if p % 2048 == 0 {
+        if p.is_multiple_of(2048) {
             progress(p as f64 / intervals as f64);
         }
     }
@@ -771,7 +771,7 @@ fn simulate_sampled(
     let mut carrier_cs: Vec<(f64, f64)> = Vec::with_capacity(n_out);
     let (mut cs, mut sn) = (1.0, 0.0);
     for (j, (d, &(px, py))) in direct.iter_mut().zip(&carrier_frame).enumerate() {
-        (cs, sn) = if j % 64 == 0 {
+        (cs, sn) = if j.is_multiple_of(64) {
             let (s, c) = (omega_c * (n_warm + j + 1) as f64 * dt_out).sin_cos();
             (c, s)
         } else {

@@ -138,7 +138,7 @@ impl Rk4 {
         let middle = sub / 2; // the step holding the midpoint (odd sub) or ending at it (even)
         for j in 0..sub {
             let tj = t + j as f64 * h;
-            let interpolate = sub % 2 == 1 && j == middle;
+            let interpolate = !sub.is_multiple_of(2) && j == middle;
             if interpolate {
                 self.y0.copy_from_slice(y);
             }
@@ -161,7 +161,7 @@ impl Rk4 {
                 }
                 sys.rhs(tj + 0.5 * h, &self.tmp, &mut self.k2);
                 report(sys, 0, &self.tmp, &self.k2);
-            } else if sub % 2 == 0 && j + 1 == middle {
+            } else if sub.is_multiple_of(2) && j + 1 == middle {
                 report(sys, 0, y, dy);
             }
             if last && !interpolate {
