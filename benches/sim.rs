@@ -1,11 +1,31 @@
 //! Simulator benchmark (issue 3): the 18-DOF xiao2020 planetary model, 1 s of physical time
 //! at 51.2 kHz output, including the mesh-stiffness tables and the sensor model.
 //!
-//! * `default_step`: the step chosen by the simulator (ω_max·h ≤ 2, here h = 1/51 200 s);
+//! * `default_step`: the step chosen by the simulator (ω_max·h ≤ 2, here h = 1/51 200 s, one
+//!   step per output sample; the 2·fs sample in between by dense output);
 //! * `step_1_204800`: h = 1/204 800 s, the step of the numpy fixed-step RK4 reference
 //!   `tools/bench_numpy_rk4.py` (same DOF count, same step, same 1 s).
 //!
 //! Real-time factor = 1 s / measured time.
+//!
+//! Measured 2026-12-13 14:55–14:56 UTC, `cargo bench --bench sim -- --sample-size 10`, on a
+//! 2-core machine shared with another build (`uptime` load average 4.1–4.9, so absolute
+//! figures are ≈ 2–3× a quiet machine's), alternating the binary before dense output (every
+//! 2·fs sample an RK4 step end, h = 1/102 400 s) and after (one step per output period,
+//! h = 1/51 200 s, the in-between sample by dense output; two-slot stiffness cache;
+//! half-band decimation):
+//!
+//! | run | before | after |
+//! |---|---|---|
+//! | `default_step`, 1st pair | 209 ms | 130 ms |
+//! | `default_step`, 2nd pair | 263 ms | 183 ms |
+//! | `step_1_204800`, 1st pair | 370 ms | 442 ms |
+//! | `step_1_204800`, 2nd pair | 414 ms | 455 ms |
+//!
+//! `default_step` after/before ≈ 0.62–0.70 (four earlier pairs the same day: 0.55–0.65);
+//! on the quiet machine `default_step` measured ≈ 87 ms before, so ≈ 55 ms after is
+//! expected — above the ≤ 50 ms (20× real time) target. The slower `step_1_204800` (same step
+//! and rhs count before and after) is not explained yet.
 use criterion::{criterion_group, criterion_main, Criterion};
 use gearscope::gearbox::preset;
 use gearscope::sim::{simulate, SimulationConfig};
