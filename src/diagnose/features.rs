@@ -28,7 +28,8 @@ use crate::{Error, Result, Signal};
 /// one-record ensemble), `fm0` and `energy_ratio` of the TSA (definitions in
 /// [`crate::indicators`]). `sideband_log10_p` is log₁₀ of the Fisher-combined p-value of the
 /// sidebands l·fm ± n·f_fault, l = 1…3, n = 1…6 ([`crate::sideband::sideband_families`]);
-/// 0 when the family could not be searched.
+/// 0 when the family could not be searched, and for a planetary ring, whose fault rate is the
+/// planet-pass rate of every healthy set (likewise `fault_lines_log10_p`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MemberFeatures {
     /// Display name of the member (`sun`, `stage2.pinion`, …).
@@ -192,8 +193,13 @@ pub fn features_of_angle_signal_with(
                 (k - m.fault_order).abs() > 1e-9 * k && (k - m.period_order).abs() > 1e-9 * k
             })
             .collect();
-        f.fault_lines_log10_p =
-            harmonic_family_log10_p(&spectrum, m.fault_order, m.modulation_order, 8, &others);
+        // A ring's fault lines k·N·fc are the planet-pass lattice every healthy planetary set
+        // has (McFadden & Smith 1985; oracles.md B3): no evidence there.
+        f.fault_lines_log10_p = if m.member == "ring" {
+            0.0
+        } else {
+            harmonic_family_log10_p(&spectrum, m.fault_order, m.modulation_order, 8, &others)
+        };
         out.push(f);
     }
     let mut stages: Vec<StageFeatures> = Vec::new();
@@ -279,7 +285,19 @@ fn member_features(
         speed_tol_rel: 0.002,
         ..SidebandParams::default()
     };
-    let (p, lines) = match sideband_families(spectrum, m.mesh_order, &[fam], None, &params) {
+    // A ring's fault rate N·fc is the planet-pass rate: its sidebands about the mesh
+    // harmonics are lines every healthy planetary set has (McFadden & Smith 1985;
+    // oracles.md B3), no fault evidence (likewise its fault lines, see
+    // `features_of_angle_signal_with`).
+    let searched = if m.member == "ring" {
+        Err(Error::invalid(
+            "member",
+            "ring sidebands are the healthy lattice",
+        ))
+    } else {
+        sideband_families(spectrum, m.mesh_order, &[fam], None, &params)
+    };
+    let (p, lines) = match searched {
         Ok(r) => {
             let mut lp = 0.0f64;
             let mut n = 0;

@@ -102,7 +102,7 @@ pub use pipeline::{
     baseline_reference, diagnose_with, median_features, segment_features, setup, Setup, Speed,
 };
 pub use reference::{
-    member_value, stage_value, Reference, Stat, MEMBER_FEATURES, MIN_SD, SELF_REFERENCED,
+    member_value, role, stage_value, Reference, Stat, MEMBER_FEATURES, MIN_SD, SELF_REFERENCED,
     STAGE_FEATURES,
 };
 pub use sidecar::{self_description, SelfDescription};

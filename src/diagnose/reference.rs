@@ -168,15 +168,14 @@ pub struct Reference {
 }
 
 impl Reference {
-    /// Statistics of `feature` for `owner` (a member label or `stage<k>`), if any.
+    /// Statistics of `feature` for `owner` (a member label or `stage<k>`), if any: the
+    /// owner's own key, else its role's (`sun`, `planet`, `ring`, `pinion`, `gear`; see
+    /// [`role`]), else the generic one.
     pub fn get(&self, owner: &str, feature: &str) -> Option<&Stat> {
-        let specific = format!("{owner}/{feature}");
-        let generic = format!("*/{feature}");
-        self.stats
-            .iter()
-            .find(|(k, _)| *k == specific)
-            .or_else(|| self.stats.iter().find(|(k, _)| *k == generic))
-            .map(|(_, s)| s)
+        let find = |key: String| self.stats.iter().find(|(k, _)| *k == key).map(|(_, s)| s);
+        find(format!("{owner}/{feature}"))
+            .or_else(|| find(format!("{}/{feature}", role(owner))))
+            .or_else(|| find(format!("*/{feature}")))
     }
 
     /// This reference without the statistics of `features` (those features are then not
@@ -237,10 +236,34 @@ impl Reference {
         }
     }
 
-    /// A geometry-independent reference pooling every member's and stage's features of
-    /// healthy records (the simulator calibration).
+    /// A geometry-independent reference pooling the features of healthy records (the
+    /// simulator calibration): per member **role** (`sun/fm4`, `ring/sideband`, …; [`role`])
+    /// and, as a fallback for a role the records do not hold, over every member (`*/fm4`);
+    /// stage features over every stage.
+    ///
+    /// Why per role: the members of a planetary stage are averaged over very different
+    /// periods and see different healthy structure — the ring's averaging period is the
+    /// carrier's, so its TSA keeps the planet-pass modulation that every healthy set has,
+    /// while the sun's and planets' averages smear it into the revolution-to-revolution
+    /// scatter. Pooled together, their healthy spreads add and hide a fault in either.
     pub fn pooled(source: impl Into<String>, records: &[Features]) -> Reference {
         let mut stats = Vec::new();
+        let mut roles: Vec<&str> = records
+            .iter()
+            .flat_map(|r| r.members.iter().map(|m| role(&m.member)))
+            .collect();
+        roles.sort_unstable();
+        roles.dedup();
+        for name in MEMBER_FEATURES {
+            for &rl in &roles {
+                let v: Vec<f64> = records
+                    .iter()
+                    .flat_map(|r| r.members.iter().filter(move |m| role(&m.member) == rl))
+                    .map(|f| member_value(f, name))
+                    .collect();
+                stats.push((format!("{rl}/{name}"), Stat::of(&v)));
+            }
+        }
         for name in MEMBER_FEATURES {
             let v: Vec<f64> = records
                 .iter()
@@ -261,6 +284,18 @@ impl Reference {
             unjudged: Vec::new(),
         }
     }
+}
+
+/// The role of a member label: the part after the stage prefix (`stage2.pinion` → `pinion`,
+/// `sun` → `sun`).
+///
+/// ```
+/// use gearscope::diagnose::role;
+/// assert_eq!(role("stage2.pinion"), "pinion");
+/// assert_eq!(role("sun"), "sun");
+/// ```
+pub fn role(member: &str) -> &str {
+    member.rsplit('.').next().unwrap_or(member)
 }
 
 #[cfg(test)]
