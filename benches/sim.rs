@@ -26,6 +26,15 @@
 //! on the quiet machine `default_step` measured ≈ 87 ms before, so ≈ 55 ms after is
 //! expected — above the ≤ 50 ms (20× real time) target. The slower `step_1_204800` (same step
 //! and rhs count before and after) is not explained yet.
+//!
+//! After the merge, with the other sessions' builds stopped (load average 0.5–1.3;
+//! 15:08 and 15:16 UTC): `default_step` 68.9 ms [61.5, 79.5] and 72.4 ms [63.3, 76.9], i.e.
+//! **13.8–14.5× real time** (issue 3's target ≥ 20×, met at 35.97 ms before the simulator
+//! recorded at 2·fs); `step_1_204800` 164 and 208 ms. The profile (perf, `default_step`): rhs
+//! 39 %, stiffness sampling 9.5 %, bearing product 8.8 %, the RK4 interval 7.7 %, memmove
+//! 6.8 %. Per output sample the integration now costs 5 rhs (4 for the step, 1 at the dense-
+//! output midpoint) against 4 before the anti-aliasing; that accounts for ≈ 45 ms of the
+//! ≈ 70, and the remaining per-rhs slowdown (also in `step_1_204800`) is not found yet.
 use criterion::{criterion_group, criterion_main, Criterion};
 use gearscope::gearbox::preset;
 use gearscope::sim::{simulate, SimulationConfig};

@@ -22,7 +22,7 @@ pub const MAX_SAMPLES: usize = 1 << 18;
 
 /// Bearing findings of `signal` for the bearings of `kin` (none when it has no bearings or
 /// the record is too short for a 1-level kurtogram, N < 2⁸), from its first
-/// [`MAX_SAMPLES`] samples.
+/// `MAX_SAMPLES` (2¹⁸) samples.
 ///
 /// # Errors
 /// Errors of the envelope and evidence functions (e.g. NaN samples).

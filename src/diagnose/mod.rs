@@ -19,7 +19,8 @@
 //!    machine, each split into segments), per-member statistics of the baseline; the record
 //!    is then analysed in segments of the same length (same number of averaged revolutions)
 //!    and the feature-wise median compared. Without a baseline, the simulator
-//!    [`calibration`] (healthy cases across geometries, speeds, loads and SNR).
+//!    [`calibration`] (healthy cases across geometries, speeds, loads and SNR), with statistics
+//!    per member role (sun, planet, ring, pinion, gear; see [`Reference::pooled`]).
 //! 4. **Decision** ([`decide`]): one-sided prediction-interval p-values against the
 //!    reference, Bonferroni within the local-fault and the wear groups, family-wise level
 //!    [`ALPHA`] = 0.01.

@@ -152,7 +152,7 @@ pub fn setup(
 /// (constant-speed and blind setups are re-derived on the segment; a tach angle is shared).
 ///
 /// # Errors
-/// Those of [`compute_features`].
+/// Those of [`super::compute_features`].
 pub fn segment_features(
     planner: &mut Planner,
     signal: &Signal,
@@ -286,7 +286,7 @@ pub const BLIND_UNJUDGED: [&str; 6] = [
 ];
 
 /// Diagnoses `signal` with `setup` against `reference`. In blind mode without a baseline
-/// (`segment_samples` = `None`) the [`BLIND_UNJUDGED`] features are not judged. With `segment_samples` (a baseline
+/// (`segment_samples` = `None`) the `BLIND_UNJUDGED` features are not judged. With `segment_samples` (a baseline
 /// reference built from segments of that length), the record is analysed in segments of the
 /// same length and the feature-wise median is compared, so that record and reference average
 /// the same number of revolutions.

@@ -153,8 +153,9 @@ pub fn stage_value(f: &super::StageFeatures, name: &str) -> f64 {
 /// Healthy reference: per feature (and, for a baseline, per member or stage) statistics.
 ///
 /// `key` is `"<member>/<feature>"` or `"stage<k>/<feature>"` for a machine baseline, and
-/// `"*/<feature>"` for the geometry-independent simulator calibration; lookups try the
-/// specific key first, then the generic one.
+/// `"<role>/<feature>"` (and `"*/<feature>"` as a fallback) for the geometry-independent
+/// simulator calibration ([`role`]); lookups try the specific key first, then the role's, then
+/// the generic one.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 pub struct Reference {
     /// Where the statistics come from (`baseline: files…` or `calibration vN`).

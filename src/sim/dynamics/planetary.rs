@@ -97,7 +97,7 @@ impl StiffnessCurve {
     }
 }
 
-/// A periodic modulation of one mesh (misalignment, DIGEST §3; see [`crate::sim::simulate`]).
+/// A periodic modulation of one mesh (misalignment, DIGEST §3; see [`crate::sim::simulate()`]).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct MeshModulation {
     /// Face load factor K_Hβ = 1 + (mismatch / 2δ̄) (≤ 2), else √(2·mismatch/δ̄), from a face
