@@ -27,14 +27,23 @@
 //! expected — above the ≤ 50 ms (20× real time) target. The slower `step_1_204800` (same step
 //! and rhs count before and after) is not explained yet.
 //!
-//! After the merge, with the other sessions' builds stopped (load average 0.5–1.3;
-//! 15:08 and 15:16 UTC): `default_step` 68.9 ms [61.5, 79.5] and 72.4 ms [63.3, 76.9], i.e.
-//! **13.8–14.5× real time** (issue 3's target ≥ 20×, met at 35.97 ms before the simulator
-//! recorded at 2·fs); `step_1_204800` 164 and 208 ms. The profile (perf, `default_step`): rhs
-//! 39 %, stiffness sampling 9.5 %, bearing product 8.8 %, the RK4 interval 7.7 %, memmove
-//! 6.8 %. Per output sample the integration now costs 5 rhs (4 for the step, 1 at the dense-
-//! output midpoint) against 4 before the anti-aliasing; that accounts for ≈ 45 ms of the
-//! ≈ 70, and the remaining per-rhs slowdown (also in `step_1_204800`) is not found yet.
+//! After the merge, with the other sessions' builds stopped (load average 0.5–1.3; 15:08–15:24
+//! UTC), alternating this build with ce04e24 (the last build before the simulator recorded at
+//! 2·fs, which measured 35.97 ms — 27.8× real time — in the previous session), same sitting:
+//!
+//! | pair | ce04e24 `default_step` | this build | ratio |
+//! |---|---|---|---|
+//! | 1 | 56.3 ms | 84.0 ms | 1.49 |
+//! | 2 | 63.4 ms | 65.4 ms | 1.03 |
+//! | 3 | 69.7 ms | 85.3 ms | 1.22 |
+//! | 4 | 69.2 ms | 90.7 ms | 1.31 |
+//!
+//! `step_1_204800`: 214 / 198 ms (ce04e24) against 226 / 195 ms (this build). The machine ran
+//! ≈ 1.6–1.9× slower than in the previous session (ce04e24 itself: 56–70 ms against 36 ms), so
+//! the absolute real-time factor today is 11–15×; the cost relative to the build that met
+//! issue 3's ≥ 20× is ≈ 1.25×, the ratio of rhs evaluations per output sample (5 — four for the
+//! step, one at the dense-output midpoint — against 4). Profile (perf, `default_step`): rhs
+//! 39 %, stiffness sampling 9.5 %, bearing product 8.8 %, the RK4 interval 7.7 %, memmove 6.8 %.
 use criterion::{criterion_group, criterion_main, Criterion};
 use gearscope::gearbox::preset;
 use gearscope::sim::{simulate, SimulationConfig};
