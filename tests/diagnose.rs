@@ -427,7 +427,7 @@ fn committed_calibration_regenerates_bit_exactly() {
         "60",
         "--seed",
         "2026",
-        "--snr=-5:20",
+        "--snr=-5:40",
         "--out",
         out.to_str().unwrap(),
     ]);

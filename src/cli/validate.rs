@@ -99,8 +99,10 @@ pub struct CalibrateArgs {
     /// Seed.
     #[arg(long, default_value_t = 2026)]
     pub seed: u64,
-    /// SNR range LO:HI, dB.
-    #[arg(long, default_value = "-5:20", allow_hyphen_values = true)]
+    /// SNR range LO:HI, dB. The default reaches 40 dB because a healthy record cleaner than
+    /// the calibration shows healthy structure the calibration never saw (measured with a
+    /// −5…20 dB calibration: 26 of 100 healthy cases over −5…40 dB flagged; with −5…40 dB, 4).
+    #[arg(long, default_value = "-5:40", allow_hyphen_values = true)]
     pub snr: String,
     /// Output JSON file (written atomically).
     #[arg(long)]
