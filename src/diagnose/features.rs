@@ -289,16 +289,10 @@ fn member_features(
     // harmonics are lines every healthy planetary set has (McFadden & Smith 1985;
     // oracles.md B3), no fault evidence (likewise its fault lines, see
     // `features_of_angle_signal_with`).
-    let searched = if m.member == "ring" {
-        Err(Error::invalid(
-            "member",
-            "ring sidebands are the healthy lattice",
-        ))
-    } else {
-        sideband_families(spectrum, m.mesh_order, &[fam], None, &params)
-    };
+    let searched = (m.member != "ring")
+        .then(|| sideband_families(spectrum, m.mesh_order, &[fam], None, &params));
     let (p, lines) = match searched {
-        Ok(r) => {
+        Some(Ok(r)) => {
             let mut lp = 0.0f64;
             let mut n = 0;
             // Fisher-combine over harmonics: the minimum p over l with Bonferroni.
@@ -310,7 +304,7 @@ fn member_features(
             }
             (lp.max(-300.0), n)
         }
-        Err(_) => (0.0, 0),
+        _ => (0.0, 0),
     };
     Ok(MemberFeatures {
         member: m.label(stages),
