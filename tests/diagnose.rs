@@ -157,32 +157,50 @@ fn pooled_calibration_keeps_each_role_apart() {
 #[test]
 fn decision_rule_flags_only_beyond_the_bonferroni_level() {
     let r = reference();
-    // Everything at its reference: healthy; the strongest p is ½, times 12 local tests → 1.
+    // Local tests: 2 members × 5 (fm4, na4, m6a, sideband, fault_lines); wear tests: 2 members
+    // × 3 (energy_ratio, fm0, sync_excess) + 1 stage × 3 (harmonic, floor, subharmonic).
+    let (n_local, n_wear) = (10.0, 9.0);
+    // Everything at its reference: healthy; the strongest p is ½, times 10 local tests → 1.
     let d = decide(&features(3.0, 1.0), &r);
     assert_eq!(d.label, "healthy");
     assert!((d.confidence - 1.0).abs() < 1e-12);
     // Planet FM4 at ln-distance 0.5 = 5 sd: P(Z > 5) = 2.87e-7 (normal tables; dof 9999);
-    // Bonferroni over 2 members × 6 features: 3.4e-6 < 0.01 → cracked, member planet.
+    // Bonferroni over the local tests: 2.9e-6 < 0.01 → cracked, member planet.
     let d = decide(&features(3.0 * 0.5f64.exp(), 1.0), &r);
     assert_eq!((d.label.as_str(), d.member.as_str()), ("cracked", "planet"));
     assert!(
-        (d.local_p / (12.0 * 2.87e-7) - 1.0).abs() < 0.05,
+        (d.local_p / (n_local * 2.87e-7) - 1.0).abs() < 0.05,
         "{}",
         d.local_p
     );
-    // 2.5 sd: P = 6.2e-3, × 12 = 0.075 > 0.01 → not flagged.
+    // 2.5 sd: P = 6.2e-3, × 10 = 0.062 > 0.01 → not flagged.
     assert_eq!(
         decide(&features(3.0 * 0.25f64.exp(), 1.0), &r).label,
         "healthy"
     );
-    // Harmonic ratio up by 5 sd with no local evidence → worn; 3 wear tests.
+    // Harmonic ratio up by 5 sd with no local evidence → worn.
     let d = decide(&features(3.0, 0.5f64.exp()), &r);
     assert_eq!(d.label, "worn");
     assert!(
-        (d.wear_p / (3.0 * 2.87e-7) - 1.0).abs() < 0.05,
+        (d.wear_p / (n_wear * 2.87e-7) - 1.0).abs() < 0.05,
         "{}",
         d.wear_p
     );
+    // The sun's energy ratio up by 5 sd → worn, and the member is the sun (its own wear
+    // feature names it).
+    let mut f = features(3.0, 1.0);
+    f.members[0].energy_ratio *= 0.5f64.exp();
+    let d = decide(&f, &r);
+    assert_eq!((d.label.as_str(), d.member.as_str()), ("worn", "sun"));
+    assert!(
+        (d.wear_p / (n_wear * 2.87e-7) - 1.0).abs() < 0.05,
+        "{}",
+        d.wear_p
+    );
+    // ... at 2.5 sd: 6.2e-3 × 9 = 0.056 → healthy.
+    let mut f = features(3.0, 1.0);
+    f.members[0].energy_ratio *= 0.25f64.exp();
+    assert_eq!(decide(&f, &r).label, "healthy");
     // Local evidence takes precedence over wear.
     assert_eq!(
         decide(&features(3.0 * 0.5f64.exp(), 0.5f64.exp()), &r).label,

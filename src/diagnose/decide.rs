@@ -4,7 +4,8 @@ use serde::Serialize;
 
 use super::features::Features;
 use super::reference::{
-    member_value, stage_value, Reference, MEMBER_FEATURES, SELF_REFERENCED, STAGE_FEATURES,
+    member_points_to, member_value, stage_value, Reference, MEMBER_FEATURES, MEMBER_WEAR_FEATURES,
+    SELF_REFERENCED, STAGE_FEATURES,
 };
 
 /// One piece of evidence: a feature of a member or stage against its healthy reference.
@@ -96,7 +97,8 @@ fn natural(feature: &str, transformed: f64) -> f64 {
 ///   the strongest evidence is).
 pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
     let mut ev: Vec<Evidence> = Vec::new();
-    let n_local = (features.members.len() * MEMBER_FEATURES.len()).max(1) as f64;
+    let n_members = features.members.len();
+    let n_local = (n_members * (MEMBER_FEATURES.len() - MEMBER_WEAR_FEATURES.len())).max(1) as f64;
     // Self-referenced features count only where a baseline judges them.
     let judged_self = SELF_REFERENCED
         .iter()
@@ -107,7 +109,9 @@ pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
                 .is_some_and(|s| reference.get(&format!("stage{}", s.stage + 1), n).is_some())
         })
         .count();
-    let n_wear = (features.stages.len() * (STAGE_FEATURES.len() + judged_self)).max(1) as f64;
+    let n_wear = (features.stages.len() * (STAGE_FEATURES.len() + judged_self)
+        + n_members * MEMBER_WEAR_FEATURES.len())
+    .max(1) as f64;
     let push = |ev: &mut Vec<Evidence>, owner: &str, name: &str, x: f64, m: f64, to: &str| {
         let Some(s) = reference.get(owner, name) else {
             return;
@@ -129,14 +133,9 @@ pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
     };
     for f in &features.members {
         for name in MEMBER_FEATURES {
-            push(
-                &mut ev,
-                &f.member,
-                name,
-                member_value(f, name),
-                n_local,
-                "local fault",
-            );
+            let to = member_points_to(name);
+            let m = if to == "wear" { n_wear } else { n_local };
+            push(&mut ev, &f.member, name, member_value(f, name), m, to);
         }
     }
     for s in &features.stages {
@@ -180,26 +179,26 @@ pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
     let (label, confidence, member) = if local_p < ALPHA {
         ("cracked", 1.0 - local_p, short_member(&local_owner))
     } else if wear_p < ALPHA {
-        let stage = wear_owner
-            .trim_start_matches("stage")
-            .parse::<usize>()
-            .unwrap_or(1)
-            - 1;
-        let member = features
-            .members
-            .iter()
-            .filter(|m| m.stage == stage)
-            .min_by(|a, b| {
-                let t = |m: &super::MemberFeatures| {
-                    reference
-                        .get(&m.member, "fm4")
-                        .map(|s| s.t(member_value(m, "fm4")))
-                        .unwrap_or(0.0)
-                };
-                t(a).total_cmp(&t(b))
-            })
-            .map(|m| short_member(&m.member))
-            .unwrap_or_default();
+        // A member's own wear feature names it; a stage feature names the stage's member
+        // whose FM4 is lowest relative to its reference (wear smooths, it adds no impulses).
+        let member = match wear_owner.strip_prefix("stage").map(str::parse::<usize>) {
+            Some(Ok(k)) => features
+                .members
+                .iter()
+                .filter(|m| m.stage + 1 == k)
+                .min_by(|a, b| {
+                    let t = |m: &super::MemberFeatures| {
+                        reference
+                            .get(&m.member, "fm4")
+                            .map(|s| s.t(member_value(m, "fm4")))
+                            .unwrap_or(0.0)
+                    };
+                    t(a).total_cmp(&t(b))
+                })
+                .map(|m| short_member(&m.member))
+                .unwrap_or_default(),
+            _ => short_member(&wear_owner),
+        };
         ("worn", 1.0 - wear_p, member)
     } else {
         (

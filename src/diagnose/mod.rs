@@ -103,8 +103,8 @@ pub use pipeline::{
     baseline_reference, diagnose_with, median_features, segment_features, setup, Setup, Speed,
 };
 pub use reference::{
-    member_value, role, stage_value, Reference, Stat, MEMBER_FEATURES, MIN_SD, SELF_REFERENCED,
-    STAGE_FEATURES,
+    member_points_to, member_value, role, stage_value, Reference, Stat, MEMBER_FEATURES,
+    MEMBER_WEAR_FEATURES, MIN_SD, SELF_REFERENCED, STAGE_FEATURES,
 };
 pub use sidecar::{self_description, SelfDescription};
 pub use validate::{roc_auc, validate, CaseResult, SnrBand, ValidationReport, LABELS};

@@ -84,20 +84,47 @@ impl Stat {
 /// | `fm4` | member TSA difference signal | ln | local fault (impulsiveness) |
 /// | `na4` | member TSA residual kurtosis | ln | local fault |
 /// | `m6a` | member TSA difference signal | ln | local fault |
-/// | `sync_excess` | member TSA difference-signal power / noise power left by averaging | ln | local fault (periodic, non-mesh) |
 /// | `sideband` | fault-rate sidebands l·fm ± n·f_fault | probit −Φ⁻¹(p) | local fault |
 /// | `fault_lines` | fault lines k·f_fault ± j·fc | probit −Φ⁻¹(p) | local fault |
+/// | `energy_ratio` | member TSA RMS(difference)/RMS(regular meshing) | ln | wear (profile change) |
+/// | `fm0` | member TSA peak-to-peak / Σ mesh-harmonic amplitudes | ln | wear (profile change) |
+/// | `sync_excess` | member TSA difference-signal power / noise power left by averaging | ln | wear (profile change) |
 /// | `harmonic_ratio` | stage (A₂ + A₃)/A₁ | ln | wear (profile change) |
 /// | `floor_ratio` | stage floor about fm / A₁ | ln | wear (broadened sidebands, raised floor) |
 /// | `subharmonic` | stage fm/2, fm/3 line / floor | ln | wear (backlash growth, DIGEST §2) |
-pub const MEMBER_FEATURES: [&str; 6] = [
+///
+/// Why `energy_ratio`, `fm0` and `sync_excess` point to wear: all three grow with
+/// synchronous content outside the regular meshing components, which is what a changed
+/// profile on every tooth makes (Swansson 1980: the energy ratio as the heavy-uniform-wear
+/// indicator; Stewart 1977: FM0 for major changes of the meshing pattern). A local fault adds
+/// such content too, but concentrated in angle, so it also raises the impulsiveness features,
+/// and a local verdict takes precedence ([`super::decide`]). Measured on 300 simulated cases
+/// at 40 dB (seed 21): AUC worn sun vs healthy 0.78 (ER), 0.76 (FM0), 0.69 (sync excess);
+/// cracked sun vs healthy 0.56, 0.49, 0.52 — they separate wear, not cracks.
+pub const MEMBER_FEATURES: [&str; 8] = [
     "fm4",
     "na4",
     "m6a",
-    "sync_excess",
     "sideband",
     "fault_lines",
+    "energy_ratio",
+    "fm0",
+    "sync_excess",
 ];
+
+/// The member features that point to wear (the rest of [`MEMBER_FEATURES`] point to a local
+/// fault).
+pub const MEMBER_WEAR_FEATURES: [&str; 3] = ["energy_ratio", "fm0", "sync_excess"];
+
+/// What member feature `name` points to: `"wear"` or `"local fault"`.
+pub fn member_points_to(name: &str) -> &'static str {
+    if MEMBER_WEAR_FEATURES.contains(&name) {
+        "wear"
+    } else {
+        "local fault"
+    }
+}
+
 /// Stage features (see [`MEMBER_FEATURES`]).
 pub const STAGE_FEATURES: [&str; 3] = ["harmonic_ratio", "floor_ratio", "subharmonic"];
 
@@ -115,6 +142,8 @@ pub fn member_value(f: &super::MemberFeatures, name: &str) -> f64 {
         "na4" => ln(f.na4),
         "m6a" => ln(f.m6a),
         "sync_excess" => ln(f.sync_excess),
+        "energy_ratio" => ln(f.energy_ratio),
+        "fm0" => ln(f.fm0),
         "sideband" => probit_of_log10_p(f.sideband_log10_p),
         "fault_lines" => probit_of_log10_p(f.fault_lines_log10_p),
         _ => f64::NAN,
