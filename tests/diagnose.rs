@@ -91,6 +91,7 @@ fn features(fm4_planet: f64, harmonic_ratio: f64) -> Features {
             nonsync_log10_p: 0.0,
             nonsync_ratio: 1.0,
             nonsync_order: 100.0,
+            floor_colour: 0.03,
         }],
     }
 }
@@ -158,8 +159,9 @@ fn pooled_calibration_keeps_each_role_apart() {
 fn decision_rule_flags_only_beyond_the_bonferroni_level() {
     let r = reference();
     // Local tests: 2 members × 5 (fm4, na4, m6a, sideband, fault_lines); wear tests: 2 members
-    // × 3 (energy_ratio, fm0, sync_excess) + 1 stage × 3 (harmonic, floor, subharmonic).
-    let (n_local, n_wear) = (10.0, 9.0);
+    // × 3 (energy_ratio, fm0, sync_excess) + 1 stage × 4 (harmonic, floor, subharmonic,
+    // floor colour).
+    let (n_local, n_wear) = (10.0, 10.0);
     // Everything at its reference: healthy; the strongest p is ½, times 10 local tests → 1.
     let d = decide(&features(3.0, 1.0), &r);
     assert_eq!(d.label, "healthy");
@@ -197,7 +199,7 @@ fn decision_rule_flags_only_beyond_the_bonferroni_level() {
         "{}",
         d.wear_p
     );
-    // ... at 2.5 sd: 6.2e-3 × 9 = 0.056 → healthy.
+    // ... at 2.5 sd: 6.2e-3 × 10 = 0.062 → healthy.
     let mut f = features(3.0, 1.0);
     f.members[0].energy_ratio *= 0.25f64.exp();
     assert_eq!(decide(&f, &r).label, "healthy");

@@ -95,6 +95,8 @@ pub struct StageFeatures {
     pub nonsync_ratio: f64,
     /// Where that group is, orders of the input shaft.
     pub nonsync_order: f64,
+    /// Colour of the off-lattice floor ([`super::NonSync::colour`], decades).
+    pub floor_colour: f64,
 }
 
 /// All features of a recording.
@@ -230,6 +232,7 @@ pub fn features_of_angle_signal_with(
         s.nonsync_log10_p = ns.log10_p;
         s.nonsync_ratio = ns.ratio;
         s.nonsync_order = ns.at;
+        s.floor_colour = ns.colour;
     }
     Ok(Features {
         revolutions: x.revolutions(),
@@ -432,5 +435,6 @@ fn stage_features(spectrum: &Spectrum, stage: usize, fm: f64, spacing: f64) -> S
         nonsync_log10_p: 0.0,
         nonsync_ratio: f64::NAN,
         nonsync_order: f64::NAN,
+        floor_colour: f64::NAN,
     }
 }

@@ -57,6 +57,11 @@ pub struct NonSync {
     pub at: f64,
     /// Number of groups tested.
     pub groups: usize,
+    /// Colour of the off-lattice floor: standard deviation, over the groups, of log₁₀ of each
+    /// group's median power (decades). White noise leaves only the median's sampling scatter,
+    /// log₁₀e/(√M·ln 2) = 0.039 for M = 256 (tested); a floor shaped by the structure's
+    /// resonances — a mesh that loses contact and impacts excites them broadband — is larger.
+    pub colour: f64,
 }
 
 impl NonSync {
@@ -66,6 +71,7 @@ impl NonSync {
         ratio: f64::NAN,
         at: f64::NAN,
         groups: 0,
+        colour: f64::NAN,
     };
 }
 
@@ -153,6 +159,7 @@ pub fn nonsync_excess(
     let gamma = Gamma::new(k, k).expect("shape and rate > 0");
     let mut best = (f64::INFINITY, f64::NAN, f64::NAN);
     let mut pool_buf = Vec::with_capacity(POOL);
+    let mut group_logs: Vec<f64> = Vec::with_capacity(groups);
     for g in 0..groups {
         let (s, e) = (g * GROUP, (g + 1) * GROUP);
         let centre = (s + e) / 2;
@@ -165,6 +172,12 @@ pub fn nonsync_excess(
         let m = median(&mut pool_buf) / std::f64::consts::LN_2;
         if m.is_nan() || m <= 0.0 {
             continue;
+        }
+        pool_buf.clear();
+        pool_buf.extend(kept[s..e].iter().map(|x| x.1));
+        let gm = median(&mut pool_buf);
+        if gm > 0.0 {
+            group_logs.push(gm.log10());
         }
         let mean = kept[s..e].iter().map(|x| x.1).sum::<f64>() / GROUP as f64;
         let ratio = mean / m;
@@ -186,11 +199,19 @@ pub fn nonsync_excess(
     if !best.0.is_finite() {
         return NonSync::NONE;
     }
+    let colour = if group_logs.len() >= 2 {
+        let n = group_logs.len() as f64;
+        let mu = group_logs.iter().sum::<f64>() / n;
+        (group_logs.iter().map(|v| (v - mu).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+    } else {
+        f64::NAN
+    };
     NonSync {
         log10_p: ((2.0 * groups as f64).ln() + best.0).min(0.0) / std::f64::consts::LN_10,
         ratio: best.1,
         at: best.2,
         groups,
+        colour,
     }
 }
 
@@ -268,6 +289,35 @@ mod tests {
         }
         assert!(hits05 <= 19, "{hits05}/200 below 0.05");
         assert!(hits01 <= 6, "{hits01}/200 below 0.01");
+    }
+
+    /// Floor colour of white noise is the sampling scatter of a group median: the median of
+    /// M = 256 exponential powers has sd 1/√M about ln 2 (asymptotic variance 1/(4M f(m)²),
+    /// f(ln 2) = ½), so sd(log₁₀ median) = log₁₀e/(√M ln 2) = 0.0392. A floor tilted by a
+    /// first-order low-pass (x_k = 0.9·x_{k−1} + w_k: power ∝ 1/(1.81 − 1.8 cos ω), 19:1
+    /// over the band) is far above it.
+    #[test]
+    fn floor_colour_is_the_median_scatter_for_white_noise_and_large_for_a_shaped_floor() {
+        let expected = std::f64::consts::LOG10_E / (16.0 * std::f64::consts::LN_2);
+        let mut rng = Rng::new(17);
+        let mut sum = 0.0;
+        for _ in 0..20 {
+            let x: Vec<f64> = (0..1 << 16).map(|_| rng.normal()).collect();
+            let r = nonsync_excess(&spectrum_of(&x), &[0.0137], &[], 0.01, 0.45);
+            assert!(r.groups >= 20, "{r:?}");
+            sum += r.colour;
+        }
+        let mean = sum / 20.0;
+        assert!((mean / expected - 1.0).abs() < 0.15, "{mean} vs {expected}");
+        let mut prev = 0.0;
+        let y: Vec<f64> = (0..1 << 16)
+            .map(|_| {
+                prev = 0.9 * prev + rng.normal();
+                prev
+            })
+            .collect();
+        let r = nonsync_excess(&spectrum_of(&y), &[0.0137], &[], 0.01, 0.45);
+        assert!(r.colour > 5.0 * expected, "{r:?}");
     }
 
     /// A strong periodic signal on the lattice (lines 60–100 dB over the floor) is masked

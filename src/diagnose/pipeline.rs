@@ -265,6 +265,7 @@ pub fn median_features(parts: &[Features]) -> Features {
                 nonsync_log10_p: g(&|s| s.nonsync_log10_p),
                 nonsync_ratio: g(&|s| s.nonsync_ratio),
                 nonsync_order: g(&|s| s.nonsync_order),
+                floor_colour: g(&|s| s.floor_colour),
             }
         })
         .collect();
@@ -276,12 +277,13 @@ pub fn median_features(parts: &[Features]) -> Features {
 }
 
 /// Features not judged in blind mode without a baseline (see [`diagnose_with`]).
-pub const BLIND_UNJUDGED: [&str; 6] = [
+pub const BLIND_UNJUDGED: [&str; 7] = [
     "sideband",
     "fault_lines",
     "harmonic_ratio",
     "floor_ratio",
     "subharmonic",
+    "floor_colour",
     "nonsync",
 ];
 
@@ -324,7 +326,8 @@ pub fn diagnose_with(
             // structure depends on its transfer path, so only the self-normalised TSA
             // indicators are judged; the rest needs a baseline of the machine (a real
             // machine's other shafts put lines off a found shaft's lattice, so the
-            // non-synchronous excess is not judged either).
+            // non-synchronous excess is not judged either, nor the floor colour: a real
+            // floor is shaped by the structure even when healthy).
             let r = reference.without(&BLIND_UNJUDGED);
             decide(&f, &r)
         } else {

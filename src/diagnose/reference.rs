@@ -92,6 +92,16 @@ impl Stat {
 /// | `harmonic_ratio` | stage (A₂ + A₃)/A₁ | ln | wear (profile change) |
 /// | `floor_ratio` | stage floor about fm / A₁ | ln | wear (broadened sidebands, raised floor) |
 /// | `subharmonic` | stage fm/2, fm/3 line / floor | ln | wear (backlash growth, DIGEST §2) |
+/// | `floor_colour` | stage off-lattice floor: sd of log₁₀ group medians ([`super::NonSync::colour`]) | ln | wear (contact loss: impacts excite the structure broadband) |
+///
+/// Why `floor_colour` points to wear: a worn profile deeper than the mesh deflection loses
+/// contact and impacts; the impacts are not periodic in any shaft angle, and they excite the
+/// structure's resonances, so the floor between the healthy lines takes their shape, while
+/// sensor noise leaves it flat (0.039 decades of scatter). Measured on the calibration and
+/// validation draws (seeds 2026 and 1, 779 cases): healthy median 0.031–0.044 per geometry
+/// family (the helicopter, run parametrically unstable at some loads, up to 0.73); worn
+/// median 0.14 (xiao2020), 0.24 (random sets), 0.44 (helicopter), 0.024 (dds: its planetary
+/// stage is the slow output stage, its wear barely reaches the housing).
 ///
 /// Why `energy_ratio`, `fm0` and `sync_excess` point to wear: all three grow with
 /// synchronous content outside the regular meshing components, which is what a changed
@@ -126,7 +136,12 @@ pub fn member_points_to(name: &str) -> &'static str {
 }
 
 /// Stage features (see [`MEMBER_FEATURES`]).
-pub const STAGE_FEATURES: [&str; 3] = ["harmonic_ratio", "floor_ratio", "subharmonic"];
+pub const STAGE_FEATURES: [&str; 4] = [
+    "harmonic_ratio",
+    "floor_ratio",
+    "subharmonic",
+    "floor_colour",
+];
 
 /// Stage features that carry their own null distribution: `nonsync`, the non-synchronous
 /// excess ([`super::nonsync_excess`]; transformed as ln(1 − log₁₀ p)). A machine baseline holds their
@@ -172,6 +187,7 @@ pub fn stage_value(f: &super::StageFeatures, name: &str) -> f64 {
         "harmonic_ratio" => ln(f.harmonic_ratio),
         "floor_ratio" => ln(f.floor_ratio),
         "subharmonic" => ln(f.subharmonic_ratio),
+        "floor_colour" => ln(f.floor_colour),
         // ln(1 + −log₁₀ p): on a real machine every record is far in the tail (its other
         // shafts), so the probit would saturate; the log keeps the ordering.
         "nonsync" => (1.0 - f.nonsync_log10_p.min(0.0)).ln(),
