@@ -210,6 +210,64 @@ fn decision_rule_flags_only_beyond_the_bonferroni_level() {
     );
 }
 
+/// The load-step reference of the fault signature against theory: a gearbox whose response
+/// is linear in its load (xiao2020 at its design load keeps contact; its bearings are nearly
+/// linear about their preload) changes by 5 % of itself for a 5 % load step, 20·log₁₀ 0.05 =
+/// −26.02 dB; without a fault the twin is the record itself (−∞ dB).
+#[test]
+fn fault_signature_of_a_load_step_is_the_linear_response() {
+    use gearscope::diagnose::fault_signature;
+    use gearscope::sim::{Fault, SimulationConfig};
+    let mut cfg = SimulationConfig::new(gearscope::gearbox::preset("xiao2020").unwrap());
+    cfg.rpm = 1200.0;
+    cfg.duration_s = 0.5;
+    cfg.fs = 25_600.0;
+    cfg.snr_db = Some(0.0); // ignored: signatures are noise-free
+    let s = fault_signature(&cfg).unwrap();
+    assert_eq!(s.fault_db, f64::NEG_INFINITY);
+    assert!((s.load_db - 20.0 * 0.05f64.log10()).abs() < 1.0, "{s:?}");
+    cfg.faults = vec![Fault::Crack {
+        member: "sun".into(),
+        depth_m: 1.5e-3,
+        angle_rad: 60f64.to_radians(),
+        tooth: 0,
+    }];
+    let c = fault_signature(&cfg).unwrap();
+    assert!(c.fault_db.is_finite() && c.fault_db < 0.0, "{c:?}");
+    assert_eq!(c.load_db, s.load_db); // the same healthy runs
+}
+
+/// `validate --signature`: every fault case carries its signature, no healthy case does, and
+/// the summary counts them.
+#[test]
+fn validate_signature_reports_each_fault_case() {
+    let o = gearscope(&[
+        "validate",
+        "--cases",
+        "6",
+        "--seed",
+        "4",
+        "--signature",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = json(&o);
+    let mut faults = 0;
+    for c in v["cases"].as_array().unwrap() {
+        let healthy = c["truth"]["label"] == "healthy";
+        assert_eq!(c.get("signature").is_none(), healthy, "{c}");
+        if !healthy {
+            faults += 1;
+            assert!(c["signature"]["load_db"].as_f64().unwrap() < 0.0, "{c}");
+        }
+    }
+    let s = &v["signature"];
+    assert_eq!(s["fault_cases"].as_u64().unwrap(), faults);
+    assert!(s["above_load_step"].as_u64().unwrap() <= faults);
+    assert_eq!(s["load_step"].as_f64().unwrap(), 0.05);
+}
+
 #[test]
 fn roc_auc_matches_a_brute_force_count() {
     // Independent: the fraction of (positive, negative) pairs ordered correctly, ties ½.

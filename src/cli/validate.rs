@@ -3,7 +3,7 @@
 
 use super::common::{emit_json, parse_range, Format};
 use clap::Args;
-use gearscope::diagnose::{calibrate, calibration, validate, GeometryPool, LABELS};
+use gearscope::diagnose::{calibrate, calibration, validate_with, GeometryPool, LABELS};
 use gearscope::gearbox::load;
 use std::io::Write;
 use std::path::PathBuf;
@@ -29,6 +29,10 @@ pub struct ValidateArgs {
     /// Print every case (text format).
     #[arg(long)]
     pub verbose: bool,
+    /// Also measure each fault's signature against a 5 % load change (three more noise-free
+    /// simulations per fault case): how many faults are physically detectable at all.
+    #[arg(long)]
+    pub signature: bool,
 }
 
 /// Runs `gearscope validate`.
@@ -41,7 +45,15 @@ pub fn run(a: ValidateArgs, format: Format, out: &mut dyn Write) -> anyhow::Resu
     let jobs = a
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let r = validate(a.cases, a.seed, snr, &pool, &calibration()?, jobs)?;
+    let r = validate_with(
+        a.cases,
+        a.seed,
+        snr,
+        &pool,
+        &calibration()?,
+        jobs,
+        a.signature,
+    )?;
     if format == Format::Json {
         return emit_json(out, &r);
     }
@@ -74,6 +86,31 @@ pub fn run(a: ValidateArgs, format: Format, out: &mut dyn Write) -> anyhow::Resu
             out,
             "  {:>5.1}…{:>5.1} dB  {:>4} cases  {:.3}",
             b.lo_db, b.hi_db, b.cases, b.accuracy
+        )?;
+    }
+    if let Some(s) = &r.signature {
+        writeln!(
+            out,
+            "\nfault signature (noise-free fault − healthy twin, against a {:.0} % load change)",
+            100.0 * s.load_step
+        )?;
+        writeln!(
+            out,
+            "  {} fault cases; median signature cracked {:.1} dB, worn {:.1} dB re the record",
+            s.fault_cases, s.median_fault_db[0], s.median_fault_db[1]
+        )?;
+        writeln!(
+            out,
+            "  larger than the load change: {} ({} labelled right); smaller: {} ({} labelled right)",
+            s.above_load_step,
+            s.correct_above,
+            s.fault_cases - s.above_load_step,
+            s.correct_below
+        )?;
+        writeln!(
+            out,
+            "  signature power above the noise power: {}",
+            s.above_noise
         )?;
     }
     if a.verbose {

@@ -38,10 +38,15 @@
 //!   per *absolute* sun turn (fm ± n·fs, DIGEST §1), sun and planet fault lines are modulated
 //!   by the planet-pass window (± j·fc). The member is the owner of the strongest evidence.
 //! * **Distributed wear → `worn`.** Wear changes every tooth's profile alike: it adds no
-//!   once-per-turn impulse (low impulsiveness) but changes the mesh waveform — mesh harmonics
-//!   grow relative to the fundamental (harmonic ratio), sidebands broaden and the floor about
+//!   once-per-turn impulse (low impulsiveness) but changes the mesh waveform — synchronous
+//!   content outside the regular meshing components grows (each member's energy ratio,
+//!   Swansson 1980; FM0, Stewart 1977; the TSA's synchronous excess), mesh harmonics change
+//!   relative to the fundamental (harmonic ratio), sidebands broaden and the floor about
 //!   the mesh harmonics rises, and backlash growth brings sub-harmonics (DIGEST §2: f/3 once
-//!   the dimensionless backlash exceeds 0.5). A worn profile that loses contact responds off
+//!   the dimensionless backlash exceeds 0.5). A profile worn deeper than the mesh deflection
+//!   loses contact and impacts; the impacts excite the structure's resonances and shape the
+//!   floor between the healthy lines (floor colour, [`NonSync::colour`]), where sensor noise
+//!   leaves it flat. A worn profile that loses contact responds off
 //!   the healthy lattice of carrier/shaft multiples (non-synchronous excess, tested against
 //!   the noise floor itself; judged only against a machine baseline, because simulated
 //!   healthy sets at light load already carry off-lattice lines — see [`NOT_JUDGED`]). Local evidence
@@ -71,6 +76,7 @@
 //! | `calibration.rs` | [`calibration`], [`calibrate`] (`calibration_v1.json`) |
 //! | `cases.rs` | [`draw_case`]: random simulated cases |
 //! | `validate.rs` | [`validate`], [`roc_auc`]: the validation harness |
+//! | `signature.rs` | [`fault_signature`]: a simulated fault's change of the record against a 5 % load change |
 //! | `parallel.rs` | [`parallel_map`]: the work queue of `validate` and batch `diagnose` |
 
 mod bearing;
@@ -85,6 +91,7 @@ mod parallel;
 mod pipeline;
 mod reference;
 mod sidecar;
+mod signature;
 mod validate;
 
 pub use bearing::bearing_findings;
@@ -107,4 +114,8 @@ pub use reference::{
     MEMBER_WEAR_FEATURES, MIN_SD, SELF_REFERENCED, STAGE_FEATURES,
 };
 pub use sidecar::{self_description, SelfDescription};
-pub use validate::{roc_auc, validate, CaseResult, SnrBand, ValidationReport, LABELS};
+pub use signature::{fault_signature, Signature, LOAD_STEP};
+pub use validate::{
+    roc_auc, validate, validate_with, CaseResult, SignatureSummary, SnrBand, ValidationReport,
+    LABELS,
+};

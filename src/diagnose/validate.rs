@@ -8,6 +8,7 @@ use super::cases::{draw_case, CaseTruth, GeometryPool};
 use super::decide::{decide, Diagnosis};
 use super::parallel::parallel_map;
 use super::reference::Reference;
+use super::signature::{fault_signature, Signature, LOAD_STEP};
 use crate::spectral::Planner;
 use crate::Result;
 
@@ -31,6 +32,28 @@ pub struct CaseResult {
     pub wear_score: f64,
     /// Error text when the case could not be simulated or diagnosed.
     pub error: Option<String>,
+    /// The fault's signature ([`fault_signature`]), when asked for and the case has a fault.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub signature: Option<Signature>,
+}
+
+/// How detectable the run's faults were ([`validate_with`] with `signature`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SignatureSummary {
+    /// Relative load step the fault is compared with ([`LOAD_STEP`]).
+    pub load_step: f64,
+    /// Fault cases with a signature.
+    pub fault_cases: usize,
+    /// Of those, cases whose fault changes the record more than the load step does.
+    pub above_load_step: usize,
+    /// Fault cases above the load step labelled correctly.
+    pub correct_above: usize,
+    /// Fault cases below the load step labelled correctly.
+    pub correct_below: usize,
+    /// Fault cases whose signature power exceeds the noise power (fault_db + SNR > 0).
+    pub above_noise: usize,
+    /// Median `fault_db` of the cracked and of the worn cases, dB.
+    pub median_fault_db: [f64; 2],
 }
 
 /// Accuracy in one SNR band.
@@ -65,6 +88,9 @@ pub struct ValidationReport {
     pub auc_wear: f64,
     /// Cases that failed to simulate or diagnose.
     pub errors: usize,
+    /// How detectable the faults were (with `signature`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub signature: Option<SignatureSummary>,
     /// Every case.
     pub cases: Vec<CaseResult>,
 }
@@ -112,12 +138,17 @@ fn run_case(
     snr: (f64, f64),
     pool: &GeometryPool,
     reference: &Reference,
+    signature: bool,
 ) -> CaseResult {
     let mut truth = None;
+    let mut sig = None;
     let r: Result<Diagnosis> = (|| {
         let (cfg, t) = draw_case(seed, index, snr, pool)?;
         truth = Some(t);
         let (_, f) = simulate_features(planner, &cfg)?;
+        if signature && !cfg.faults.is_empty() {
+            sig = Some(fault_signature(&cfg)?);
+        }
         Ok(decide(&f, reference))
     })();
     let truth = truth.unwrap_or(CaseTruth {
@@ -140,6 +171,7 @@ fn run_case(
             local_score: score(&d, "local fault"),
             wear_score: score(&d, "wear"),
             error: None,
+            signature: sig,
         },
         Err(e) => CaseResult {
             truth,
@@ -149,13 +181,14 @@ fn run_case(
             local_score: 0.0,
             wear_score: 0.0,
             error: Some(e.to_string()),
+            signature: None,
         },
     }
 }
 
 /// Runs `cases` simulated cases of run `seed` (SNR uniform in `snr_db`, geometry from
 /// `pool`), diagnosed against `reference`, on `jobs` threads. The result does not depend
-/// on `jobs`.
+/// on `jobs`. [`validate_with`] without fault signatures.
 ///
 /// # Errors
 /// [`crate::Error::InvalidParameter`] naming `snr` for a bad range (checked on case 0).
@@ -167,9 +200,28 @@ pub fn validate(
     reference: &Reference,
     jobs: usize,
 ) -> Result<ValidationReport> {
+    validate_with(cases, seed, snr_db, pool, reference, jobs, false)
+}
+
+/// [`validate`], and with `signature` also each fault case's [`fault_signature`] (three
+/// more noise-free simulations per fault case) and their [`SignatureSummary`]: how many
+/// faults change the record more than a [`LOAD_STEP`] load change, and how many of those
+/// and of the others were labelled correctly.
+///
+/// # Errors
+/// As [`validate`].
+pub fn validate_with(
+    cases: usize,
+    seed: u64,
+    snr_db: (f64, f64),
+    pool: &GeometryPool,
+    reference: &Reference,
+    jobs: usize,
+    signature: bool,
+) -> Result<ValidationReport> {
     draw_case(seed, 0, snr_db, pool)?;
     let results: Vec<CaseResult> = parallel_map(cases, jobs, Planner::new, |planner, i| {
-        run_case(planner, seed, i, snr_db, pool, reference)
+        run_case(planner, seed, i, snr_db, pool, reference, signature)
     });
     let idx = |l: &str| LABELS.iter().position(|x| *x == l);
     let mut confusion = [[0usize; 3]; 3];
@@ -216,6 +268,7 @@ pub fn validate(
         &pick(&|r| r.truth.label == "worn", &|r| r.wear_score),
         &pick(&|r| r.truth.label == "healthy", &|r| r.wear_score),
     );
+    let signature = signature.then(|| signature_summary(&ok));
     Ok(ValidationReport {
         seed,
         reference: reference.source.clone(),
@@ -229,6 +282,43 @@ pub fn validate(
         auc_crack,
         auc_wear,
         errors,
+        signature,
         cases: results,
     })
+}
+
+fn signature_summary(ok: &[&CaseResult]) -> SignatureSummary {
+    let with: Vec<(&CaseResult, Signature)> = ok
+        .iter()
+        .filter_map(|r| r.signature.map(|s| (*r, s)))
+        .collect();
+    let above = |s: &Signature| s.fault_db >= s.load_db;
+    let correct = |r: &CaseResult| r.label == r.truth.label;
+    let median = |label: &str| {
+        let mut v: Vec<f64> = with
+            .iter()
+            .filter(|(r, _)| r.truth.label == label)
+            .map(|(_, s)| s.fault_db)
+            .collect();
+        v.sort_by(f64::total_cmp);
+        if v.is_empty() {
+            f64::NAN
+        } else if v.len() % 2 == 1 {
+            v[v.len() / 2]
+        } else {
+            0.5 * (v[v.len() / 2 - 1] + v[v.len() / 2])
+        }
+    };
+    SignatureSummary {
+        load_step: LOAD_STEP,
+        fault_cases: with.len(),
+        above_load_step: with.iter().filter(|(_, s)| above(s)).count(),
+        correct_above: with.iter().filter(|(r, s)| above(s) && correct(r)).count(),
+        correct_below: with.iter().filter(|(r, s)| !above(s) && correct(r)).count(),
+        above_noise: with
+            .iter()
+            .filter(|(r, s)| s.fault_db + r.truth.snr_db > 0.0)
+            .count(),
+        median_fault_db: [median("cracked"), median("worn")],
+    }
 }
