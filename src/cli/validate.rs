@@ -3,7 +3,7 @@
 
 use super::common::{emit_json, parse_range, Format};
 use clap::Args;
-use gearscope::diagnose::{calibrate, calibration, validate_with, GeometryPool, LABELS};
+use gearscope::diagnose::{calibrate, calibration, validate, GeometryPool, LABELS};
 use gearscope::gearbox::load;
 use std::io::Write;
 use std::path::PathBuf;
@@ -45,7 +45,7 @@ pub fn run(a: ValidateArgs, format: Format, out: &mut dyn Write) -> anyhow::Resu
     let jobs = a
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let r = validate_with(
+    let r = validate(
         a.cases,
         a.seed,
         snr,

@@ -116,6 +116,5 @@ pub use reference::{
 pub use sidecar::{self_description, SelfDescription};
 pub use signature::{fault_signature, Signature, LOAD_STEP};
 pub use validate::{
-    roc_auc, validate, validate_with, CaseResult, SignatureSummary, SnrBand, ValidationReport,
-    LABELS,
+    roc_auc, validate, CaseResult, SignatureSummary, SnrBand, ValidationReport, LABELS,
 };

@@ -37,7 +37,7 @@ pub struct CaseResult {
     pub signature: Option<Signature>,
 }
 
-/// How detectable the run's faults were ([`validate_with`] with `signature`).
+/// How detectable the run's faults were ([`validate`] with `signature`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SignatureSummary {
     /// Relative load step the fault is compared with ([`LOAD_STEP`]).
@@ -188,29 +188,14 @@ fn run_case(
 
 /// Runs `cases` simulated cases of run `seed` (SNR uniform in `snr_db`, geometry from
 /// `pool`), diagnosed against `reference`, on `jobs` threads. The result does not depend
-/// on `jobs`. [`validate_with`] without fault signatures.
+/// on `jobs`. With `signature`, also each fault case's [`fault_signature`] (three more
+/// noise-free simulations per fault case) and their [`SignatureSummary`]: how many faults
+/// change the record more than a [`LOAD_STEP`] load change, and how many of those and of
+/// the others were labelled correctly.
 ///
 /// # Errors
 /// [`crate::Error::InvalidParameter`] naming `snr` for a bad range (checked on case 0).
 pub fn validate(
-    cases: usize,
-    seed: u64,
-    snr_db: (f64, f64),
-    pool: &GeometryPool,
-    reference: &Reference,
-    jobs: usize,
-) -> Result<ValidationReport> {
-    validate_with(cases, seed, snr_db, pool, reference, jobs, false)
-}
-
-/// [`validate`], and with `signature` also each fault case's [`fault_signature`] (three
-/// more noise-free simulations per fault case) and their [`SignatureSummary`]: how many
-/// faults change the record more than a [`LOAD_STEP`] load change, and how many of those
-/// and of the others were labelled correctly.
-///
-/// # Errors
-/// As [`validate`].
-pub fn validate_with(
     cases: usize,
     seed: u64,
     snr_db: (f64, f64),
