@@ -452,3 +452,37 @@ fn envelope_spectrum_is_the_spectrum_of_the_mean_removed_envelope_bit_for_bit() 
     let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&got.values), bits(&want.values));
 }
+
+/// A strong line just outside the search window leaks into it (Hann main lobe ±2 bins,
+/// side lobes from −31.5 dB): its flank is not evidence of a line at the expected frequency.
+/// Noise σ = 1 (per-bin floor ≈ 0.035 in peak amplitude), a tone of amplitude 20 at
+/// 100.12 Hz (≈ 55 dB over the floor, 0.48 bin off the grid so that it leaks), the window
+/// 98.65…99.55 Hz (bins 98.75…99.5 Hz, the last 2.5 bins below the tone, ≈ 20 dB over the
+/// floor by leakage): the evidence is the strongest local maximum inside the window (noise,
+/// not significant), where the raw strongest bin would be significant.
+/// A weaker tone (amplitude 2) at 98.8 Hz inside the same window is still found, at its
+/// frequency.
+#[test]
+fn the_flank_of_a_line_outside_the_window_is_not_evidence() {
+    let (fs, n) = (1000.0, 4000); // resolution 0.25 Hz
+    let mut rng = Rng::new(7);
+    let noise: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
+    let tone = |f: f64, a: f64, i: usize| a * (2.0 * PI * f * i as f64 / fs).sin();
+    let x: Vec<f64> = (0..n).map(|i| noise[i] + tone(100.12, 20.0, i)).collect();
+    let s = amplitude_spectrum(&x, fs, Window::Hann, AmplitudeScaling::Peak).unwrap();
+    let e = line_evidence(&s, "near", 99.1, 0.45, 100, None).unwrap();
+    let raw = s
+        .frequencies
+        .iter()
+        .zip(&s.values)
+        .filter(|(f, _)| (**f - 99.1).abs() <= 0.45)
+        .map(|(_, v)| *v)
+        .fold(0.0, f64::max);
+    assert!(raw > 4.0 * e.floor, "the flank is strong: {raw} vs {e:?}");
+    assert!(e.amplitude < raw && e.ln_p > 0.01f64.ln(), "{e:?}");
+    let y: Vec<f64> = (0..n).map(|i| x[i] + tone(98.8, 2.0, i)).collect();
+    let s = amplitude_spectrum(&y, fs, Window::Hann, AmplitudeScaling::Peak).unwrap();
+    let e = line_evidence(&s, "inside", 99.1, 0.45, 100, None).unwrap();
+    assert!((e.found_hz - 98.8).abs() < 0.1, "{e:?}");
+    assert!(e.ln_p < (1e-6f64).ln(), "{e:?}");
+}

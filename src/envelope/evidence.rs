@@ -237,16 +237,33 @@ pub(crate) fn line_evidence_peak(
     if searched == 0 {
         return None;
     }
-    let (kmax, amp) = (a..b)
-        .filter(|&k| free(k))
-        .fold((a, f64::NEG_INFINITY), |best, k| {
-            let v = spectrum.values[k];
-            if v > best.1 {
-                (k, v)
-            } else {
-                best
-            }
-        });
+    let strongest = |local_only: bool| {
+        (a..b)
+            .filter(|&k| free(k) && (!local_only || is_local_max(spectrum, k)))
+            .fold((a, f64::NEG_INFINITY), |best, k| {
+                let v = spectrum.values[k];
+                if v > best.1 {
+                    (k, v)
+                } else {
+                    best
+                }
+            })
+    };
+    let (mut kmax, mut amp) = strongest(false);
+    // The flank of a line outside the window is that line's leakage, not evidence here: when
+    // the strongest bin rises towards a window edge and on past it, the evidence is the
+    // strongest local maximum inside the window, or none (p = 1). (Measured: a 1.15 s
+    // xiao2020 record put a cage-frequency finding at 13.21 Hz for 12.33 Hz expected, on
+    // the flank of the fs − 2fc gear line at 13.44 Hz.)
+    let mut flank_only = false;
+    if !is_local_max(spectrum, kmax) && uphill_leaves(spectrum, kmax, a, b) {
+        let (k, v) = strongest(true);
+        if v.is_finite() {
+            (kmax, amp) = (k, v);
+        } else {
+            flank_only = true;
+        }
+    }
     // The strongest local maximum of the band (find_peaks) is the strongest bin when that bin
     // is a local maximum, and otherwise another bin. Without a mask the strongest bin is
     // `kmax`, so the test is direct; with one, a masked bin may be stronger: ask find_peaks.
@@ -276,9 +293,39 @@ pub(crate) fn line_evidence_peak(
         floor: median,
         ratio,
         bins: searched,
-        ln_p: ln_max_of_n(ln_p1, searched).min(0.0),
+        ln_p: if flank_only {
+            0.0
+        } else {
+            ln_max_of_n(ln_p1, searched).min(0.0)
+        },
     };
     Some((e, peak))
+}
+
+/// Whether the uphill walk from bin `k` (to the larger neighbour while one is larger) leaves
+/// the window `[a, b)`.
+fn uphill_leaves(spectrum: &Spectrum, mut k: usize, a: usize, b: usize) -> bool {
+    let v = &spectrum.values;
+    let n = v.len();
+    loop {
+        let left = if k > 0 { v[k - 1] } else { f64::NEG_INFINITY };
+        let right = if k + 1 < n {
+            v[k + 1]
+        } else {
+            f64::NEG_INFINITY
+        };
+        let next = if left > v[k] && left >= right {
+            k - 1
+        } else if right > v[k] {
+            k + 1
+        } else {
+            return false;
+        };
+        if next < a || next >= b {
+            return true;
+        }
+        k = next;
+    }
 }
 
 /// A per-bin mask of `spectrum` around known lines (and their harmonics up to the end of the
