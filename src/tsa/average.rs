@@ -261,12 +261,9 @@ pub(crate) fn time_synchronous_average_cached(
                 let i0 = p0.round().max(0.0) as usize;
                 row.copy_from_slice(&x.samples[i0..i0 + mi]);
             }
-            Some(spline) if !decimating => {
-                // interpolate straight into the running mean (no row buffer pass)
-                spline.eval_uniform(p0, step, mi, |j, v| welford(&mut mean[j], &mut m2[j], v));
-                continue;
-            }
-            Some(spline) => spline.eval_uniform(p0, step, mi, |j, v| row[j] = v),
+            // interpolation, then the Welford pass over the row (a separate loop over three
+            // arrays that the compiler vectorises; the per-value arithmetic is unchanged)
+            Some(spline) => spline.eval_uniform_into(p0, step, &mut row),
         }
         if decimating {
             fft_in.copy_from_slice(&row);

@@ -84,30 +84,33 @@ impl CubicSpline {
         }
     }
 
-    /// The spline at the positions `p0 + j · step`, j = 0 … `f.len()` − 1 (each clamped to
-    /// `[0, n − 1]`), passed to `f(j, value)`: the same values as [`eval`](Self::eval), with
-    /// the interior positions (all four taps inside the data) on a branch-light path.
+    /// The spline at the positions `p0 + j · step` into `out[j]`, j = 0 … `out.len()` − 1
+    /// (each clamped to `[0, n − 1]`): the same values as [`eval`](Self::eval), with the
+    /// interior positions (all four taps inside the data) on a branch-light path.
+    ///
+    /// Why a slice and signed conversions: this is the inner loop of every TSA (≈ 10⁷
+    /// evaluations per diagnosis). `usize ↔ f64` conversions have no SSE2 instruction (the
+    /// compiler emits a range test and a fix-up for each); `i64 ↔ f64` are single
+    /// instructions and give the same values here (0 ≤ j, p < 2⁵³). Writing to a slice
+    /// instead of calling a per-value closure lets the caller run its accumulation as a
+    /// separate, vectorisable pass.
     #[inline]
-    pub(crate) fn eval_uniform(
-        &self,
-        p0: f64,
-        step: f64,
-        count: usize,
-        mut f: impl FnMut(usize, f64),
-    ) {
+    pub(crate) fn eval_uniform_into(&self, p0: f64, step: f64, out: &mut [f64]) {
         let n = self.c.len();
         let hi = n as f64 - 2.0; // interior: 1 ≤ p < n − 2, so i − 1 ≥ 0 and i + 2 ≤ n − 1
-        for j in 0..count {
-            let p = p0 + j as f64 * step;
-            if p >= 1.0 && p < hi {
-                let i = p as usize;
+        let c = &self.c[..];
+        for (j, o) in out.iter_mut().enumerate() {
+            let p = p0 + j as i64 as f64 * step;
+            *o = if p >= 1.0 && p < hi {
+                let i = p as i64;
                 let t = p - i as f64;
                 let [w0, w1, w2, w3] = weights(t);
-                let c = &self.c[i - 1..i + 3];
-                f(j, w0 * c[0] + w1 * c[1] + w2 * c[2] + w3 * c[3]);
+                let i = i as usize;
+                let c = &c[i - 1..i + 3];
+                w0 * c[0] + w1 * c[1] + w2 * c[2] + w3 * c[3]
             } else {
-                f(j, self.eval(p));
-            }
+                self.eval(p)
+            };
         }
     }
 }
