@@ -188,7 +188,7 @@ impl Planner {
     pub fn window(&mut self, window: Window, n: usize) -> Arc<[f64]> {
         self.windows
             .entry((window, n))
-            .or_insert_with(|| window.coefficients(n).into())
+            .or_insert_with(|| window.coefficients_shared(n))
             .clone()
     }
 

@@ -164,6 +164,15 @@ impl Window {
     /// coefficient is within a few 10⁻¹⁶ of the direct formula with no error build-up along
     /// the window (tested against it below).
     fn cosine_sum_periodic_fast(&self, n: usize) -> Vec<f64> {
+        self.cosine_sum_periodic_fast_iter(n).collect()
+    }
+
+    /// [`Window::cosine_sum_periodic_fast`] as an exact-size iterator over `0..n` (a
+    /// `map` of a range): collected into an `Arc<[f64]>` it is written in place, without
+    /// the intermediate `Vec` and its copy ([`Window::coefficients_shared`]). Coefficient
+    /// `b + j` uses the same factors `cos θ_b, sin θ_b` (one `sin_cos` per block, tabled)
+    /// and `cos θ_j, sin θ_j` in the same order of operations, so the values are identical.
+    fn cosine_sum_periodic_fast_iter(&self, n: usize) -> impl Iterator<Item = f64> {
         const BLOCK: usize = 2048;
         let a = self.cosine_terms();
         let nf = n as f64;
@@ -171,27 +180,35 @@ impl Window {
             .map(|j| (2.0 * PI * j as f64 / nf).sin_cos())
             .map(|(s, c)| (c, s))
             .collect();
-        let mut out = Vec::with_capacity(n);
-        let mut b = 0;
-        while b < n {
-            let (sb, cb) = (2.0 * PI * b as f64 / nf).sin_cos();
-            let len = BLOCK.min(n - b);
-            out.extend(table[..len].iter().map(|&(cj, sj)| {
-                let c = cb * cj - sb * sj;
-                let s = sb * cj + cb * sj;
-                let mut w = a[0];
-                let (mut ck, mut sk) = (c, s);
-                for (k, ak) in a.iter().enumerate().skip(1) {
-                    if k > 1 {
-                        (ck, sk) = (ck * c - sk * s, sk * c + ck * s);
-                    }
-                    w += if k % 2 == 0 { ak * ck } else { -ak * ck };
+        let blocks: Vec<(f64, f64)> = (0..n.div_ceil(BLOCK))
+            .map(|k| (2.0 * PI * (k * BLOCK) as f64 / nf).sin_cos())
+            .collect();
+        (0..n).map(move |i| {
+            let (sb, cb) = blocks[i / BLOCK];
+            let (cj, sj) = table[i % BLOCK];
+            let c = cb * cj - sb * sj;
+            let s = sb * cj + cb * sj;
+            let mut w = a[0];
+            let (mut ck, mut sk) = (c, s);
+            for (k, ak) in a.iter().enumerate().skip(1) {
+                if k > 1 {
+                    (ck, sk) = (ck * c - sk * s, sk * c + ck * s);
                 }
-                w
-            }));
-            b += len;
+                w += if k % 2 == 0 { ak * ck } else { -ak * ck };
+            }
+            w
+        })
+    }
+
+    /// [`Window::coefficients`] as a shared slice (what [`super::Planner::window`] caches).
+    /// For long windows the coefficients are written straight into the `Arc`'s allocation:
+    /// converting a `Vec` would allocate and copy the whole window once more (24 MB and a
+    /// few ms of page faults for a 60 s order spectrum).
+    pub(crate) fn coefficients_shared(&self, n: usize) -> std::sync::Arc<[f64]> {
+        if n >= FAST_PERIODIC_MIN {
+            return self.cosine_sum_periodic_fast_iter(n).collect();
         }
-        out
+        self.coefficients(n).into()
     }
 
     fn cosine_sum(&self, n: usize, period: f64) -> Vec<f64> {
