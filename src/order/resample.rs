@@ -462,9 +462,13 @@ pub fn resample_to_angle_with(
     let last = (y.len() - 1) as f64;
     let mut samples = vec![0.0; n_out];
     let (c, y): (Vec<f64>, std::borrow::Cow<[f64]>) = match opts.interpolation {
-        // a filtered signal is ours: its coefficients are computed in place
+        // a filtered signal is ours: its coefficients are computed in place; an unfiltered
+        // one is copied into a work buffer of the planner (returned to it below)
         Interpolation::CubicSpline => (
-            bspline_coefficients_owned(y.into_owned()),
+            bspline_coefficients_owned(match y {
+                std::borrow::Cow::Owned(v) => v,
+                std::borrow::Cow::Borrowed(s) => planner.real_copy(s),
+            }),
             std::borrow::Cow::Borrowed(&[]),
         ),
         Interpolation::Linear => (Vec::new(), y),
@@ -488,6 +492,10 @@ pub fn resample_to_angle_with(
             }
         }
     }
+    // The coefficients (as long as the record) become the next large work buffer of the
+    // caller's analyses — the order spectrum's FFT input in a diagnosis — instead of going
+    // back to the allocator and being page-faulted in again.
+    planner.recycle_real(c);
     Ok(AngleSignal {
         samples,
         samples_per_rev,

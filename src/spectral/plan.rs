@@ -165,6 +165,15 @@ impl Planner {
         v
     }
 
+    /// An empty real work buffer with capacity for `n` values (reusing a pooled buffer when
+    /// one is large enough), for callers that fill it by `extend`.
+    pub(crate) fn real_empty(&mut self, n: usize) -> Vec<f64> {
+        let mut v = take(&mut self.real_pool, n);
+        v.clear();
+        v.reserve(n);
+        v
+    }
+
     /// A complex work buffer of length `n` with unspecified contents (see
     /// [`Planner::real_work`]).
     pub(crate) fn complex_work(&mut self, n: usize) -> Vec<Complex<f64>> {

@@ -190,10 +190,13 @@ impl<'a> SplineCache<'a> {
         Ok(())
     }
 
-    fn spline(&mut self) -> &CubicSpline {
+    /// The spline, built on first use in a work buffer of `planner` (in a diagnosis, the
+    /// order spectrum's FFT input of the same record length: no fresh allocation).
+    fn spline(&mut self, planner: &mut Planner) -> &CubicSpline {
         let x = self.x;
-        self.spline
-            .get_or_insert_with(|| CubicSpline::new(&x.samples))
+        self.spline.get_or_insert_with(|| {
+            CubicSpline::new_in(planner.real_empty(x.samples.len()), &x.samples)
+        })
     }
 }
 
@@ -224,7 +227,11 @@ pub(crate) fn time_synchronous_average_cached(
     // the interpolant equals the samples there, so no spline is needed.
     let offset = x.start_rev * spr_in;
     let on_grid = (step - 1.0).abs() < 1e-12 && (offset - offset.round()).abs() < 1e-9;
-    let spline = if on_grid { None } else { Some(cache.spline()) };
+    let spline = if on_grid {
+        None
+    } else {
+        Some(cache.spline(planner))
+    };
     let mut mean = vec![0.0; mi];
     let mut m2 = vec![0.0; mi];
     let mut row = vec![0.0; mi];

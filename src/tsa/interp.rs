@@ -22,11 +22,19 @@ pub(crate) const POLE: f64 = -0.267_949_192_431_122_7; // √3 − 2
 impl CubicSpline {
     /// Prefilters `x` (needs `x.len() ≥ 2`; callers check).
     pub(crate) fn new(x: &[f64]) -> Self {
+        Self::new_in(Vec::new(), x)
+    }
+
+    /// [`CubicSpline::new`] with the coefficients written into `buf` (cleared first), e.g. a
+    /// planner work buffer: a long record's spline then needs no fresh allocation.
+    pub(crate) fn new_in(mut buf: Vec<f64>, x: &[f64]) -> Self {
         let n = x.len();
         debug_assert!(n >= 2);
         let z = POLE;
         let lambda = (1.0 - z) * (1.0 - 1.0 / z); // = 6
-        let mut c: Vec<f64> = x.iter().map(|v| v * lambda).collect();
+        buf.clear();
+        buf.extend(x.iter().map(|v| v * lambda));
+        let mut c = buf;
         // Causal initial value for the mirror extension (period 2n − 2).
         let horizon = 40usize; // |z|^40 ≈ 1e-23
         if n > horizon {
