@@ -190,10 +190,13 @@ impl<'a> SplineCache<'a> {
         Ok(())
     }
 
-    fn spline(&mut self) -> &CubicSpline {
+    /// The spline, built on first use in a work buffer of `planner` (in a diagnosis, the
+    /// order spectrum's FFT input of the same record length: no fresh allocation).
+    fn spline(&mut self, planner: &mut Planner) -> &CubicSpline {
         let x = self.x;
-        self.spline
-            .get_or_insert_with(|| CubicSpline::new(&x.samples))
+        self.spline.get_or_insert_with(|| {
+            CubicSpline::new_in(planner.real_empty(x.samples.len()), &x.samples)
+        })
     }
 }
 
@@ -224,7 +227,11 @@ pub(crate) fn time_synchronous_average_cached(
     // the interpolant equals the samples there, so no spline is needed.
     let offset = x.start_rev * spr_in;
     let on_grid = (step - 1.0).abs() < 1e-12 && (offset - offset.round()).abs() < 1e-9;
-    let spline = if on_grid { None } else { Some(cache.spline()) };
+    let spline = if on_grid {
+        None
+    } else {
+        Some(cache.spline(planner))
+    };
     let mut mean = vec![0.0; mi];
     let mut m2 = vec![0.0; mi];
     let mut row = vec![0.0; mi];
@@ -261,12 +268,9 @@ pub(crate) fn time_synchronous_average_cached(
                 let i0 = p0.round().max(0.0) as usize;
                 row.copy_from_slice(&x.samples[i0..i0 + mi]);
             }
-            Some(spline) if !decimating => {
-                // interpolate straight into the running mean (no row buffer pass)
-                spline.eval_uniform(p0, step, mi, |j, v| welford(&mut mean[j], &mut m2[j], v));
-                continue;
-            }
-            Some(spline) => spline.eval_uniform(p0, step, mi, |j, v| row[j] = v),
+            // interpolation, then the Welford pass over the row (a separate loop over three
+            // arrays that the compiler vectorises; the per-value arithmetic is unchanged)
+            Some(spline) => spline.eval_uniform_into(p0, step, &mut row),
         }
         if decimating {
             fft_in.copy_from_slice(&row);
