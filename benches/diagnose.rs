@@ -9,6 +9,19 @@
 //! gearscope simulate --gearbox xiao2020 --rpm 1500 --duration 60 --snr 20 --out /tmp/d60.wav
 //! /usr/bin/time -v gearscope diagnose /tmp/d60.wav --tach-channel tach --jobs 1
 //! ```
+//!
+//! Figures, 2026-12-13 (criterion mean [interval]; old = the bench binary of 895dd90, runs
+//! alternated in one sitting; results byte-identical between the two builds):
+//!
+//! | sitting | before (895dd90) | after (TSA row evaluation, shared window, pooled buffers) |
+//! |---|---|---|
+//! | helper, quiet (load ≈ 1) | 426, 419, 416 ms | 361, 388, 383 ms |
+//! | helper, loaded (load ≈ 3.5) | 479, 454, 523 ms | 458, 350, 400 ms |
+//! | 17:53 UTC (load 1.3–1.9) | 571 [541, 599], 580 [563, 599] ms | 454 [436, 472], 489 [476, 502] ms |
+//!
+//! Peak RSS of the CLI command above: 241 MB before, 194 MB after. Remaining cost (quiet):
+//! TSAs ≈ 85 ms, kurtogram ≈ 65 ms, resampling ≈ 55 ms, FFT planning 30–55 ms, order-spectrum
+//! FFT ≈ 25 ms.
 
 use std::hint::black_box;
 
