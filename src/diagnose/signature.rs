@@ -15,9 +15,10 @@
 //! load-dependent contact make it differ a little (tested on xiao2020).
 //!
 //! What it says: a fault with fault_db < load_db changes the record less than a 5 % change
-//! of load does, so a reference that does not know the operating point within 5 % (the
-//! simulator calibration spans 0.3–1.5 × nominal load) cannot tell it from healthy, whatever
-//! the detector; fault_db + SNR is the signature's power over the noise's (whole band).
+//! of load does, so against a reference that does not know the operating point within 5 %
+//! (the simulator calibration spans 0.3–1.5 × nominal load) its overall change is no
+//! evidence; only structure a load change does not make (lines at the member's fault rates)
+//! can show it. fault_db + SNR is the signature's power over the noise's (whole band).
 //! `gearscope validate --signature` reports it per case.
 
 use serde::Serialize;
