@@ -24,6 +24,18 @@ pub fn calibration() -> Result<Reference> {
         .map_err(|e| Error::format("calibration_v1.json", format!("does not parse: {e}")))
 }
 
+/// The housing acceleration of a simulation of `cfg` (its first channel), m/s².
+///
+/// # Errors
+/// Errors of the simulator.
+pub(super) fn housing_accel(cfg: &crate::sim::SimulationConfig) -> Result<Vec<f64>> {
+    Ok(simulate(cfg, &mut |_| {})?
+        .channels
+        .into_iter()
+        .next()
+        .unwrap_or_default())
+}
+
 /// Simulates one case and computes its features with the true speed (constant) and gearbox.
 ///
 /// # Errors
@@ -32,10 +44,9 @@ pub fn simulate_features(
     planner: &mut Planner,
     cfg: &crate::sim::SimulationConfig,
 ) -> Result<(Signal, Features)> {
-    let sim = simulate(cfg, &mut |_| {})?;
     let sig = Signal::named(
         "housing_accel",
-        sim.channels.into_iter().next().unwrap_or_default(),
+        housing_accel(cfg)?,
         cfg.fs,
         Unit::MetrePerSecondSquared,
     )?;

@@ -214,7 +214,9 @@ fn shifted(a: &ShaftAngle, t0: f64, duration: f64) -> Result<ShaftAngle> {
     Ok(a.shifted(t0))
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
+/// Median of the finite values of `v` (mean of the middle two for an even count), NaN when
+/// none are finite.
+pub(super) fn median(mut v: Vec<f64>) -> f64 {
     v.retain(|x| x.is_finite());
     if v.is_empty() {
         return f64::NAN;

@@ -23,7 +23,8 @@
 
 use serde::Serialize;
 
-use crate::sim::{simulate, SimulationConfig};
+use super::calibration::housing_accel as housing;
+use crate::sim::SimulationConfig;
 use crate::Result;
 
 /// Relative load step of the comparison run.
@@ -37,14 +38,6 @@ pub struct Signature {
     pub fault_db: f64,
     /// Power of a [`LOAD_STEP`] load change over the healthy twin's power, dB.
     pub load_db: f64,
-}
-
-fn housing(cfg: &SimulationConfig) -> Result<Vec<f64>> {
-    Ok(simulate(cfg, &mut |_| {})?
-        .channels
-        .into_iter()
-        .next()
-        .unwrap_or_default())
 }
 
 fn relative_db(x: &[f64], reference: &[f64]) -> f64 {

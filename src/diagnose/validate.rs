@@ -7,6 +7,7 @@ use super::calibration::simulate_features;
 use super::cases::{draw_case, CaseTruth, GeometryPool};
 use super::decide::{decide, Diagnosis};
 use super::parallel::parallel_map;
+use super::pipeline::median;
 use super::reference::Reference;
 use super::signature::{fault_signature, Signature, LOAD_STEP};
 use crate::spectral::Planner;
@@ -279,20 +280,13 @@ fn signature_summary(ok: &[&CaseResult]) -> SignatureSummary {
         .collect();
     let above = |s: &Signature| s.fault_db >= s.load_db;
     let correct = |r: &CaseResult| r.label == r.truth.label;
-    let median = |label: &str| {
-        let mut v: Vec<f64> = with
-            .iter()
-            .filter(|(r, _)| r.truth.label == label)
-            .map(|(_, s)| s.fault_db)
-            .collect();
-        v.sort_by(f64::total_cmp);
-        if v.is_empty() {
-            f64::NAN
-        } else if v.len() % 2 == 1 {
-            v[v.len() / 2]
-        } else {
-            0.5 * (v[v.len() / 2 - 1] + v[v.len() / 2])
-        }
+    let median_of = |label: &str| {
+        median(
+            with.iter()
+                .filter(|(r, _)| r.truth.label == label)
+                .map(|(_, s)| s.fault_db)
+                .collect(),
+        )
     };
     SignatureSummary {
         load_step: LOAD_STEP,
@@ -304,6 +298,6 @@ fn signature_summary(ok: &[&CaseResult]) -> SignatureSummary {
             .iter()
             .filter(|(r, s)| s.fault_db + r.truth.snr_db > 0.0)
             .count(),
-        median_fault_db: [median("cracked"), median("worn")],
+        median_fault_db: [median_of("cracked"), median_of("worn")],
     }
 }

@@ -136,6 +136,11 @@ fn ln_max_of_n(ln_p1: f64, n: usize) -> f64 {
 /// p₁ = P(|X| > A) = 2^{−(A/m)²};    p = 1 − (1 − p₁)^{#W}   (strongest of #W bins, Šidák)
 /// ```
 ///
+/// When the strongest window bin is not a local maximum but the flank of a stronger line
+/// outside the window (its uphill neighbours lead out of the window), that line's leakage is
+/// not evidence here: A is then the strongest local maximum inside the window, and with
+/// none, `ln_p` = 0 (p = 1; `amplitude` and `ratio` still describe the flank bin).
+///
 /// Window bins are treated as independent (conservative for a windowed spectrum, whose
 /// neighbouring bins are correlated); the floor is a sample median (about ±7 % for 200
 /// bins). Bins with `mask[k]` true (lines explained by something else, see [`line_mask`])
