@@ -51,6 +51,27 @@
 //!   a 16–21 ms copy. Faster 2-thread figures would need a quiet machine and a transpose near
 //!   copy speed; scipy's pipeline is single-threaded, so a ≥ 5× reached that way would be a
 //!   2-thread figure.
+//!
+//! ### 2026-12-13, 18:26–18:30 UTC: quiet machine (load 0.4–0.8), the floor measured
+//!
+//! | what | ours (criterion mean) | scipy 1.17.1, same sitting (best of 7) | ratio |
+//! |---|---|---|---|
+//! | full pipeline 2^22 (sosfiltfilt, Hilbert, spectrum) | 220 ms | 631 ms | **2.9×** |
+//! | to 1 kHz, `|H|²` on bins | 67 ms | full 631 ms / `pipeline_to` 273 ms | 9.4× / 4.1× |
+//! | to 1 kHz, sosfiltfilt | 114 ms | — | — |
+//! | sosfiltfilt / hilbert / amplitude spectrum | 53 / 113 / 70 ms | 110 / 363 / 166 ms | — |
+//!
+//! The floor of the full-rate pipeline with the crates we use: rustfft 6 / realfft 3 on
+//! 2^22 f64 here (a scratch timing loop, `RUSTFLAGS` unset, 3 rounds of 5): real forward
+//! 34 ms, real inverse 30 ms, complex inverse 73 ms (each net of a 20 ms fresh-buffer
+//! copy). Any full-rate route needs a forward transform, an inverse of the analytic signal
+//! (one complex or two real) and the envelope's forward transform: ≥ 34 + 64 + 34 = 132 ms
+//! before the band-pass, magnitude and window passes, against the 126 ms that 5× of scipy's
+//! 631 ms allows. So 5× on the full-rate pipeline is not reachable single-threaded in f64
+//! with these FFTs; the band-limited pipeline ([`envelope_spectrum_to_with`], an envelope
+//! spectrum up to a chosen fmax) reaches it against scipy's full pipeline, not against the
+//! same band-limited computation in numpy (4.1×). `gearscope envelope` and the bearing
+//! diagnosis run the full-rate pipeline.
 
 use std::hint::black_box;
 
