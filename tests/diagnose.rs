@@ -7,7 +7,7 @@
 mod util;
 
 use gearscope::diagnose::{
-    decide, discover, roc_auc, Features, MemberFeatures, Reference, StageFeatures, Stat,
+    decide, discover, roc_auc, Features, MemberFeatures, Reference, StageFeatures, Stat, ALPHA,
 };
 use gearscope::random::Rng;
 use gearscope::spectral::Planner;
@@ -203,11 +203,18 @@ fn decision_rule_flags_only_beyond_the_bonferroni_level() {
     let mut f = features(3.0, 1.0);
     f.members[0].energy_ratio *= 0.25f64.exp();
     assert_eq!(decide(&f, &r).label, "healthy");
-    // Local evidence takes precedence over wear.
-    assert_eq!(
-        decide(&features(3.0 * 0.5f64.exp(), 0.5f64.exp()), &r).label,
-        "cracked"
-    );
+    // Both groups significant → worn, whichever is stronger: a crack is a local group
+    // without wear. Local 5 sd and wear 5 sd; local 7 sd (P(Z > 7) = 1.28e-12) and wear 5 sd.
+    for fm4_sd in [0.5f64, 0.7] {
+        let d = decide(&features(3.0 * fm4_sd.exp(), 0.5f64.exp()), &r);
+        assert_eq!(d.label, "worn", "FM4 at {fm4_sd}");
+        assert!(d.local_p < ALPHA && d.wear_p < ALPHA);
+        assert!(
+            (d.wear_p / (n_wear * 2.87e-7) - 1.0).abs() < 0.05,
+            "{}",
+            d.wear_p
+        );
+    }
 }
 
 /// The load-step reference of the fault signature against theory: a gearbox whose response
@@ -235,6 +242,34 @@ fn fault_signature_of_a_load_step_is_the_linear_response() {
     let c = fault_signature(&cfg).unwrap();
     assert!(c.fault_db.is_finite() && c.fault_db < 0.0, "{c:?}");
     assert_eq!(c.load_db, s.load_db); // the same healthy runs
+}
+
+/// `validate --baseline`'s judge ([`gearscope::diagnose::diagnose_against_baseline`]): a
+/// clearly worn xiao2020 sun (0.4 mm, near the top of validate's wear range, 0.03–0.2 module)
+/// at 20 dB is labelled worn against a simulated baseline of its own machine (load within
+/// ±5 %, speed within ±1 %, the same sensor noise), and the same machine healthy is labelled
+/// healthy. The truth is the simulator's fault, not a previous output.
+#[test]
+fn a_worn_sun_is_found_against_its_own_machine_baseline() {
+    use gearscope::diagnose::diagnose_against_baseline;
+    use gearscope::sim::{Fault, SimulationConfig};
+    let mut cfg = SimulationConfig::new(gearscope::gearbox::preset("xiao2020").unwrap());
+    cfg.rpm = 1200.0;
+    cfg.torque_nm = 30.0;
+    cfg.duration_s = 1.5;
+    cfg.fs = 25_600.0;
+    cfg.snr_db = Some(20.0);
+    cfg.seed = 11;
+    cfg.faults = vec![Fault::Wear {
+        member: "sun".into(),
+        depth_m: 4e-4,
+    }];
+    let mut planner = Planner::new();
+    let d = diagnose_against_baseline(&mut planner, &cfg).unwrap();
+    assert_eq!(d.label, "worn", "{:?}", &d.evidence[..4]);
+    cfg.faults.clear();
+    let h = diagnose_against_baseline(&mut planner, &cfg).unwrap();
+    assert_eq!(h.label, "healthy", "{:?}", &h.evidence[..4]);
 }
 
 /// `validate --signature`: every fault case carries its signature, no healthy case does, and
@@ -361,30 +396,55 @@ fn bad_arguments_exit_2_naming_the_parameter() {
 /// accounts for every case, accuracies are fractions, and the run is deterministic.
 #[test]
 fn validate_accounts_for_every_case_and_is_deterministic() {
-    let args = [
-        "validate", "--cases", "6", "--seed", "9", "--snr", "0:20", "--format", "json",
-    ];
-    let a = gearscope(&args);
-    assert!(a.status.success(), "{}", String::from_utf8_lossy(&a.stderr));
-    let v = json(&a);
-    let total: u64 = v["confusion"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .flat_map(|r| r.as_array().unwrap().iter().map(|x| x.as_u64().unwrap()))
-        .sum();
-    assert_eq!(total + v["errors"].as_u64().unwrap(), 6);
-    for (i, row) in v["confusion"].as_array().unwrap().iter().enumerate() {
-        let n: u64 = row
+    // Against the calibration, and against a simulated baseline of each case's machine.
+    for extra in [None, Some("--baseline")] {
+        let mut args = vec![
+            "validate", "--cases", "6", "--seed", "9", "--snr", "0:20", "--format", "json",
+        ];
+        args.extend(extra);
+        let a = gearscope(&args);
+        assert!(a.status.success(), "{}", String::from_utf8_lossy(&a.stderr));
+        let v = json(&a);
+        let total: u64 = v["confusion"]
             .as_array()
             .unwrap()
             .iter()
-            .map(|x| x.as_u64().unwrap())
+            .flat_map(|r| r.as_array().unwrap().iter().map(|x| x.as_u64().unwrap()))
             .sum();
-        assert_eq!(n, 2, "row {i}: two cases of each label");
+        assert_eq!(total + v["errors"].as_u64().unwrap(), 6);
+        for (i, row) in v["confusion"].as_array().unwrap().iter().enumerate() {
+            let n: u64 = row
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_u64().unwrap())
+                .sum();
+            assert_eq!(n, 2, "row {i}: two cases of each label");
+        }
+        // Each label follows the rule from its adjusted p-values (α = 0.01; wear first).
+        for c in v["cases"].as_array().unwrap() {
+            let (l, w) = (
+                c["local_p"].as_f64().unwrap(),
+                c["wear_p"].as_f64().unwrap(),
+            );
+            let want = if w < ALPHA {
+                "worn"
+            } else if l < ALPHA {
+                "cracked"
+            } else {
+                "healthy"
+            };
+            assert_eq!(c["label"], want, "{c}");
+        }
+        let reference = v["reference"].as_str().unwrap();
+        assert_eq!(
+            reference.contains("simulated healthy baseline of the same machine"),
+            extra.is_some(),
+            "{reference}"
+        );
+        let b = gearscope(&args);
+        assert_eq!(a.stdout, b.stdout, "same seed, same report");
     }
-    let b = gearscope(&args);
-    assert_eq!(a.stdout, b.stdout, "same seed, same report");
 }
 
 #[test]

@@ -3,7 +3,7 @@
 
 use super::common::{emit_json, parse_range, Format};
 use clap::Args;
-use gearscope::diagnose::{calibrate, calibration, validate, GeometryPool, LABELS};
+use gearscope::diagnose::{calibrate, calibration, validate, CaseReference, GeometryPool, LABELS};
 use gearscope::gearbox::load;
 use std::io::Write;
 use std::path::PathBuf;
@@ -33,6 +33,11 @@ pub struct ValidateArgs {
     /// simulations per fault case): how many faults are physically detectable at all.
     #[arg(long)]
     pub signature: bool,
+    /// Judge each case against a simulated healthy baseline of its own machine (4× the
+    /// case's length, load within ±5 %, speed within ±1 %, the same sensor noise), as
+    /// `diagnose --baseline` does, instead of the simulator calibration.
+    #[arg(long)]
+    pub baseline: bool,
 }
 
 /// Runs `gearscope validate`.
@@ -45,12 +50,17 @@ pub fn run(a: ValidateArgs, format: Format, out: &mut dyn Write) -> anyhow::Resu
     let jobs = a
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let cal = calibration()?;
     let r = validate(
         a.cases,
         a.seed,
         snr,
         &pool,
-        &calibration()?,
+        if a.baseline {
+            CaseReference::Baseline
+        } else {
+            CaseReference::Fixed(&cal)
+        },
         jobs,
         a.signature,
     )?;

@@ -49,8 +49,13 @@
 //!   leaves it flat. A worn profile that loses contact responds off
 //!   the healthy lattice of carrier/shaft multiples (non-synchronous excess, tested against
 //!   the noise floor itself; judged only against a machine baseline, because simulated
-//!   healthy sets at light load already carry off-lattice lines — see [`NOT_JUDGED`]). Local evidence
-//!   takes precedence: a worn label requires the local group not to be significant.
+//!   healthy sets at light load already carry off-lattice lines — see [`NOT_JUDGED`]). A
+//!   significant wear group labels the record worn even beside a significant local group:
+//!   the wear features barely respond to a crack (AUC 0.49–0.56 on cracked vs healthy), but
+//!   a worn profile that loses contact impacts and puts lines off the lattice, which raises
+//!   the local features too — against a simulated machine baseline (`validate --baseline`,
+//!   300 cases) 50 of 100 worn cases had a significant local group, and with local-first
+//!   precedence they were labelled cracked.
 //! * **`healthy`** otherwise; the confidence is then the adjusted p-value of the strongest
 //!   evidence (1 = nothing stands out).
 //!
@@ -75,10 +80,12 @@
 //! | `sidecar.rs` | [`self_description`]: gearbox and speed from a file's own metadata |
 //! | `calibration.rs` | [`calibration`], [`calibrate`] (`calibration_v1.json`) |
 //! | `cases.rs` | [`draw_case`]: random simulated cases |
+//! | `baseline_case.rs` | [`diagnose_against_baseline`]: a validation case judged against a simulated baseline of its machine |
 //! | `validate.rs` | [`validate`], [`roc_auc`]: the validation harness |
 //! | `signature.rs` | [`fault_signature`]: a simulated fault's change of the record against a 5 % load change |
 //! | `parallel.rs` | [`parallel_map`]: the work queue of `validate` and batch `diagnose` |
 
+mod baseline_case;
 mod bearing;
 mod blind;
 mod calibration;
@@ -94,6 +101,10 @@ mod sidecar;
 mod signature;
 mod validate;
 
+pub use baseline_case::{
+    baseline_configs, diagnose_against_baseline, BASELINE_LOAD, BASELINE_RECORDS,
+    BASELINE_SEGMENTS, BASELINE_SPEED,
+};
 pub use bearing::bearing_findings;
 pub use blind::{discover, mesh_line, BlindStructure};
 pub use calibration::{calibrate, calibration, simulate_features};
@@ -110,11 +121,12 @@ pub use pipeline::{
     baseline_reference, diagnose_with, median_features, segment_features, setup, Setup, Speed,
 };
 pub use reference::{
-    member_points_to, member_value, role, stage_value, Reference, Stat, MEMBER_FEATURES,
-    MEMBER_WEAR_FEATURES, MIN_SD, SELF_REFERENCED, STAGE_FEATURES,
+    member_points_to, member_value, min_sd, role, stage_value, Reference, Stat, MEMBER_FEATURES,
+    MEMBER_WEAR_FEATURES, MIN_SD, MIN_SD_PROBIT, SELF_REFERENCED, STAGE_FEATURES,
 };
 pub use sidecar::{self_description, SelfDescription};
 pub use signature::{fault_signature, Signature, LOAD_STEP};
 pub use validate::{
-    roc_auc, validate, CaseResult, SignatureSummary, SnrBand, ValidationReport, LABELS,
+    roc_auc, validate, CaseReference, CaseResult, SignatureSummary, SnrBand, ValidationReport,
+    LABELS,
 };

@@ -316,25 +316,7 @@ pub fn diagnose_with(
             notes: vec!["no toothed member: bearing analysis only".into()],
         }
     } else {
-        let parts = segment_features(planner, signal, setup, segment_samples)?;
-        let f = if parts.len() == 1 {
-            parts.into_iter().next().expect("one part")
-        } else {
-            median_features(&parts)
-        };
-        if setup.blind_teeth.is_some() && segment_samples.is_none() {
-            // Blind mode against the simulator calibration: the line families of a found
-            // shaft (its harmonics, its sidebands) exist on every real machine and the mesh
-            // structure depends on its transfer path, so only the self-normalised TSA
-            // indicators are judged; the rest needs a baseline of the machine (a real
-            // machine's other shafts put lines off a found shaft's lattice, so the
-            // non-synchronous excess is not judged either, nor the floor colour: a real
-            // floor is shaped by the structure even when healthy).
-            let r = reference.without(&BLIND_UNJUDGED);
-            decide(&f, &r)
-        } else {
-            decide(&f, reference)
-        }
+        gear_diagnosis(planner, signal, setup, reference, segment_samples)?
     };
     let mut notes = setup.notes.clone();
     notes.append(&mut d.notes);
@@ -347,6 +329,42 @@ pub fn diagnose_with(
         d.findings = findings;
     }
     Ok(d)
+}
+
+/// The toothed members' part of [`diagnose_with`] (no bearing findings, no setup notes):
+/// features of the record (or the median over its segments) decided against `reference`.
+/// `setup` must have at least one member.
+///
+/// # Errors
+/// Those of [`segment_features`].
+pub(super) fn gear_diagnosis(
+    planner: &mut Planner,
+    signal: &Signal,
+    setup: &Setup,
+    reference: &Reference,
+    segment_samples: Option<usize>,
+) -> Result<Diagnosis> {
+    let parts = segment_features(planner, signal, setup, segment_samples)?;
+    let f = if parts.len() == 1 {
+        parts.into_iter().next().expect("one part")
+    } else {
+        median_features(&parts)
+    };
+    Ok(
+        if setup.blind_teeth.is_some() && segment_samples.is_none() {
+            // Blind mode against the simulator calibration: the line families of a found
+            // shaft (its harmonics, its sidebands) exist on every real machine and the mesh
+            // structure depends on its transfer path, so only the self-normalised TSA
+            // indicators are judged; the rest needs a baseline of the machine (a real
+            // machine's other shafts put lines off a found shaft's lattice, so the
+            // non-synchronous excess is not judged either, nor the floor colour: a real
+            // floor is shaped by the structure even when healthy).
+            let r = reference.without(&BLIND_UNJUDGED);
+            decide(&f, &r)
+        } else {
+            decide(&f, reference)
+        },
+    )
 }
 
 /// A machine baseline from healthy recordings, each split into `segments` parts; returns the

@@ -23,6 +23,22 @@ use super::features::Features;
 /// Minimum standard deviation on the transformed scale.
 pub const MIN_SD: f64 = 0.05;
 
+/// Minimum standard deviation of the p-value features on their probit scale (`sideband`,
+/// `fault_lines`): 1, the standard deviation of z = −Φ⁻¹(p) when p is uniform, i.e. under the
+/// feature's own noise model. A family below the noise gives p ≈ 1 in every baseline segment
+/// (z clamped at −3.09, spread 0), yet its next record still draws a uniform p: without
+/// this floor a healthy record's p = 0.03 would stand 90 floored sds above such a baseline.
+pub const MIN_SD_PROBIT: f64 = 1.0;
+
+/// The minimum standard deviation of feature `name` on its transformed scale: [`MIN_SD_PROBIT`]
+/// for the probit-scaled p-value features, else [`MIN_SD`].
+pub fn min_sd(name: &str) -> f64 {
+    match name {
+        "sideband" | "fault_lines" => MIN_SD_PROBIT,
+        _ => MIN_SD,
+    }
+}
+
 /// Healthy statistics of one feature on its transformed scale.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Stat {
@@ -62,6 +78,14 @@ impl Stat {
         }
         let s = self.sd.max(MIN_SD) * (1.0 + 1.0 / self.n as f64).sqrt();
         (x - self.mean) / s
+    }
+
+    /// This statistic with its standard deviation raised to at least `min` (see [`min_sd`]).
+    pub fn floored(&self, min: f64) -> Stat {
+        Stat {
+            sd: self.sd.max(min),
+            ..*self
+        }
     }
 
     /// One-sided upper-tail p-value of `x` (transformed); 1 when n < 2.
@@ -108,7 +132,7 @@ impl Stat {
 /// profile on every tooth makes (Swansson 1980: the energy ratio as the heavy-uniform-wear
 /// indicator; Stewart 1977: FM0 for major changes of the meshing pattern). A local fault adds
 /// such content too, but concentrated in angle, so it also raises the impulsiveness features,
-/// and a local verdict takes precedence ([`super::decide`]). Measured on 300 simulated cases
+/// and a significant wear group decides the label ([`super::decide`]). Measured on 300 simulated cases
 /// at 40 dB (seed 21): AUC worn sun vs healthy 0.78 (ER), 0.76 (FM0), 0.69 (sync excess);
 /// cracked sun vs healthy 0.56, 0.49, 0.52 — they separate wear, not cracks.
 pub const MEMBER_FEATURES: [&str; 8] = [
@@ -357,5 +381,26 @@ mod tests {
         // P(T_4 > 2) = 0.058058 (tables; scipy.stats.t.sf(2, 4) = 0.0580582).
         assert!((s.p_upper(x) - 0.0580582).abs() < 1e-6, "{}", s.p_upper(x));
         assert_eq!(Stat::of(&[1.0]).p_upper(9.0), 1.0);
+    }
+
+    #[test]
+    fn a_clamped_p_value_baseline_keeps_the_null_spread() {
+        // Four baseline segments whose family is below the noise: p ≈ 1 in each, so z sits
+        // at the clamp −Φ⁻¹(0.999) = −3.0902 with no spread.
+        let z0 = probit_of_log10_p(0.0);
+        assert!((z0 + 3.090_232).abs() < 1e-5, "{z0}");
+        let base = Stat::of(&[z0; 4]);
+        assert_eq!(base.sd, 0.0);
+        // A record at p = 0.03 — a 1-in-33 draw when p is uniform (the feature's null) —
+        // must not be a family-level finding (α = 0.01 over 15 local tests).
+        let z = probit_of_log10_p(0.03f64.log10());
+        let floored = base.floored(min_sd("sideband"));
+        assert!(floored.p_upper(z) > 0.01 / 15.0, "{}", floored.p_upper(z));
+        // With the plain floor it would have been (the defect this guards against).
+        assert!(base.floored(MIN_SD).p_upper(z) < 1e-4);
+        // t by hand: (z − z0) / (1 · √(1 + 1/4)).
+        let t = (z - z0) / 1.25f64.sqrt();
+        assert!((floored.t(z) - t).abs() < 1e-12);
+        assert_eq!(min_sd("fm4"), MIN_SD);
     }
 }

@@ -3,6 +3,9 @@
 
 use serde::Serialize;
 
+use super::baseline_case::{
+    diagnose_against_baseline, BASELINE_LOAD, BASELINE_RECORDS, BASELINE_SEGMENTS, BASELINE_SPEED,
+};
 use super::calibration::simulate_features;
 use super::cases::{draw_case, CaseTruth, GeometryPool};
 use super::decide::{decide, Diagnosis};
@@ -15,6 +18,35 @@ use crate::Result;
 
 /// The labels, in confusion-matrix order.
 pub const LABELS: [&str; 3] = ["healthy", "cracked", "worn"];
+
+/// What each case of [`validate`] is judged against.
+#[derive(Debug, Clone, Copy)]
+pub enum CaseReference<'a> {
+    /// One reference for every case: the simulator calibration ([`super::calibration`]), as
+    /// `diagnose` without `--baseline`.
+    Fixed(&'a Reference),
+    /// Per case, a simulated healthy baseline of the same machine near the same operating
+    /// point, with the same sensor noise ([`super::baseline_case`]), as `diagnose --baseline`.
+    Baseline,
+}
+
+impl CaseReference<'_> {
+    /// What the report says the reference was.
+    pub fn describe(&self) -> String {
+        match self {
+            CaseReference::Fixed(r) => r.source.clone(),
+            CaseReference::Baseline => format!(
+                "per case, a simulated healthy baseline of the same machine: \
+                 {BASELINE_RECORDS} records of {BASELINE_SEGMENTS} × the case's length, \
+                 {BASELINE_SEGMENTS} segments each, each at a load within ±{:.0} % and a \
+                 speed within ±{:.0} % of the case's; the same sensor noise on all \
+                 (the case's SNR is the healthy machine's)",
+                100.0 * BASELINE_LOAD,
+                100.0 * BASELINE_SPEED
+            ),
+        }
+    }
+}
 
 /// One case's outcome.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -31,6 +63,10 @@ pub struct CaseResult {
     pub local_score: f64,
     /// Wear score −log₁₀(min p) over wear evidence (ROC score for `worn`).
     pub wear_score: f64,
+    /// Bonferroni-adjusted local-fault p-value of the decision ([`Diagnosis::local_p`]).
+    pub local_p: f64,
+    /// Bonferroni-adjusted wear p-value of the decision ([`Diagnosis::wear_p`]).
+    pub wear_p: f64,
     /// Error text when the case could not be simulated or diagnosed.
     pub error: Option<String>,
     /// The fault's signature ([`fault_signature`]), when asked for and the case has a fault.
@@ -138,7 +174,7 @@ fn run_case(
     index: usize,
     snr: (f64, f64),
     pool: &GeometryPool,
-    reference: &Reference,
+    reference: CaseReference<'_>,
     signature: bool,
 ) -> CaseResult {
     let mut truth = None;
@@ -146,11 +182,13 @@ fn run_case(
     let r: Result<Diagnosis> = (|| {
         let (cfg, t) = draw_case(seed, index, snr, pool)?;
         truth = Some(t);
-        let (_, f) = simulate_features(planner, &cfg)?;
         if signature && !cfg.faults.is_empty() {
             sig = Some(fault_signature(&cfg)?);
         }
-        Ok(decide(&f, reference))
+        match reference {
+            CaseReference::Fixed(r) => Ok(decide(&simulate_features(planner, &cfg)?.1, r)),
+            CaseReference::Baseline => diagnose_against_baseline(planner, &cfg),
+        }
     })();
     let truth = truth.unwrap_or(CaseTruth {
         index,
@@ -171,6 +209,8 @@ fn run_case(
             confidence: d.confidence,
             local_score: score(&d, "local fault"),
             wear_score: score(&d, "wear"),
+            local_p: d.local_p,
+            wear_p: d.wear_p,
             error: None,
             signature: sig,
         },
@@ -181,6 +221,8 @@ fn run_case(
             confidence: 0.0,
             local_score: 0.0,
             wear_score: 0.0,
+            local_p: 1.0,
+            wear_p: 1.0,
             error: Some(e.to_string()),
             signature: None,
         },
@@ -188,7 +230,8 @@ fn run_case(
 }
 
 /// Runs `cases` simulated cases of run `seed` (SNR uniform in `snr_db`, geometry from
-/// `pool`), diagnosed against `reference`, on `jobs` threads. The result does not depend
+/// `pool`), diagnosed against `reference` (the calibration, or per case a simulated machine
+/// baseline), on `jobs` threads. The result does not depend
 /// on `jobs`. With `signature`, also each fault case's [`fault_signature`] (three more
 /// noise-free simulations per fault case) and their [`SignatureSummary`]: how many faults
 /// change the record more than a [`LOAD_STEP`] load change, and how many of those and of
@@ -201,7 +244,7 @@ pub fn validate(
     seed: u64,
     snr_db: (f64, f64),
     pool: &GeometryPool,
-    reference: &Reference,
+    reference: CaseReference<'_>,
     jobs: usize,
     signature: bool,
 ) -> Result<ValidationReport> {
@@ -257,7 +300,7 @@ pub fn validate(
     let signature = signature.then(|| signature_summary(&ok));
     Ok(ValidationReport {
         seed,
-        reference: reference.source.clone(),
+        reference: reference.describe(),
         confusion,
         accuracy: if scored > 0 {
             correct as f64 / scored as f64

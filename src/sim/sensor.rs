@@ -111,12 +111,23 @@ impl Biquad {
 
 /// Adds white Gaussian noise to `x` for the given SNR (dB, relative to mean(x²)); returns σ.
 pub fn add_noise(x: &mut [f64], snr_db: f64, rng: &mut Rng) -> f64 {
+    let sigma = noise_sigma(x, snr_db);
+    add_white_noise(x, sigma, rng);
+    sigma
+}
+
+/// The σ of white noise at `snr_db` dB below mean(x²): σ = √(mean(x²) / 10^(snr/10)).
+pub fn noise_sigma(x: &[f64], snr_db: f64) -> f64 {
     let p = x.iter().map(|v| v * v).sum::<f64>() / x.len().max(1) as f64;
-    let sigma = (p / 10f64.powf(snr_db / 10.0)).sqrt();
+    (p / 10f64.powf(snr_db / 10.0)).sqrt()
+}
+
+/// Adds white Gaussian noise of standard deviation `sigma` to `x` (one `rng.normal()` per
+/// sample, in order: [`add_noise`] is this with [`noise_sigma`]).
+pub fn add_white_noise(x: &mut [f64], sigma: f64, rng: &mut Rng) {
     for v in x.iter_mut() {
         *v += sigma * rng.normal();
     }
-    sigma
 }
 
 /// A once-per-revolution tach sampled at t_i = t0 + i/fs: `amplitude_v` while the shaft
