@@ -217,6 +217,16 @@ fn decision_rule_flags_only_beyond_the_bonferroni_level() {
     }
 }
 
+/// The xiao2020 preset at 1200 r/min for `duration_s`, sampled at 25.6 kHz.
+fn xiao2020_at_1200_rpm(duration_s: f64) -> gearscope::sim::SimulationConfig {
+    let mut cfg =
+        gearscope::sim::SimulationConfig::new(gearscope::gearbox::preset("xiao2020").unwrap());
+    cfg.rpm = 1200.0;
+    cfg.duration_s = duration_s;
+    cfg.fs = 25_600.0;
+    cfg
+}
+
 /// The load-step reference of the fault signature against theory: a gearbox whose response
 /// is linear in its load (xiao2020 at its design load keeps contact; its bearings are nearly
 /// linear about their preload) changes by 5 % of itself for a 5 % load step, 20·log₁₀ 0.05 =
@@ -224,11 +234,8 @@ fn decision_rule_flags_only_beyond_the_bonferroni_level() {
 #[test]
 fn fault_signature_of_a_load_step_is_the_linear_response() {
     use gearscope::diagnose::fault_signature;
-    use gearscope::sim::{Fault, SimulationConfig};
-    let mut cfg = SimulationConfig::new(gearscope::gearbox::preset("xiao2020").unwrap());
-    cfg.rpm = 1200.0;
-    cfg.duration_s = 0.5;
-    cfg.fs = 25_600.0;
+    use gearscope::sim::Fault;
+    let mut cfg = xiao2020_at_1200_rpm(0.5);
     cfg.snr_db = Some(0.0); // ignored: signatures are noise-free
     let s = fault_signature(&cfg).unwrap();
     assert_eq!(s.fault_db, f64::NEG_INFINITY);
@@ -252,12 +259,9 @@ fn fault_signature_of_a_load_step_is_the_linear_response() {
 #[test]
 fn a_worn_sun_is_found_against_its_own_machine_baseline() {
     use gearscope::diagnose::diagnose_against_baseline;
-    use gearscope::sim::{Fault, SimulationConfig};
-    let mut cfg = SimulationConfig::new(gearscope::gearbox::preset("xiao2020").unwrap());
-    cfg.rpm = 1200.0;
+    use gearscope::sim::Fault;
+    let mut cfg = xiao2020_at_1200_rpm(1.5);
     cfg.torque_nm = 30.0;
-    cfg.duration_s = 1.5;
-    cfg.fs = 25_600.0;
     cfg.snr_db = Some(20.0);
     cfg.seed = 11;
     cfg.faults = vec![Fault::Wear {
