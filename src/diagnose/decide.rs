@@ -88,10 +88,10 @@ fn natural(feature: &str, transformed: f64) -> f64 {
 /// wear features (`harmonic_ratio`, `floor_ratio`, `subharmonic`) over stages × features into
 /// `wear_p`. Then, at family-wise level [`ALPHA`]:
 ///
-/// * `local_p < α` and `wear_p ≥ α` → `cracked`, member = owner of the strongest local
+/// * `local_p < α` and `local_p ≤ wear_p` → `cracked`, member = owner of the strongest local
 ///   evidence, confidence 1 − local_p;
-/// * else `wear_p < α` → `worn`, whatever `local_p` (a worn profile that loses contact
-///   impacts and raises the local features too; the wear features barely respond to a crack), member = the stage's member whose FM4 is lowest relative to
+/// * else `wear_p < α` → `worn` (also when both groups are significant and the wear group
+///   more so: a worn profile that loses contact impacts and raises the local features too), member = the stage's member whose FM4 is lowest relative to
 ///   its reference (wear smooths, it does not add impulses) — reported, with low certainty;
 ///   confidence 1 − wear_p;
 /// * else `healthy`, confidence = min(local_p, wear_p) clipped to [0, 1] (how unremarkable
@@ -177,12 +177,12 @@ pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
     };
     let (local_p, local_owner) = best("local fault", n_local);
     let (wear_p, wear_owner) = best("wear", n_wear);
-    // A significant wear group labels the record worn even when the local group is
-    // significant too: a profile worn deep enough to lose contact impacts and puts lines off
-    // the healthy lattice, which raises the impulsiveness and fault-line features as well,
-    // while the wear features barely respond to a crack (AUC 0.49–0.56 on cracked vs healthy
-    // cases, reference.rs). A crack is a significant local group without wear.
-    let (label, confidence, member) = if local_p < ALPHA && wear_p >= ALPHA {
+    // Both groups significant: the more significant names the fault (ties: local). A
+    // profile worn deep enough to lose contact impacts and puts lines off the healthy
+    // lattice, which raises the impulsiveness and fault-line features too; a severe local
+    // fault changes the meshing pattern enough to raise FM0 and the energy ratio (Stewart
+    // 1977). Neither group alone says which happened.
+    let (label, confidence, member) = if local_p < ALPHA && local_p <= wear_p {
         ("cracked", 1.0 - local_p, short_member(&local_owner))
     } else if wear_p < ALPHA {
         // A member's own wear feature names it; a stage feature names the stage's member

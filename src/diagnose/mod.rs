@@ -49,13 +49,13 @@
 //!   leaves it flat. A worn profile that loses contact responds off
 //!   the healthy lattice of carrier/shaft multiples (non-synchronous excess, tested against
 //!   the noise floor itself; judged only against a machine baseline, because simulated
-//!   healthy sets at light load already carry off-lattice lines — see [`NOT_JUDGED`]). A
-//!   significant wear group labels the record worn even beside a significant local group:
-//!   the wear features barely respond to a crack (AUC 0.49–0.56 on cracked vs healthy), but
-//!   a worn profile that loses contact impacts and puts lines off the lattice, which raises
-//!   the local features too — against a simulated machine baseline (`validate --baseline`,
-//!   300 cases) 50 of 100 worn cases had a significant local group, and with local-first
-//!   precedence they were labelled cracked.
+//!   healthy sets at light load already carry off-lattice lines — see [`NOT_JUDGED`]). When
+//!   both groups are significant, the more significant names the fault (ties: local). A
+//!   worn profile that loses contact impacts and puts lines off the lattice, which raises the
+//!   local features too — against a simulated machine baseline (`validate --baseline`, 300
+//!   cases) 50 of 100 worn cases had a significant local group, and with local-first
+//!   precedence they were labelled cracked — while a severe local fault changes the meshing
+//!   pattern enough to raise FM0 and the energy ratio (Stewart 1977).
 //! * **`healthy`** otherwise; the confidence is then the adjusted p-value of the strongest
 //!   evidence (1 = nothing stands out).
 //!
