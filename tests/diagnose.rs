@@ -606,3 +606,31 @@ fn committed_calibration_regenerates_bit_exactly() {
         }
     }
 }
+
+/// The harness's floor (issue 7: "the test suite runs a small version with floors"): against
+/// a simulated baseline of each case's machine, 30 cases of the default seed separate worn
+/// from healthy better than chance at the 1 % level. With 10 worn and 10 healthy cases the
+/// exact Mann–Whitney null gives P(AUC ≥ 0.81) = 0.0093 and P(AUC ≥ 0.80) = 0.0116 (exact
+/// recursion over C(20, 10) rankings; scipy 1.17.1 `mannwhitneyu(method="exact")` gives
+/// 0.0116 at U = 80). Cracks have no floor: their signature is below the noise (README).
+#[test]
+fn validate_against_machine_baselines_finds_wear_better_than_chance() {
+    let o = gearscope(&[
+        "validate",
+        "--cases",
+        "30",
+        "--seed",
+        "1",
+        "--baseline",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = json(&o);
+    let auc = v["auc_wear"].as_f64().unwrap();
+    assert!(auc >= 0.81, "wear AUC {auc}: {}", v["confusion"]);
+    // And the healthy cases are not bought with false alarms: at most 2 of 10 flagged
+    // (P(≥ 3 of 10) = 1.1e-4 at the nominal family-wise 1 % per case, 6e-3 at the 4 of 100
+    // measured on the 300-case run).
+    assert!(v["confusion"][0][0].as_u64().unwrap() >= 8, "{}", v["confusion"]);
+}
