@@ -632,5 +632,9 @@ fn validate_against_machine_baselines_finds_wear_better_than_chance() {
     // And the healthy cases are not bought with false alarms: at most 2 of 10 flagged
     // (P(≥ 3 of 10) = 1.1e-4 at the nominal family-wise 1 % per case, 6e-3 at the 4 of 100
     // measured on the 300-case run).
-    assert!(v["confusion"][0][0].as_u64().unwrap() >= 8, "{}", v["confusion"]);
+    assert!(
+        v["confusion"][0][0].as_u64().unwrap() >= 8,
+        "{}",
+        v["confusion"]
+    );
 }
