@@ -15,11 +15,15 @@
 //!   record is split into [`BASELINE_SEGMENTS`] segments of the case's length
 //!   ([`baseline_reference`]); the spread of their features is the reference.
 //! * **noise**: white Gaussian of σ = √(P_b / 10^(SNR/10)), P_b the mean square of the
-//!   first noise-free baseline record — the case's SNR is the healthy machine's at the sensor — on both
-//!   the baseline (its own draw) and the case record (the case seed's draw). A fault that
-//!   makes the machine louder therefore raises the record over the same noise, as it does
-//!   on a real sensor; [`super::simulate_features`] instead sets each record's noise from its
-//!   own power.
+//!   first noise-free baseline record (the case's SNR is the healthy machine's at the
+//!   sensor), on every baseline record (its own draw) and on the case record (the case
+//!   seed's draw). A fault that makes the machine louder therefore raises the record over
+//!   the same noise, as it does on a real sensor; [`super::simulate_features`] instead sets
+//!   each record's noise from its own power.
+//!
+//! Measured with it (`gearscope validate --cases 300 --seed 1 --baseline`, SNR −5…20 dB):
+//! 96 of 100 healthy cases right, every worn case outside dds flagged (71 of 71), 3 of 100
+//! cracks; see the README.
 //!
 //! The case is then judged by [`gear_diagnosis`] against that reference, with segments of
 //! the baseline's length, exactly as `diagnose --baseline` judges a file.
@@ -43,6 +47,20 @@ pub const BASELINE_LOAD: f64 = 0.05;
 pub const BASELINE_SPEED: f64 = 0.01;
 
 /// The noise-free baseline configurations of case `cfg` (module docs), in order.
+///
+/// ```
+/// use gearscope::diagnose::{baseline_configs, BASELINE_LOAD, BASELINE_SEGMENTS};
+/// use gearscope::gearbox::preset;
+/// use gearscope::sim::SimulationConfig;
+/// let mut cfg = SimulationConfig::new(preset("xiao2020").unwrap());
+/// cfg.torque_nm = 30.0;
+/// cfg.duration_s = 2.0;
+/// for b in baseline_configs(&cfg) {
+///     assert!(b.faults.is_empty() && b.snr_db.is_none());
+///     assert!((b.duration_s - 2.0 * BASELINE_SEGMENTS as f64).abs() < 1e-12);
+///     assert!((b.torque_nm / 30.0 - 1.0).abs() <= BASELINE_LOAD); // within ±5 %
+/// }
+/// ```
 pub fn baseline_configs(cfg: &SimulationConfig) -> Vec<SimulationConfig> {
     let mut rng = Rng::new(cfg.seed ^ 0x00B4_5E11_E50F_CA5E);
     (0..BASELINE_RECORDS)
@@ -62,6 +80,11 @@ pub fn baseline_configs(cfg: &SimulationConfig) -> Vec<SimulationConfig> {
 /// Diagnoses case `cfg` against its simulated baseline (module docs): noise-free simulations
 /// of the case and of its [`BASELINE_RECORDS`] baseline records ([`BASELINE_SEGMENTS`] × longer
 /// each), then the same sensor noise on all of them.
+///
+/// `cfg.snr_db = None` leaves every record noise-free. Tested in `tests/diagnose.rs` (a worn
+/// xiao2020 sun is flagged with its wear group significant, the healthy machine is healthy);
+/// a run costs the case's simulation plus [`BASELINE_RECORDS`] × [`BASELINE_SEGMENTS`] times
+/// as much again.
 ///
 /// # Errors
 /// [`Error::InvalidParameter`] naming `snr` when `cfg.snr_db` is not finite; errors of the

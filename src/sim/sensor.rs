@@ -117,6 +117,12 @@ pub fn add_noise(x: &mut [f64], snr_db: f64, rng: &mut Rng) -> f64 {
 }
 
 /// The σ of white noise at `snr_db` dB below mean(x²): σ = √(mean(x²) / 10^(snr/10)).
+///
+/// ```
+/// use gearscope::sim::sensor::noise_sigma;
+/// // mean(x²) = 4; 20 dB below: σ² = 0.04.
+/// assert!((noise_sigma(&[2.0, -2.0], 20.0) - 0.2).abs() < 1e-12);
+/// ```
 pub fn noise_sigma(x: &[f64], snr_db: f64) -> f64 {
     let p = x.iter().map(|v| v * v).sum::<f64>() / x.len().max(1) as f64;
     (p / 10f64.powf(snr_db / 10.0)).sqrt()
