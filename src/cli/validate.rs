@@ -33,9 +33,10 @@ pub struct ValidateArgs {
     /// simulations per fault case): how many faults are physically detectable at all.
     #[arg(long)]
     pub signature: bool,
-    /// Judge each case against a simulated healthy baseline of its own machine (4× the
-    /// case's length, load within ±5 %, speed within ±1 %, the same sensor noise), as
-    /// `diagnose --baseline` does, instead of the simulator calibration.
+    /// Judge each case against a simulated healthy baseline of its own machine (two records
+    /// of 4× the case's length, each at a load within ±5 % and a speed within ±1 % of the
+    /// case's, the same sensor noise), as `diagnose --baseline` does, instead of the
+    /// simulator calibration.
     #[arg(long)]
     pub baseline: bool,
 }

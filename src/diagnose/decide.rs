@@ -85,15 +85,18 @@ fn natural(feature: &str, transformed: f64) -> f64 {
 /// Every feature gets a one-sided p-value against its healthy reference
 /// ([`super::reference::Stat::p_upper`]). Local-fault features (`fm4`, `na4`, `m6a`,
 /// `sideband`, `fault_lines`) are Bonferroni-combined over members × features into `local_p`;
-/// wear features (`harmonic_ratio`, `floor_ratio`, `subharmonic`) over stages × features into
-/// `wear_p`. Then, at family-wise level [`ALPHA`]:
+/// wear features (per member `energy_ratio`, `fm0`, `sync_excess`; per stage
+/// `harmonic_ratio`, `floor_ratio`, `subharmonic`, `floor_colour`, and `nonsync` where a
+/// baseline judges it) over members × 3 + stages × features into `wear_p`. Then, at
+/// family-wise level [`ALPHA`]:
 ///
 /// * `local_p < α` and `local_p ≤ wear_p` → `cracked`, member = owner of the strongest local
 ///   evidence, confidence 1 − local_p;
 /// * else `wear_p < α` → `worn` (also when both groups are significant and the wear group
-///   more so: a worn profile that loses contact impacts and raises the local features too), member = the stage's member whose FM4 is lowest relative to
-///   its reference (wear smooths, it does not add impulses) — reported, with low certainty;
-///   confidence 1 − wear_p;
+///   more so: a worn profile that loses contact impacts and raises the local features too);
+///   member = the owner of the strongest wear evidence, or for a stage feature the stage's
+///   member whose FM4 is lowest relative to its reference (wear smooths, it does not add
+///   impulses) — reported, with low certainty; confidence 1 − wear_p;
 /// * else `healthy`, confidence = min(local_p, wear_p) clipped to [0, 1] (how unremarkable
 ///   the strongest evidence is).
 pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
