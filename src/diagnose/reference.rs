@@ -132,8 +132,9 @@ impl Stat {
 /// profile on every tooth makes (Swansson 1980: the energy ratio as the heavy-uniform-wear
 /// indicator; Stewart 1977: FM0 for major changes of the meshing pattern). A local fault adds
 /// such content too, but concentrated in angle, so it also raises the impulsiveness features,
-/// and the more significant group names the fault ([`super::decide`]). Measured on 300 simulated cases
-/// at 40 dB (seed 21): AUC worn sun vs healthy 0.78 (ER), 0.76 (FM0), 0.69 (sync excess);
+/// and when both groups are significant the more significant names the fault
+/// ([`super::decide`]). Measured on 300 simulated cases at 40 dB (seed 21): AUC worn sun vs
+/// healthy 0.78 (ER), 0.76 (FM0), 0.69 (sync excess);
 /// cracked sun vs healthy 0.56, 0.49, 0.52 — they separate wear, not cracks.
 pub const MEMBER_FEATURES: [&str; 8] = [
     "fm4",
