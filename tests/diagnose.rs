@@ -135,7 +135,8 @@ fn reference() -> Reference {
 fn pooled_calibration_keeps_each_role_apart() {
     // Two healthy records: the sun's FM4 3 and 4, the planet's 6 and 8. Per role, the sun's
     // statistics are those of ln 3, ln 4 only and the planet's of ln 6, ln 8; a role the records
-    // lack (a parallel pinion) falls back to all four values.
+    // lack (a parallel pinion, or the planet of a multi-stage gearbox: `multistage.planet`)
+    // falls back to all four values.
     let recs = [features(6.0, 1.0), {
         let mut f = features(8.0, 1.0);
         f.members[0].fm4 = 4.0;
@@ -147,12 +148,14 @@ fn pooled_calibration_keeps_each_role_apart() {
     assert_eq!(sun.n, 2);
     assert!((sun.mean - (3f64.ln() + 4f64.ln()) / 2.0).abs() < 1e-12);
     assert!((sun.sd - sd2(3f64.ln(), 4f64.ln())).abs() < 1e-12);
-    let planet = r.get("stage1.planet", "fm4").unwrap();
+    let planet = r.get("planet", "fm4").unwrap();
     assert!((planet.mean - (6f64.ln() + 8f64.ln()) / 2.0).abs() < 1e-12);
-    let all = r.get("stage2.pinion", "fm4").unwrap();
-    assert_eq!(all.n, 4);
     let mean4 = [3f64, 4.0, 6.0, 8.0].iter().map(|v| v.ln()).sum::<f64>() / 4.0;
-    assert!((all.mean - mean4).abs() < 1e-12);
+    for other in ["stage2.pinion", "stage1.planet"] {
+        let all = r.get(other, "fm4").unwrap();
+        assert_eq!(all.n, 4, "{other}");
+        assert!((all.mean - mean4).abs() < 1e-12, "{other}");
+    }
 }
 
 #[test]

@@ -10,15 +10,17 @@
 
 use serde::Serialize;
 
+use super::fault_lattice::{fault_lattice, FaultLattice, Lattice};
 use super::members::GearMember;
-use super::nonsync::nonsync_excess;
+use super::nonsync::{healthy_lines, mask_of, nonsync_excess, present_lines};
 use crate::indicators::{energy_ratio, fm0, fm4, kurtosis, m6a};
 use crate::order::{order_spectrum_with, resample_to_angle_with, AngleSignal};
 use crate::order::{ResampleOptions, ShaftAngle};
 use crate::sideband::{sideband_families, Family, SidebandParams};
 use crate::spectral::{AmplitudeScaling, Planner, Spectrum, Window};
 use crate::tsa::{
-    gear_signals_with, time_synchronous_average_cached, GearSignalParams, SplineCache,
+    gear_signals_with, synchronous_residual_cached, time_synchronous_average_cached,
+    GearSignalParams, SplineCache,
 };
 use crate::{Error, Result, Signal};
 
@@ -61,9 +63,10 @@ pub struct MemberFeatures {
     /// non-mesh component; a local fault repeating once per period raises it. NaN with fewer
     /// than 2 revolutions.
     pub sync_excess: f64,
-    /// log₁₀ of the Fisher p-value of the direct fault lines k·f_fault ± j·f_mod, k = 1…8
-    /// (lines within the search tolerance of a harmonic of another member's period or of the
-    /// input shaft left out), ≤ 0.
+    /// log₁₀ of the Fisher p-value of the member's fault lattice a·P + b·fc (P its averaging
+    /// rate; b = −2…2 for a sun or planet, 0 otherwise) over the whole analysed band, against
+    /// the off-lattice floor beside the lines, off the healthy lattice of the other members
+    /// and the input shaft ([`super::fault_lattice`]), ≤ 0.
     pub fault_lines_log10_p: f64,
 }
 
@@ -183,25 +186,80 @@ pub fn features_of_angle_signal_with(
     // Lines every healthy gearbox has: harmonics of each member's period and of the input.
     let mut known: Vec<f64> = members.iter().map(|m| m.period_order).collect();
     known.push(1.0);
+    // Band of the lattice tests: from twice the slowest healthy rate to an eighth of the
+    // angle-domain sample rate (well inside the anti-alias passband and where cubic
+    // interpolation error is negligible).
+    let slowest = known.iter().copied().fold(f64::INFINITY, f64::min);
+    let (lo, hi) = (2.0 * slowest, x.samples_per_rev as f64 / 8.0);
     let mut out = Vec::with_capacity(members.len());
+    // Per planetary stage, the amplitude spectrum of its carrier residual (None: too short).
+    let mut residuals: Vec<(usize, Option<Spectrum>)> = Vec::new();
     // One NaN check and one spline prefilter of the record for every member's TSA.
     let mut cache = SplineCache::new(x);
     for m in members {
         let mut f = member_features(planner, &mut cache, x, &spectrum, m, stages_n)?;
-        let others: Vec<f64> = known
-            .iter()
-            .copied()
-            .filter(|&k| {
-                (k - m.fault_order).abs() > 1e-9 * k && (k - m.period_order).abs() > 1e-9 * k
-            })
-            .collect();
-        // A ring's fault lines k·N·fc are the planet-pass lattice every healthy planetary set
-        // has (McFadden & Smith 1985; oracles.md B3): no evidence there.
-        f.fault_lines_log10_p = if m.member == "ring" {
-            0.0
-        } else {
-            harmonic_family_log10_p(&spectrum, m.fault_order, m.modulation_order, 8, &others)
-        };
+        // A ring's fault lattice (ring fixed: its period is the carrier's) is the planet-pass
+        // lattice every healthy planetary set has (McFadden & Smith 1985; oracles.md B3): no
+        // evidence there.
+        if m.member != "ring" {
+            // The healthy lattice without this member's own rates, whose lines are the test.
+            let others: Vec<f64> = known
+                .iter()
+                .copied()
+                .filter(|&k| {
+                    (k - m.fault_order).abs() > 1e-9 * k && (k - m.period_order).abs() > 1e-9 * k
+                })
+                .collect();
+            let fl = match m.modulation_order {
+                // A sun or planet: on the stage's carrier residual (its lattice removed
+                // exactly), off the other lattices; the carrier harmonics' own bins are notched
+                // by the subtraction and kept out of the floor.
+                Some(fc) => {
+                    if !residuals.iter().any(|(st, _)| *st == m.stage) {
+                        let r = carrier_residual_spectrum(planner, &mut cache, fc).ok();
+                        residuals.push((m.stage, r));
+                    }
+                    match residuals.iter().find(|(st, _)| *st == m.stage) {
+                        Some((_, Some(rs))) => {
+                            // The healthy lines as the record has them, less the carrier's
+                            // own multiples (the residual has none); their bearing side
+                            // lines stay.
+                            let lines = healthy_lines(&spectrum, &others, side_orders, lo, hi);
+                            let carrier = others.iter().position(|&k| (k - fc).abs() <= 1e-9 * k);
+                            // Period-2 and period-3 motion of the mesh in its backlash
+                            // (DIGEST §2) puts lines at multiples of fm/2 and fm/3, i.e. of
+                            // fc/2 and fc/3 (fm = Zr·fc): masked where the residual has them.
+                            let sub = present_lines(rs, &[fc / 2.0, fc / 3.0], lo, hi);
+                            let mask = mask_of(
+                                rs,
+                                lines
+                                    .iter()
+                                    .filter(|l| l.parent.is_none() || l.parent != carrier)
+                                    .chain(&sub),
+                            );
+                            let lattice = Lattice {
+                                base: m.period_order,
+                                modulation: Some(fc),
+                                notch: Some(fc),
+                            };
+                            fault_lattice(rs, &mask, &lattice, lo, hi)
+                        }
+                        _ => FaultLattice::NONE,
+                    }
+                }
+                None => {
+                    let lines = healthy_lines(&spectrum, &others, side_orders, lo, hi);
+                    let mask = mask_of(&spectrum, &lines);
+                    let lattice = Lattice {
+                        base: m.period_order,
+                        modulation: None,
+                        notch: None,
+                    };
+                    fault_lattice(&spectrum, &mask, &lattice, lo, hi)
+                }
+            };
+            f.fault_lines_log10_p = fl.log10_p.max(-300.0);
+        }
         out.push(f);
     }
     let mut stages: Vec<StageFeatures> = Vec::new();
@@ -217,17 +275,8 @@ pub fn features_of_angle_signal_with(
         stages.push(stage_features(&spectrum, m.stage, m.mesh_order, spacing));
     }
     // Healthy lattice: every member's averaging period (carrier for a planetary stage,
-    // shafts for a parallel one) and the input shaft. Tested from twice the slowest rate to
-    // an eighth of the angle-domain sample rate (well inside the anti-alias passband and
-    // where cubic interpolation error is negligible).
-    let slowest = known.iter().copied().fold(f64::INFINITY, f64::min);
-    let ns = nonsync_excess(
-        &spectrum,
-        &known,
-        side_orders,
-        2.0 * slowest,
-        x.samples_per_rev as f64 / 8.0,
-    );
+    // shafts for a parallel one) and the input shaft.
+    let ns = nonsync_excess(&spectrum, &known, side_orders, lo, hi);
     for s in &mut stages {
         s.nonsync_log10_p = ns.log10_p;
         s.nonsync_ratio = ns.ratio;
@@ -326,72 +375,27 @@ fn member_features(
     })
 }
 
-/// log₁₀ of the Fisher-combined p-value of the lines k·`base` + j·`modulation`, k = 1…`kmax`,
-/// j = −3…3 (j = 0 only without modulation), in an amplitude spectrum. Each line: the largest bin within ±max(1.5 bins, 0.2 % of k·base); its noise
-/// model is that of [`crate::sideband`] (white Gaussian noise in one periodogram:
-/// P(A > a) = 2^−(a/m)², m the median of 50 bins each side, Bonferroni over the bins searched).
-/// Lines within the search width of a multiple of any `known` rate (shaft harmonics every
-/// gearbox has) are skipped. Fisher: −2 Σ ln pₖ ~ χ²(2K) (R. A. Fisher, Statistical Methods for
-/// Research Workers, 1925, §21.1).
-pub(crate) fn harmonic_family_log10_p(
-    spectrum: &Spectrum,
-    base: f64,
-    modulation: Option<f64>,
-    kmax: usize,
-    known: &[f64],
-) -> f64 {
-    use statrs::distribution::{ChiSquared, ContinuousCDF};
-    let res = spectrum.resolution;
-    let nyq = spectrum.frequencies.last().copied().unwrap_or(0.0);
-    let mut ln_sum = 0.0;
-    let mut k_used = 0usize;
-    let js: Vec<i32> = match modulation {
-        Some(_) => (-3..=3).collect(),
-        None => vec![0],
-    };
-    let lines = (1..=kmax).flat_map(|k| js.iter().map(move |&j| (k, j)));
-    for (k, j) in lines {
-        let f = k as f64 * base + j as f64 * modulation.unwrap_or(0.0);
-        let tol = (1.5 * res).max(0.002 * f);
-        if f + 60.0 * res > nyq || f < 60.0 * res {
-            continue;
-        }
-        let near_known = known.iter().any(|&q| {
-            let j = (f / q).round();
-            j >= 1.0 && (f - j * q).abs() <= tol + 1.5 * res
-        });
-        if near_known {
-            continue;
-        }
-        let (lo, hi) = spectrum.band_indices(f - tol, f + tol);
-        if hi <= lo {
-            continue;
-        }
-        let peak = spectrum.values[lo..hi].iter().copied().fold(0.0, f64::max);
-        let (flo, _) = spectrum.band_indices(f - tol - 50.0 * res, f - tol);
-        let (_, fhi) = spectrum.band_indices(f + tol, f + tol + 50.0 * res);
-        let mut floor: Vec<f64> = spectrum.values[flo..lo]
-            .iter()
-            .chain(&spectrum.values[hi..fhi])
-            .copied()
-            .collect();
-        if floor.len() < 20 {
-            continue;
-        }
-        let m = median(std::mem::take(&mut floor)).max(f64::MIN_POSITIVE);
-        let bins = (hi - lo) as f64;
-        let p_bin = (-(peak / m).powi(2) * std::f64::consts::LN_2).exp();
-        // 1 − (1 − p)^bins without cancellation.
-        let p = -(bins * (-p_bin).ln_1p()).exp_m1();
-        ln_sum += p.max(1e-300).ln();
-        k_used += 1;
+/// Hann amplitude spectrum, in orders of the input shaft, of the record with its
+/// carrier-synchronous part removed ([`crate::tsa`]'s synchronous residual at the carrier
+/// rate `fc`, orders): every healthy line of a planetary stage with a fixed ring is a multiple
+/// of fc (McFadden & Smith 1985; oracles.md B3), so what remains is the stage's
+/// non-carrier-periodic content — a sun or planet fault's lines a·P + b·fc among it — with no
+/// healthy line leaking into it.
+fn carrier_residual_spectrum(
+    planner: &mut Planner,
+    cache: &mut SplineCache<'_>,
+    fc: f64,
+) -> Result<Spectrum> {
+    let r = synchronous_residual_cached(planner, cache, fc)?;
+    let mut s = order_spectrum_with(planner, &r, Window::Hann, AmplitudeScaling::Peak)?;
+    // Carrier orders → input orders.
+    for f in &mut s.frequencies {
+        *f *= fc;
     }
-    if k_used == 0 {
-        return 0.0;
-    }
-    let stat = -2.0 * ln_sum;
-    let chi = ChiSquared::new(2.0 * k_used as f64).expect("dof > 0");
-    chi.sf(stat).max(1e-300).log10()
+    s.resolution *= fc;
+    s.enbw_hz *= fc;
+    s.fs *= fc;
+    Ok(s)
 }
 
 /// Largest bin value within ±`half` of `order` (scallop-safe line amplitude).

@@ -11,7 +11,8 @@
 //!    (overall level is never a feature — it depends on sensor, mounting and session):
 //!    per member, the TSA over its averaging period (FM4, NA4, M6A of the difference /
 //!    residual signals, the synchronous excess of the average over its own noise), the
-//!    sideband family l·fm ± n·f_fault and the direct fault lines k·f_fault ± j·fc; per stage,
+//!    sideband family l·fm ± n·f_fault and the fault lattice a·P + b·fc over the whole band
+//!    ([`fault_lattice`]); per stage,
 //!    the mesh-harmonic ratio, the floor about fm, the sub-harmonic lines, and the
 //!    non-synchronous excess ([`nonsync_excess`]: power off the lattice of healthy lines —
 //!    multiples of carrier and shaft rates, bearing modulations — over the noise floor).
@@ -36,7 +37,10 @@
 //!   sidebands of the mesh harmonics at the faulty member's rate and direct lines there
 //!   (McFadden & Smith 1985). For a fixed sensor on a planetary ring, a sun fault is seen once
 //!   per *absolute* sun turn (fm ± n·fs, DIGEST §1), sun and planet fault lines are modulated
-//!   by the planet-pass window (± j·fc). The member is the owner of the strongest evidence.
+//!   by the planet-pass window: they form the lattice a·P ± b·fc (P the member's rate
+//!   relative to the carrier) up to where the impacts excite the structure, which is tested
+//!   on the record with its carrier-synchronous part subtracted, so no healthy line leaks
+//!   into it ([`fault_lattice`]). The member is the owner of the strongest evidence.
 //! * **Distributed wear → `worn`.** Wear changes every tooth's profile alike: it adds no
 //!   once-per-turn impulse (low impulsiveness) but changes the mesh waveform — synchronous
 //!   content outside the regular meshing components grows (each member's energy ratio,
@@ -71,6 +75,7 @@
 //! |---|---|
 //! | `members.rs` | [`GearMember`], [`gear_members`]: averaging periods and fault rates per member |
 //! | `features.rs` | [`Features`], [`compute_features`] |
+//! | `fault_lattice.rs` | [`fault_lattice`]: a member's fault lines a·P + b·fc against the floor beside them |
 //! | `nonsync.rs` | [`nonsync_excess`]: deterministic power off the healthy line lattice, against the noise floor |
 //! | `blind.rs` | [`discover`], [`mesh_line`]: structure of a signal without a gearbox |
 //! | `reference.rs` | [`Reference`], [`Stat`]: healthy statistics and prediction p-values |
@@ -91,6 +96,7 @@ mod blind;
 mod calibration;
 mod cases;
 mod decide;
+mod fault_lattice;
 mod features;
 mod members;
 mod nonsync;
@@ -110,6 +116,7 @@ pub use blind::{discover, mesh_line, BlindStructure};
 pub use calibration::{calibrate, calibration, simulate_features};
 pub use cases::{draw_case, CaseTruth, GeometryPool};
 pub use decide::{decide, Diagnosis, Evidence, Finding, ALPHA, NOT_JUDGED};
+pub use fault_lattice::{fault_lattice, FaultLattice, Lattice};
 pub use features::{
     compute_features, compute_features_with, features_of_angle_signal,
     features_of_angle_signal_with, samples_per_rev, Features, MemberFeatures, StageFeatures,

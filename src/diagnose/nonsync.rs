@@ -19,7 +19,8 @@
 //! In a Hann-windowed amplitude spectrum with resolution Δ (orders):
 //! 1. **Mask** every lattice line m·q (q ∈ `lattice`, m = 1, 2, …) and, where present, its
 //!    side lines m·q ± b·r (r ∈ `side`, b = 1, 2; a side line is masked only if its largest bin
-//!    stands ≥ 12 dB over the floor). A line of level L dB over the median floor is masked over
+//!    stands ≥ 12 dB over the floor and ≥ 6 dB under its parent line — an amplitude
+//!    modulation's sidebands are at most half the carried line). A line of level L dB over the median floor is masked over
 //!    ±r(L) bins, r = max(2.5, 2.5·10^((L − 21.5)/60)): the Hann side-lobe envelope falls
 //!    from −31.5 dB at 2.5 bins by 18 dB per octave (Harris 1978), so beyond r the leakage is
 //!    ≥ 10 dB under the floor.
@@ -37,6 +38,7 @@
 //! 5. p = min(1, 2G · min over groups and both tests), Bonferroni over the G groups and
 //!    the two tests; computed in logarithms (no floor at 1e-300).
 
+use crate::spectral::peaks::{is_local_max, peak_at};
 use crate::spectral::Spectrum;
 
 /// Kept bins per group.
@@ -96,51 +98,7 @@ pub fn nonsync_excess(
     if ihi <= ilo + 2 * GROUP {
         return NonSync::NONE;
     }
-    let mut floor_v: Vec<f64> = a[ilo..ihi].to_vec();
-    let floor = median(&mut floor_v).max(f64::MIN_POSITIVE);
-    let f0 = spectrum.frequencies[0];
-    let mut masked = vec![false; n];
-    // Marks the line at `f`; `always` for lattice lines, else only when it stands out.
-    let mut mark = |f: f64, always: bool| {
-        let c = (f - f0) / res;
-        if !(c > -3.0 && c < n as f64 + 3.0) {
-            return;
-        }
-        let i = c.round() as isize;
-        let peak = (i - 1..=i + 1)
-            .filter(|&j| j >= 0 && (j as usize) < n)
-            .map(|j| a[j as usize])
-            .fold(0.0, f64::max);
-        let level = 20.0 * (peak / floor).max(1e-300).log10();
-        if !always && level < 12.0 {
-            return;
-        }
-        let r = (2.5 * 10f64.powf((level - 21.5) / 60.0)).clamp(2.5, 256.0);
-        let (s, e) = ((c - r).floor().max(0.0) as usize, (c + r).ceil() as usize);
-        for m in masked.iter_mut().take(e.min(n - 1) + 1).skip(s) {
-            *m = true;
-        }
-    };
-    let top = hi + 2.0 * side.iter().copied().fold(0.0, f64::max) + 8.0 * res;
-    for &q in lattice.iter().filter(|q| q.is_finite() && **q > 0.0) {
-        let mut m = 1.0;
-        while m * q <= top {
-            let f = m * q;
-            mark(f, true);
-            for &r in side.iter().filter(|r| r.is_finite() && **r > 0.0) {
-                for b in [1.0, 2.0] {
-                    mark(f + b * r, false);
-                    mark(f - b * r, false);
-                }
-            }
-            m += 1.0;
-        }
-    }
-    for &r in side.iter().filter(|r| r.is_finite() && **r > 0.0) {
-        for b in [1.0, 2.0, 3.0] {
-            mark(b * r, false);
-        }
-    }
+    let masked = mask_of(spectrum, &healthy_lines(spectrum, lattice, side, lo, hi));
     // Every other unmasked bin (decorrelation), as powers.
     let mut kept: Vec<(usize, f64)> = Vec::new();
     let mut last: Option<usize> = None;
@@ -215,11 +173,191 @@ pub fn nonsync_excess(
     }
 }
 
+/// One line of the healthy lattice found in a spectrum ([`healthy_lines`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct HealthyLine {
+    /// Nominal frequency (the spectrum's unit).
+    pub at: f64,
+    /// Level of its largest bin (nearest ±1) over the band's median floor, dB.
+    pub level_db: f64,
+    /// Index into the lattice of the rate it is a multiple of; `None` for a side line.
+    pub parent: Option<usize>,
+}
+
+/// The lines of the healthy lattice in `spectrum`: every multiple m·q (q ∈ `lattice`, m = 1,
+/// 2, … up to `hi` and a little beyond; always, present or not: a real machine has them),
+/// and the bearing side lines m·q ± b·r (r ∈ `side`, b = 1, 2) and lines b·r (b = 1…3)
+/// where they stand ≥ 12 dB over the median floor of the bins in [`lo`, `hi`]. A side line
+/// of a lattice line counts only when it is at least 6 dB under its parent: an amplitude
+/// modulation of index μ ≤ 1 puts its sidebands μ/2 of the carried line, ≤ −6 dB — a
+/// stronger line there is something else (a fault's own line), not the parent's modulation.
+pub(crate) fn healthy_lines(
+    spectrum: &Spectrum,
+    lattice: &[f64],
+    side: &[f64],
+    lo: f64,
+    hi: f64,
+) -> Vec<HealthyLine> {
+    let res = spectrum.resolution;
+    let n = spectrum.len();
+    let a = &spectrum.values;
+    let (ilo, ihi) = spectrum.band_indices(lo, hi);
+    let mut out = Vec::new();
+    if n == 0 || ihi <= ilo || (res.is_nan() || res <= 0.0) {
+        return out;
+    }
+    let mut floor_v: Vec<f64> = a[ilo..ihi].to_vec();
+    let floor = median(&mut floor_v).max(f64::MIN_POSITIVE);
+    let f0 = spectrum.frequencies[0];
+    let level = |f: f64| -> Option<f64> {
+        let c = (f - f0) / res;
+        if !(c > -3.0 && c < n as f64 + 3.0) {
+            return None;
+        }
+        let i = c.round() as isize;
+        let peak = (i - 1..=i + 1)
+            .filter(|&j| j >= 0 && (j as usize) < n)
+            .map(|j| a[j as usize])
+            .fold(0.0, f64::max);
+        Some(20.0 * (peak / floor).max(1e-300).log10())
+    };
+    let sides = || side.iter().copied().filter(|r| r.is_finite() && *r > 0.0);
+    let top = hi + 2.0 * sides().fold(0.0, f64::max) + 8.0 * res;
+    for (qi, &q) in lattice.iter().enumerate() {
+        if !(q.is_finite() && q > 0.0) {
+            continue;
+        }
+        let mut m = 1.0;
+        while m * q <= top {
+            let f = m * q;
+            if let Some(lp) = level(f) {
+                out.push(HealthyLine {
+                    at: f,
+                    level_db: lp,
+                    parent: Some(qi),
+                });
+                for r in sides() {
+                    for fs in [f + r, f - r, f + 2.0 * r, f - 2.0 * r] {
+                        match level(fs) {
+                            Some(l) if l >= 12.0 && l <= lp - 6.0 => out.push(HealthyLine {
+                                at: fs,
+                                level_db: l,
+                                parent: None,
+                            }),
+                            _ => {}
+                        }
+                    }
+                }
+            }
+            m += 1.0;
+        }
+    }
+    for r in sides() {
+        for b in [1.0, 2.0, 3.0] {
+            match level(b * r) {
+                Some(l) if l >= 12.0 => out.push(HealthyLine {
+                    at: b * r,
+                    level_db: l,
+                    parent: None,
+                }),
+                _ => {}
+            }
+        }
+    }
+    out
+}
+
+/// The multiples m·q (q ∈ `rates`) that stand ≥ 12 dB over the median floor of the bins in
+/// [`lo`, `hi`] of `spectrum` and sit at m·q to their refined precision (a local maximum
+/// whose window-kernel fit is within max(0.15, 1.5/√X) bins), as [`HealthyLine`]s with no
+/// parent: lines a healthy machine
+/// makes only in some operating states (the sub-harmonic motion of a mesh in its backlash,
+/// period 2 or 3 of the mesh, DIGEST §2), masked where present and only there.
+pub(crate) fn present_lines(
+    spectrum: &Spectrum,
+    rates: &[f64],
+    lo: f64,
+    hi: f64,
+) -> Vec<HealthyLine> {
+    let res = spectrum.resolution;
+    let n = spectrum.len();
+    let a = &spectrum.values;
+    let (ilo, ihi) = spectrum.band_indices(lo, hi);
+    let mut out = Vec::new();
+    if n == 0 || ihi <= ilo || (res.is_nan() || res <= 0.0) {
+        return out;
+    }
+    let mut floor_v: Vec<f64> = a[ilo..ihi].to_vec();
+    let floor = median(&mut floor_v).max(f64::MIN_POSITIVE);
+    let f0 = spectrum.frequencies[0];
+    for &q in rates.iter().filter(|q| q.is_finite() && **q > 0.0) {
+        let mut m = 1.0;
+        while m * q <= hi {
+            let f = m * q;
+            m += 1.0;
+            let c = ((f - f0) / res).round() as isize;
+            let Some(k) = (c - 1..=c + 1)
+                .filter(|&j| j >= 0 && (j as usize) < n)
+                .map(|j| j as usize)
+                .max_by(|&i, &j| a[i].total_cmp(&a[j]))
+            else {
+                continue;
+            };
+            let level = 20.0 * (a[k] / floor).max(1e-300).log10();
+            // At m·q to the precision its level allows (as a fault line must be at its
+            // lattice point, [`super::fault_lattice`]): a stronger line nearby that is not
+            // there is not this one.
+            let x = 10f64.powf(level / 10.0) * std::f64::consts::LN_2;
+            let tol = (1.5 / x.max(1.0).sqrt()).max(0.15) * res;
+            let at = is_local_max(spectrum, k) && (peak_at(spectrum, k).frequency - f).abs() <= tol;
+            if level >= 12.0 && at {
+                out.push(HealthyLine {
+                    at: f,
+                    level_db: level,
+                    parent: None,
+                });
+            }
+        }
+    }
+    out
+}
+
+/// The bins of `spectrum` that `lines` occupy, `true` = masked: a line of level L dB over
+/// the floor is masked over ±r(L) bins, r = max(2.5, 2.5·10^((L − 21.5)/60)): the Hann
+/// side-lobe envelope falls from −31.5 dB at 2.5 bins by 18 dB per octave (Harris 1978), so
+/// beyond r the leakage is ≥ 10 dB under the floor. `spectrum` may be another spectrum of
+/// the same record than the one the lines were measured on (the levels are then those of
+/// the lines before, e.g., a synchronous part was removed).
+pub(crate) fn mask_of<'l>(
+    spectrum: &Spectrum,
+    lines: impl IntoIterator<Item = &'l HealthyLine>,
+) -> Vec<bool> {
+    let res = spectrum.resolution;
+    let n = spectrum.len();
+    let mut masked = vec![false; n];
+    if n == 0 || (res.is_nan() || res <= 0.0) {
+        return masked;
+    }
+    let f0 = spectrum.frequencies[0];
+    for l in lines {
+        let c = (l.at - f0) / res;
+        if !(c > -3.0 && c < n as f64 + 3.0) {
+            continue;
+        }
+        let r = (2.5 * 10f64.powf((l.level_db - 21.5) / 60.0)).clamp(2.5, 256.0);
+        let (s, e) = ((c - r).floor().max(0.0) as usize, (c + r).ceil() as usize);
+        for m in masked.iter_mut().take(e.min(n - 1) + 1).skip(s) {
+            *m = true;
+        }
+    }
+    masked
+}
+
 /// ln P(Gamma(k, rate k) > x): statrs' survival function while it is representable, then the
 /// Wilson–Hilferty cube-root normal approximation (Wilson & Hilferty 1931) with the Mills-ratio
 /// tail ln Φ(−z) ≈ −z²/2 − ln(z√(2π)) (Abramowitz & Stegun 26.2.12), so that the logarithm
 /// keeps falling instead of stopping at ln 1e-300.
-fn ln_gamma_sf(gamma: &statrs::distribution::Gamma, k: f64, x: f64) -> f64 {
+pub(crate) fn ln_gamma_sf(gamma: &statrs::distribution::Gamma, k: f64, x: f64) -> f64 {
     use statrs::distribution::ContinuousCDF;
     let p = gamma.sf(x);
     if p > 1e-280 {
@@ -354,5 +492,43 @@ mod tests {
         let r = nonsync_excess(&spectrum_of(&x), &[q], &[], 0.01, 0.4);
         assert!(r.log10_p < -3.0, "tone: {r:?}");
         assert!((r.at - f).abs() < 600.0 / n as f64, "{r:?}");
+    }
+
+    #[test]
+    fn side_lines_are_masked_only_under_their_parent_and_present_lines_only_on_their_point() {
+        // A line at q = 0.05 (amplitude 1) with a side line at q + r (r = 0.003) of amplitude
+        // 0.1 (−20 dB: an amplitude modulation of index 0.2) and another at 2q + r of
+        // amplitude 1.2 over a parent 2q of amplitude 1 (+1.6 dB: no modulation makes that);
+        // white noise 1e-3. The first side line is a healthy line, the second is not.
+        let n = 1 << 14;
+        let (q, r) = (0.05, 0.003);
+        let mut rng = Rng::new(9);
+        let tone = |f: f64, i: usize| (2.0 * std::f64::consts::PI * f * i as f64).cos();
+        let x: Vec<f64> = (0..n)
+            .map(|i| {
+                tone(q, i)
+                    + 0.1 * tone(q + r, i)
+                    + tone(2.0 * q, i)
+                    + 1.2 * tone(2.0 * q + r, i)
+                    + 1e-3 * rng.normal()
+            })
+            .collect();
+        let s = spectrum_of(&x);
+        let lines = healthy_lines(&s, &[q], &[r], 0.01, 0.2);
+        let has = |f: f64| lines.iter().any(|l| (l.at - f).abs() < 1e-9);
+        assert!(has(q) && has(2.0 * q), "parents always");
+        assert!(has(q + r), "a side line 20 dB under its parent is healthy");
+        assert!(!has(2.0 * q + r), "a side line over its parent is not");
+        // present_lines: a line exactly at 3·0.0213 is listed; one 0.5 bin off 5·0.0213, of
+        // the same level, is not (its refined frequency is 0.5 bin from the point).
+        let p = 0.0213;
+        let half_bin = 0.5 / n as f64;
+        let y: Vec<f64> = (0..n)
+            .map(|i| tone(3.0 * p, i) + tone(5.0 * p + half_bin, i) + 1e-3 * rng.normal())
+            .collect();
+        let got = present_lines(&spectrum_of(&y), &[p], 0.01, 0.2);
+        let at: Vec<f64> = got.iter().map(|l| l.at / p).collect();
+        assert_eq!(at.len(), 1, "{at:?}");
+        assert!((at[0] - 3.0).abs() < 1e-9, "{at:?}");
     }
 }

@@ -109,7 +109,7 @@ impl Stat {
 /// | `na4` | member TSA residual kurtosis | ln | local fault |
 /// | `m6a` | member TSA difference signal | ln | local fault |
 /// | `sideband` | fault-rate sidebands l·fm ± n·f_fault | probit −Φ⁻¹(p) | local fault |
-/// | `fault_lines` | fault lines k·f_fault ± j·fc | probit −Φ⁻¹(p) | local fault |
+/// | `fault_lines` | fault lattice a·P + b·fc over the band ([`super::fault_lattice`]) | probit −Φ⁻¹(p) | local fault |
 /// | `energy_ratio` | member TSA RMS(difference)/RMS(regular meshing) | ln | wear (profile change) |
 /// | `fm0` | member TSA peak-to-peak / Σ mesh-harmonic amplitudes | ln | wear (profile change) |
 /// | `sync_excess` | member TSA difference-signal power / noise power left by averaging | ln | wear (profile change) |
@@ -240,8 +240,8 @@ pub struct Reference {
 
 impl Reference {
     /// Statistics of `feature` for `owner` (a member label or `stage<k>`), if any: the
-    /// owner's own key, else its role's (`sun`, `planet`, `ring`, `pinion`, `gear`; see
-    /// [`role`]), else the generic one.
+    /// owner's own key, else its role's (`sun`, `planet`, `ring`, `pinion`, `gear`, or
+    /// `multistage.<kind>`; see [`role`]), else the generic one.
     pub fn get(&self, owner: &str, feature: &str) -> Option<&Stat> {
         let find = |key: String| self.stats.iter().find(|(k, _)| *k == key).map(|(_, s)| s);
         find(format!("{owner}/{feature}"))
@@ -319,17 +319,17 @@ impl Reference {
     /// scatter. Pooled together, their healthy spreads add and hide a fault in either.
     pub fn pooled(source: impl Into<String>, records: &[Features]) -> Reference {
         let mut stats = Vec::new();
-        let mut roles: Vec<&str> = records
+        let mut roles: Vec<String> = records
             .iter()
             .flat_map(|r| r.members.iter().map(|m| role(&m.member)))
             .collect();
         roles.sort_unstable();
         roles.dedup();
         for name in MEMBER_FEATURES {
-            for &rl in &roles {
+            for rl in &roles {
                 let v: Vec<f64> = records
                     .iter()
-                    .flat_map(|r| r.members.iter().filter(move |m| role(&m.member) == rl))
+                    .flat_map(|r| r.members.iter().filter(move |m| role(&m.member) == *rl))
                     .map(|f| member_value(f, name))
                     .collect();
                 stats.push((format!("{rl}/{name}"), Stat::of(&v)));
@@ -357,16 +357,25 @@ impl Reference {
     }
 }
 
-/// The role of a member label: the part after the stage prefix (`stage2.pinion` → `pinion`,
-/// `sun` → `sun`).
+/// The role of a member label: its kind (`sun`, `planet`, `ring`, `pinion`, `gear`), and
+/// for a member of a multi-stage gearbox (a label with a stage prefix) `multistage.<kind>`.
+///
+/// Why multi-stage members are a role of their own: their spectra carry the other stages'
+/// mesh lines and the intermodulation of those with this stage's rates (measured: healthy
+/// dds at 2600 r/min and 35 dB has lines at 2·fm₁ − (f_shaft2 − fc) on the stage-3 sun's
+/// fault lattice, −log₁₀ p up to 300), a structure single-stage sets do not have. Pooled, the
+/// multi-stage spread hides a fault in a single-stage member.
 ///
 /// ```
 /// use gearscope::diagnose::role;
-/// assert_eq!(role("stage2.pinion"), "pinion");
+/// assert_eq!(role("stage2.pinion"), "multistage.pinion");
 /// assert_eq!(role("sun"), "sun");
 /// ```
-pub fn role(member: &str) -> &str {
-    member.rsplit('.').next().unwrap_or(member)
+pub fn role(member: &str) -> String {
+    match member.rsplit_once('.') {
+        Some((_, kind)) => format!("multistage.{kind}"),
+        None => member.to_string(),
+    }
 }
 
 #[cfg(test)]

@@ -77,20 +77,19 @@ pub fn order_spectrum_with(
     }
     let x = &signal.samples[..n_rev * spr];
     // Zero-pad to a whole number of revolutions with a fast FFT length: integer orders stay
-    // on bins and a prime revolution count does not fall back to a slow FFT.
-    let mut n_fft_rev = n_rev;
-    while !is_5_smooth(n_fft_rev * spr) {
-        n_fft_rev += 1;
-    }
-    amplitude_spectrum_padded_with(
-        planner,
-        x,
-        n_fft_rev * spr,
-        spr as f64,
-        window,
-        scaling,
-        0.0,
-    )
+    // on bins and a prime revolution count does not fall back to a slow FFT. When
+    // `samples_per_rev` itself has a prime factor above 5, no whole number of revolutions is
+    // a 5-smooth length: then the next 5-smooth length (integer orders may fall between bins).
+    let n_fft = if is_5_smooth(spr) {
+        let mut n_fft_rev = n_rev;
+        while !is_5_smooth(n_fft_rev * spr) {
+            n_fft_rev += 1;
+        }
+        n_fft_rev * spr
+    } else {
+        super::next_fast_len(n_rev * spr)
+    };
+    amplitude_spectrum_padded_with(planner, x, n_fft, spr as f64, window, scaling, 0.0)
 }
 
 fn is_5_smooth(mut n: usize) -> bool {
@@ -247,4 +246,41 @@ pub fn rpm_order_map(
         start += hop;
     }
     Ok(map)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::units::Unit;
+
+    #[test]
+    fn a_prime_density_terminates_and_finds_the_order() {
+        // 7 samples per revolution (no 5-smooth multiple): a tone at order 2 over 40
+        // revolutions must come out at order 2 within one bin (1/40 order before padding).
+        let spr = 7;
+        let samples: Vec<f64> = (0..40 * spr)
+            .map(|j| (2.0 * std::f64::consts::TAU * j as f64 / spr as f64).cos())
+            .collect();
+        let x = AngleSignal {
+            samples,
+            samples_per_rev: spr,
+            start_rev: 0.0,
+            unit: Unit::Volt,
+        };
+        let s = order_spectrum_with(
+            &mut Planner::new(),
+            &x,
+            Window::Hann,
+            AmplitudeScaling::Peak,
+        )
+        .unwrap();
+        let k = (0..s.len())
+            .max_by(|&a, &b| s.values[a].total_cmp(&s.values[b]))
+            .unwrap();
+        assert!(
+            (s.frequencies[k] - 2.0).abs() <= 1.0 / 40.0,
+            "{}",
+            s.frequencies[k]
+        );
+    }
 }

@@ -200,6 +200,63 @@ impl<'a> SplineCache<'a> {
     }
 }
 
+/// The record of `cache` resampled to whole revolutions of a target shaft turning `ratio`
+/// times as fast as the reference (⌈spr/ratio⌉ samples per target revolution: no
+/// information lost; raised to a 5-smooth count), with its synchronous average subtracted from every revolution:
+/// r_k(θ) = y_k(θ) − ȳ(θ). Every line at a multiple of the target's rate is removed exactly,
+/// however close to it other lines lie — which no window of a spectrum of the same length
+/// can do (a carrier's harmonics 10 bins apart leak 45 dB over a noise floor at 4.5 bins
+/// in Hann). The result is in target revolutions (`samples_per_rev` per target
+/// revolution, `start_rev` the first whole one).
+///
+/// # Errors
+/// As [`time_synchronous_average`]; [`Error::TooShort`] with fewer than 2 whole target
+/// revolutions.
+pub(crate) fn synchronous_residual_cached(
+    planner: &mut Planner,
+    cache: &mut SplineCache<'_>,
+    ratio: f64,
+) -> Result<AngleSignal> {
+    let x = cache.x;
+    let (first, revs) = whole_revolutions(x, ratio)?;
+    if revs < 2 {
+        return Err(Error::TooShort {
+            analysis: "synchronous residual (whole target revolutions)".into(),
+            needed: 2,
+            got: revs,
+        });
+    }
+    cache.check_finite()?;
+    let spr_in = x.samples_per_rev as f64;
+    // A 5-smooth density, so the residual's order spectrum has a fast whole-revolution length.
+    let mi = crate::order::next_fast_len(((spr_in / ratio) - 1e-9).ceil().max(4.0) as usize);
+    let step = spr_in / (ratio * mi as f64);
+    let spline = cache.spline(planner);
+    let mut y = vec![0.0; revs * mi];
+    for (k, row) in y.chunks_exact_mut(mi).enumerate() {
+        let p0 = ((first + k as i64) as f64 / ratio - x.start_rev) * spr_in;
+        spline.eval_uniform_into(p0, step, row);
+    }
+    let mut mean = vec![0.0; mi];
+    for row in y.chunks_exact(mi) {
+        for (m, v) in mean.iter_mut().zip(row) {
+            *m += v;
+        }
+    }
+    let inv = 1.0 / revs as f64;
+    for row in y.chunks_exact_mut(mi) {
+        for (v, m) in row.iter_mut().zip(&mean) {
+            *v -= m * inv;
+        }
+    }
+    Ok(AngleSignal {
+        samples: y,
+        samples_per_rev: mi,
+        start_rev: first as f64,
+        unit: x.unit,
+    })
+}
+
 /// [`time_synchronous_average_with`] of the signal of `cache`, reusing (or building once)
 /// its finite check and spline prefilter. Same result as the uncached function.
 pub(crate) fn time_synchronous_average_cached(
@@ -308,4 +365,65 @@ pub(crate) fn time_synchronous_average_cached(
         noise_rms,
         unit: x.unit,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::TAU;
+
+    /// A record sampled in input-shaft angle (1024 per revolution, 35.3 revolutions) of a
+    /// part periodic in the carrier (rate 28/99 of the input: carrier orders 1, 80 and 83,
+    /// amplitude 1) and, optionally, a tone at 240.444 carrier orders (not periodic in it).
+    fn record(tone: f64) -> AngleSignal {
+        let (spr, ratio) = (1024usize, 28.0 / 99.0);
+        let n = (35.3 * spr as f64) as usize;
+        let samples = (0..n)
+            .map(|j| {
+                let phi = ratio * j as f64 / spr as f64 + 0.013;
+                (TAU * phi).cos()
+                    + 0.8 * (TAU * 80.0 * phi + 0.4).sin()
+                    + 0.5 * (TAU * 83.0 * phi - 1.0).cos()
+                    + tone * (TAU * 240.444 * phi).cos()
+            })
+            .collect();
+        AngleSignal {
+            samples,
+            samples_per_rev: spr,
+            start_rev: 0.0,
+            unit: Unit::Volt,
+        }
+    }
+
+    fn rms(v: &[f64]) -> f64 {
+        (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt()
+    }
+
+    #[test]
+    fn synchronous_residual_removes_the_periodic_part_and_keeps_the_rest() {
+        let ratio = 28.0 / 99.0;
+        let x = record(0.0);
+        let r = synchronous_residual_cached(&mut Planner::new(), &mut SplineCache::new(&x), ratio)
+            .unwrap();
+        // 35.3 input revolutions hold 9 whole carrier revolutions (the first starts at
+        // carrier angle 1 − 0.013); ⌈1024·99/28⌉ = 3621 → 3750, the next even 5-smooth count.
+        assert_eq!(
+            (r.samples.len() / r.samples_per_rev, r.samples_per_rev),
+            (9, 3750)
+        );
+        // The periodic part (rms 0.98) is gone to the spline's interpolation error.
+        assert!(rms(&r.samples) < 1e-4, "{}", rms(&r.samples));
+        // A tone at 240.444 carrier orders stays: over 9 revolutions its mean removes
+        // |Σ_k e^{i2π·0.444k}|/9 ≤ 1/(9 sin(0.444π)) = 0.11 of it, so its rms is within 15 %
+        // of 0.01/√2.
+        let y = record(0.01);
+        let r = synchronous_residual_cached(&mut Planner::new(), &mut SplineCache::new(&y), ratio)
+            .unwrap();
+        let want = 0.01 / 2f64.sqrt();
+        assert!(
+            (rms(&r.samples) / want - 1.0).abs() < 0.15,
+            "{}",
+            rms(&r.samples)
+        );
+    }
 }

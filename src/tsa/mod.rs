@@ -35,8 +35,10 @@ pub(crate) mod interp;
 pub(crate) mod order_domain;
 mod planetary;
 
+pub(crate) use average::{
+    synchronous_residual_cached, time_synchronous_average_cached, SplineCache,
+};
 pub use average::{time_synchronous_average, time_synchronous_average_with, Tsa};
-pub(crate) use average::{time_synchronous_average_cached, SplineCache};
 pub(crate) use gear_signals::check_gear;
 pub use gear_signals::{gear_signals, gear_signals_with, GearSignalParams, GearSignals};
 pub use planetary::{

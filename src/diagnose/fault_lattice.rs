@@ -1,0 +1,335 @@
+//! Lines on a member's fault lattice, tested against the off-lattice floor beside them.
+//!
+//! ## Physical basis
+//! A local fault on a tooth (crack, broken tooth) changes the mesh once per averaging period
+//! of its member, so it adds lines at every multiple a·P of that member's rate P — a comb
+//! that reaches as high as the impacts excite the structure, strongest near the mesh
+//! harmonics and resonances (McFadden & Smith 1985; DIGEST §1). For a sun or planet of a
+//! planetary stage the fault travels with the carrier, and a sensor fixed on the ring sees it
+//! through a transfer path that turns with the carrier (planet-pass window): each comb line
+//! is split into a·P + b·fc. Measured on the simulator (noise-free cracked minus healthy
+//! twin; 6 sun and planet cracks of `validate --seed 1`): 73–99.5 % of the fault's power lies
+//! within ±1.5 bins of a·P ± fc, 94–100 % within |b| ≤ 2, 0.1–3 % at b = 0 — the lumped
+//! model's ring translates, so its acceleration along a fixed axis carries each mesh force
+//! through cos(θc + φ), which is b = ±1 (the rest comes from the window of planets turning
+//! past the sensor direction). A ring fixed in the housing has P = fc: its fault lattice is
+//! the healthy lattice, and it is not tested here.
+//!
+//! The earlier form of this feature tested k·f_fault ± j·fc for k ≤ 8 only, i.e. the lowest
+//! few hundred hertz, where the measured crack signatures carry ≤ 1 % of their power.
+//!
+//! ## Statistic
+//! In a Hann amplitude spectrum A with resolution Δ (orders):
+//! 1. Candidate lines a·P + b·f_mod, a = 1, 2, …, b = −2…2 (b = 0 only without modulation),
+//!    between `lo` and `hi`; each is the 3 bins nearest to it. A candidate is dropped when one
+//!    of its bins is masked (the healthy lattice and its leakage,
+//!    [`super::nonsync::mask_of`]) or overlaps an earlier candidate's bins.
+//! 2. The **floor** bins are those neither masked nor within any candidate's bins: fault
+//!    energy on the lattice is compared with what lies beside it, so a raised floor — the
+//!    broadband response of a worn mesh that rattles — raises both and is not evidence.
+//! 3. Per candidate, X = max over its 3 bins of A² / (median(A²)/ln 2), the median over the
+//!    64 floor bins nearest to it. Under locally white Gaussian noise A² is exponential:
+//!    P(max > x) = 1 − (1 − e^(−x))³ (conservative for correlated Hann bins). The line counts
+//!    only if that bin is a local maximum whose refined frequency (window-kernel fit) is
+//!    within max(0.15, 1.5/√X) bins of the lattice point; otherwise p = 1. Healthy simulated
+//!    sets near parametric instability carry quasi-periodic lines at l·fm ± f_n (measured:
+//!    a random 28/26/80 set at 0.6 × nominal load has lines at 4·fm + 51.8 Hz, 37 dB under
+//!    the mesh line, steady after a 1.5 s warm-up) whose offset from the lattice is
+//!    arbitrary; on a lattice 3–5 bins apart, one in two such lines falls inside some
+//!    candidate's 3 bins, but rarely within its refined precision.
+//! 4. Two combinations over the K candidates, Bonferroni over both (p = 2·min): Fisher's,
+//!    −2 Σ ln pᵢ ~ χ²(2K) (R. A. Fisher, Statistical Methods for Research Workers, 1925,
+//!    §21.1), for many weak lines; and the strongest line alone, 1 − (1 − p_min)^K (Šidák),
+//!    for a few strong ones among hundreds of candidates, which Fisher's sum dilutes. Both
+//!    tails are computed in logarithms.
+//!
+//! The null distribution is fixed by the noise model: with white noise alone the test is at
+//! or under its level (tested below), with no calibration needed.
+
+use crate::spectral::peaks::{is_local_max, peak_at};
+use crate::spectral::Spectrum;
+
+/// Bins either side of a candidate's nearest bin.
+const HALF: usize = 1;
+/// Floor bins per candidate.
+const FLOOR_BINS: usize = 64;
+/// Largest |b| of the carrier modulation.
+const MAX_B: i64 = 2;
+
+/// Result of [`fault_lattice`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FaultLattice {
+    /// log₁₀ of the combined p-value (0 when nothing could be tested).
+    pub log10_p: f64,
+    /// Candidate lines tested.
+    pub lines: usize,
+    /// Frequency of the strongest line (spectrum unit), NaN when none.
+    pub strongest_at: f64,
+}
+
+impl FaultLattice {
+    /// Nothing tested.
+    pub const NONE: FaultLattice = FaultLattice {
+        log10_p: 0.0,
+        lines: 0,
+        strongest_at: f64::NAN,
+    };
+}
+
+/// Where a member's fault lines are, in the spectrum's frequency unit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lattice {
+    /// The member's rate P (its averaging period's rate).
+    pub base: f64,
+    /// The carrier rate fc that splits each line into a·P + b·fc (a sun or planet), or none.
+    pub modulation: Option<f64>,
+    /// A rate whose multiples' nearest bins are kept out of the floor: the notches a
+    /// synchronous residual leaves at the rate it removed (`None` on a plain spectrum).
+    pub notch: Option<f64>,
+}
+
+/// The fault-lattice test of `spectrum` for `lattice`, between `lo` and `hi`, off the bins
+/// `masked` (from [`super::nonsync::mask_of`]); see the module docs.
+///
+/// Returns [`FaultLattice::NONE`] for a non-positive base rate, a mask of the wrong length,
+/// or when no candidate line has a floor.
+pub fn fault_lattice(
+    spectrum: &Spectrum,
+    masked: &[bool],
+    lattice: &Lattice,
+    lo: f64,
+    hi: f64,
+) -> FaultLattice {
+    let (base, modulation) = (lattice.base, lattice.modulation);
+    use statrs::distribution::Gamma;
+    let n = spectrum.len();
+    let res = spectrum.resolution;
+    if n < 8
+        || masked.len() != n
+        || (res.is_nan() || res <= 0.0)
+        || (base.is_nan() || base <= 0.0)
+        || (hi.is_nan() || lo.is_nan() || hi <= lo)
+    {
+        return FaultLattice::NONE;
+    }
+    let f0 = spectrum.frequencies[0];
+    let bs: Vec<i64> = match modulation {
+        Some(m) if m > 0.0 && m.is_finite() => (-MAX_B..=MAX_B).collect(),
+        _ => vec![0],
+    };
+    let fm = modulation.unwrap_or(0.0);
+    // Candidate centre bins with their lattice frequencies, ascending, without overlapping
+    // windows.
+    let mut centres: Vec<(usize, f64)> = Vec::new();
+    let mut a = 1.0;
+    while a * base - MAX_B as f64 * fm <= hi {
+        for &b in &bs {
+            let f = a * base + b as f64 * fm;
+            if f < lo || f > hi {
+                continue;
+            }
+            let c = ((f - f0) / res).round();
+            if c >= HALF as f64 && c + (HALF as f64) < n as f64 {
+                centres.push((c as usize, f));
+            }
+        }
+        a += 1.0;
+    }
+    centres.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    centres.dedup_by_key(|c| c.0);
+    // Bins that are not floor: every candidate's, and the notches.
+    let mut on_lattice = vec![false; n];
+    for &(c, _) in &centres {
+        for v in &mut on_lattice[c - HALF..=c + HALF] {
+            *v = true;
+        }
+    }
+    let mut tested: Vec<(usize, f64)> = Vec::new();
+    for &(c, f) in &centres {
+        let clear = !masked[c - HALF..=c + HALF].iter().any(|&m| m);
+        let apart = tested.last().is_none_or(|&(l, _)| c > l + 2 * HALF);
+        if clear && apart {
+            tested.push((c, f));
+        }
+    }
+    if let Some(q) = lattice.notch.filter(|q| *q > 0.0 && q.is_finite()) {
+        let mut k = 1.0;
+        while k * q <= spectrum.frequencies[n - 1] + res {
+            let c = ((k * q - f0) / res).round();
+            if c >= 0.0 && (c as usize) < n {
+                on_lattice[c as usize] = true;
+            }
+            k += 1.0;
+        }
+    }
+    let (ilo, ihi) = spectrum.band_indices(lo, hi);
+    let floor: Vec<usize> = (ilo..ihi)
+        .filter(|&i| !masked[i] && !on_lattice[i])
+        .collect();
+    if floor.len() < FLOOR_BINS || tested.is_empty() {
+        return FaultLattice::NONE;
+    }
+    let v = &spectrum.values;
+    let mut ln_sum = 0.0;
+    let mut ln_min = 0.0f64;
+    let mut strongest = (f64::NEG_INFINITY, f64::NAN);
+    let mut pool: Vec<f64> = Vec::with_capacity(FLOOR_BINS);
+    for &(c, f) in &tested {
+        let at = floor.partition_point(|&i| i < c);
+        let s = at
+            .saturating_sub(FLOOR_BINS / 2)
+            .min(floor.len() - FLOOR_BINS);
+        pool.clear();
+        pool.extend(floor[s..s + FLOOR_BINS].iter().map(|&i| v[i] * v[i]));
+        let mid = pool.len() / 2;
+        let med = *pool.select_nth_unstable_by(mid, f64::total_cmp).1;
+        let mean = med / std::f64::consts::LN_2;
+        if mean.is_nan() || mean <= 0.0 {
+            continue;
+        }
+        let k = (c - HALF..=c + HALF)
+            .max_by(|&i, &j| v[i].total_cmp(&v[j]))
+            .expect("window of 3 bins");
+        let x = v[k] * v[k] / mean;
+        // On the lattice means at its frequency, to the precision noise allows: the refined
+        // peak (window-kernel fit, `crate::spectral::find_peaks`) within
+        // max(0.15, 1.5/√x) bins of a·P + b·fc. A line of another origin that merely falls
+        // in the 3-bin window (a parametric or quasi-periodic response at l·fm ± f_n, whose
+        // offset from the lattice is arbitrary) is no evidence: p = 1.
+        let tol = (1.5 / x.max(1.0).sqrt()).max(0.15) * res;
+        let on = is_local_max(spectrum, k) && (peak_at(spectrum, k).frequency - f).abs() <= tol;
+        if !on {
+            continue;
+        }
+        if x > strongest.0 {
+            strongest = (x, spectrum.frequencies[c]);
+        }
+        let bins = (2 * HALF + 1) as f64;
+        // ln(1 − (1 − e^−x)^bins), ≈ ln(bins) − x once e^−x underflows the sum.
+        let p = -(bins * (-(-x).exp()).ln_1p()).exp_m1();
+        let ln_pi = if p > 1e-280 { p.ln() } else { bins.ln() - x };
+        ln_sum += ln_pi;
+        ln_min = ln_min.min(ln_pi);
+    }
+    let k = tested.len() as f64;
+    // −2 Σ ln p ~ χ²(2K), i.e. −Σ ln p ~ Gamma(K, 1) = Gamma(K, rate K) scaled by K.
+    let gamma = Gamma::new(k, k).expect("shape and rate > 0");
+    let ln_fisher = super::nonsync::ln_gamma_sf(&gamma, k, -ln_sum / k);
+    // The strongest line alone, Šidák over the K lines: 1 − (1 − p_min)^K.
+    let ln_max = if ln_min > -600.0 {
+        let p = -(k * (-ln_min.exp()).ln_1p()).exp_m1();
+        p.max(f64::MIN_POSITIVE).ln()
+    } else {
+        k.ln() + ln_min
+    };
+    // Bonferroni over the two tests.
+    let ln_p = (std::f64::consts::LN_2 + ln_fisher.min(ln_max)).min(0.0);
+    FaultLattice {
+        log10_p: ln_p / std::f64::consts::LN_10,
+        lines: tested.len(),
+        strongest_at: strongest.1,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::random::Rng;
+    use crate::spectral::{amplitude_spectrum, AmplitudeScaling, Window};
+
+    fn spectrum_of(x: &[f64]) -> Spectrum {
+        amplitude_spectrum(x, 1.0, Window::Hann, AmplitudeScaling::Peak).unwrap()
+    }
+
+    const P: f64 = 0.0213;
+    const FC: f64 = 0.0061;
+    const LAT: Lattice = Lattice {
+        base: P,
+        modulation: Some(FC),
+        notch: None,
+    };
+
+    #[test]
+    fn white_noise_false_alarm_rate_is_at_most_the_level() {
+        // 200 records of white noise, no lines: P(p < 0.05) must be ≤ 0.05 up to the
+        // binomial scatter (3 sd of 200 draws at 0.05 is 0.046).
+        let mut rng = Rng::new(11);
+        let n = 1 << 14;
+        let mut hits = 0;
+        for _ in 0..200 {
+            let x: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
+            let s = spectrum_of(&x);
+            let mask = vec![false; s.len()];
+            let r = fault_lattice(&s, &mask, &LAT, 0.01, 0.45);
+            assert!(r.lines > 50, "{r:?}");
+            if r.log10_p < 0.05f64.log10() {
+                hits += 1;
+            }
+        }
+        assert!(hits <= 10 + 9, "{hits} of 200 below 0.05");
+    }
+
+    #[test]
+    fn lines_at_a_p_plus_minus_fc_are_found_and_a_raised_floor_is_not() {
+        let mut rng = Rng::new(5);
+        let n = 1 << 14;
+        let tone =
+            |f: f64, amp: f64, i: usize| amp * (2.0 * std::f64::consts::PI * f * i as f64).cos();
+        // Ten weak lines a·P ± fc near a = 15 (each 6 dB under the noise's rms per sample,
+        // but ≈ 30 dB over one bin of the noise floor for 16 384 samples).
+        let lines: Vec<f64> = (10..15)
+            .flat_map(|a| [a as f64 * P + FC, a as f64 * P - FC])
+            .collect();
+        let x: Vec<f64> = (0..n)
+            .map(|i| rng.normal() + lines.iter().map(|&f| tone(f, 0.25, i)).sum::<f64>())
+            .collect();
+        let s = spectrum_of(&x);
+        let mask = vec![false; s.len()];
+        let r = fault_lattice(&s, &mask, &LAT, 0.01, 0.45);
+        assert!(r.log10_p < -20.0, "{r:?}");
+        // The same lines half a carrier step off the lattice (a·P ± fc/2, ≈ 50 bins from the
+        // nearest lattice line; P ≈ 3.5·fc, so a·P ± 2.5·fc would be back on it) are not
+        // evidence.
+        let off: Vec<f64> = (10..15)
+            .flat_map(|a| [a as f64 * P + 0.5 * FC, a as f64 * P - 0.5 * FC])
+            .collect();
+        let y: Vec<f64> = (0..n)
+            .map(|i| rng.normal() + off.iter().map(|&f| tone(f, 0.25, i)).sum::<f64>())
+            .collect();
+        let r = fault_lattice(&spectrum_of(&y), &mask, &LAT, 0.01, 0.45);
+        assert!(r.log10_p > -2.0, "{r:?}");
+        // A coloured floor (first-order autoregressive noise, 26 dB from DC to Nyquist) is
+        // on and off the lattice alike: not evidence.
+        let mut prev = 0.0;
+        let z: Vec<f64> = (0..n)
+            .map(|_| {
+                prev = 0.9 * prev + rng.normal();
+                prev
+            })
+            .collect();
+        let r = fault_lattice(&spectrum_of(&z), &mask, &LAT, 0.01, 0.45);
+        assert!(r.log10_p > -2.0, "{r:?}");
+    }
+
+    #[test]
+    fn masked_bins_are_not_tested() {
+        let s = spectrum_of(&vec![0.0; 4096]);
+        let all = vec![true; s.len()];
+        for r in [
+            fault_lattice(&s, &all, &LAT, 0.01, 0.45),
+            fault_lattice(
+                &s,
+                &all[1..],
+                &Lattice {
+                    modulation: None,
+                    ..LAT
+                },
+                0.01,
+                0.45,
+            ),
+        ] {
+            assert_eq!((r.lines, r.log10_p), (0, 0.0));
+            assert!(r.strongest_at.is_nan());
+        }
+    }
+}
