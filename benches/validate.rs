@@ -16,6 +16,16 @@
 //! |---|---|---|---|---|
 //! | calibration | [[99,0,1],[95,5,0],[76,5,19]] | 0.410 | 0.481 / 0.733 | 58 s |
 //! | machine baseline | [[96,0,4],[93,3,4],[29,3,68]] | 0.557 | 0.346 / 0.898 | 6 min 19 s |
+//!
+//! With the fault-lattice test (`src/diagnose/fault_lattice.rs`), same day:
+//!
+//! | reference | confusion [[h],[c],[w]] | accuracy | AUC crack / wear | wall |
+//! |---|---|---|---|---|
+//! | calibration | [[99,0,1],[96,4,0],[76,1,23]] | 0.420 | 0.517 / 0.725 | 54 s |
+//! | machine baseline | [[96,0,4],[90,5,5],[29,3,68]] | 0.563 | 0.369 / 0.899 | see below |
+//!
+//! (The baseline run's wall time, 17 min 40 s, was taken with the test suite running beside
+//! it on the same two cores; not a figure for the code.)
 
 use std::time::Instant;
 

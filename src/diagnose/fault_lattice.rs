@@ -57,7 +57,7 @@ const FLOOR_BINS: usize = 64;
 const MAX_B: i64 = 2;
 
 /// Result of [`fault_lattice`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct FaultLattice {
     /// log₁₀ of the combined p-value (0 when nothing could be tested).
     pub log10_p: f64,
@@ -65,6 +65,11 @@ pub struct FaultLattice {
     pub lines: usize,
     /// Frequency of the strongest line (spectrum unit), NaN when none.
     pub strongest_at: f64,
+    /// The lines found on the lattice, each significant on its own (p < 10⁻³ before any
+    /// multiplicity correction): `(frequency, level over the floor in dB)`. They are the
+    /// member's fault lines, so the non-synchronous excess does not count them again
+    /// ([`super::nonsync_excess`] is the power *off* every lattice that explains it).
+    pub found: Vec<(f64, f64)>,
 }
 
 impl FaultLattice {
@@ -73,6 +78,7 @@ impl FaultLattice {
         log10_p: 0.0,
         lines: 0,
         strongest_at: f64::NAN,
+        found: Vec::new(),
     };
 }
 
@@ -93,6 +99,32 @@ pub struct Lattice {
 ///
 /// Returns [`FaultLattice::NONE`] for a non-positive base rate, a mask of the wrong length,
 /// or when no candidate line has a floor.
+///
+/// ```
+/// use gearscope::diagnose::{fault_lattice, Lattice};
+/// use gearscope::random::Rng;
+/// use gearscope::spectral::{amplitude_spectrum, AmplitudeScaling, Window};
+/// // White noise (σ = 1) and six lines a·P ± fc (a = 10, 11, 12) of amplitude 0.25: each
+/// // ≈ 30 dB over one bin of the noise for 16 384 samples, so the lattice is found with
+/// // p < 1e-20; the noise alone is not (p > 0.01 for this seed).
+/// let (p, fc, n) = (0.0213, 0.0061, 1 << 14);
+/// let mut rng = Rng::new(5);
+/// let noise: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
+/// let lines = |i: usize| -> f64 {
+///     (10..13)
+///         .flat_map(|a| [a as f64 * p + fc, a as f64 * p - fc])
+///         .map(|f| 0.25 * (std::f64::consts::TAU * f * i as f64).cos())
+///         .sum()
+/// };
+/// let x: Vec<f64> = noise.iter().enumerate().map(|(i, v)| v + lines(i)).collect();
+/// let lat = Lattice { base: p, modulation: Some(fc), notch: None };
+/// for (sig, found) in [(&x, true), (&noise, false)] {
+///     let s = amplitude_spectrum(sig, 1.0, Window::Hann, AmplitudeScaling::Peak).unwrap();
+///     let r = fault_lattice(&s, &vec![false; s.len()], &lat, 0.01, 0.45);
+///     assert_eq!(r.log10_p < -20.0, found, "{r:?}");
+///     assert!(found || r.log10_p > -2.0, "{r:?}");
+/// }
+/// ```
 pub fn fault_lattice(
     spectrum: &Spectrum,
     masked: &[bool],
@@ -172,6 +204,7 @@ pub fn fault_lattice(
     let v = &spectrum.values;
     let mut ln_sum = 0.0;
     let mut ln_min = 0.0f64;
+    let mut found: Vec<(f64, f64)> = Vec::new();
     let mut strongest = (f64::NEG_INFINITY, f64::NAN);
     let mut pool: Vec<f64> = Vec::with_capacity(FLOOR_BINS);
     for &(c, f) in &tested {
@@ -208,6 +241,9 @@ pub fn fault_lattice(
         // ln(1 − (1 − e^−x)^bins), ≈ ln(bins) − x once e^−x underflows the sum.
         let p = -(bins * (-(-x).exp()).ln_1p()).exp_m1();
         let ln_pi = if p > 1e-280 { p.ln() } else { bins.ln() - x };
+        if ln_pi < 1e-3f64.ln() {
+            found.push((f, 10.0 * (x / std::f64::consts::LN_2).log10()));
+        }
         ln_sum += ln_pi;
         ln_min = ln_min.min(ln_pi);
     }
@@ -228,6 +264,7 @@ pub fn fault_lattice(
         log10_p: ln_p / std::f64::consts::LN_10,
         lines: tested.len(),
         strongest_at: strongest.1,
+        found,
     }
 }
 
@@ -329,7 +366,7 @@ mod tests {
             ),
         ] {
             assert_eq!((r.lines, r.log10_p), (0, 0.0));
-            assert!(r.strongest_at.is_nan());
+            assert!(r.strongest_at.is_nan() && r.found.is_empty());
         }
     }
 }

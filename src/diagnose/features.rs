@@ -12,7 +12,7 @@ use serde::Serialize;
 
 use super::fault_lattice::{fault_lattice, FaultLattice, Lattice};
 use super::members::GearMember;
-use super::nonsync::{healthy_lines, mask_of, nonsync_excess, present_lines};
+use super::nonsync::{healthy_lines, mask_of, nonsync_of_mask, present_lines, HealthyLine};
 use crate::indicators::{energy_ratio, fm0, fm4, kurtosis, m6a};
 use crate::order::{order_spectrum_with, resample_to_angle_with, AngleSignal};
 use crate::order::{ResampleOptions, ShaftAngle};
@@ -194,6 +194,8 @@ pub fn features_of_angle_signal_with(
     let mut out = Vec::with_capacity(members.len());
     // Per planetary stage, the amplitude spectrum of its carrier residual (None: too short).
     let mut residuals: Vec<(usize, Option<Spectrum>)> = Vec::new();
+    // Lines found on some member's fault lattice: not counted again as non-synchronous.
+    let mut explained: Vec<HealthyLine> = Vec::new();
     // One NaN check and one spline prefilter of the record for every member's TSA.
     let mut cache = SplineCache::new(x);
     for m in members {
@@ -259,6 +261,11 @@ pub fn features_of_angle_signal_with(
                 }
             };
             f.fault_lines_log10_p = fl.log10_p.max(-300.0);
+            explained.extend(fl.found.iter().map(|&(at, level_db)| HealthyLine {
+                at,
+                level_db,
+                parent: None,
+            }));
         }
         out.push(f);
     }
@@ -276,7 +283,15 @@ pub fn features_of_angle_signal_with(
     }
     // Healthy lattice: every member's averaging period (carrier for a planetary stage,
     // shafts for a parallel one) and the input shaft.
-    let ns = nonsync_excess(&spectrum, &known, side_orders, lo, hi);
+    // Off that lattice and off the fault lines already found: the non-synchronous excess is
+    // what neither explains (a crack's lines are local-fault evidence, not rattle).
+    let healthy = healthy_lines(&spectrum, &known, side_orders, lo, hi);
+    let ns = nonsync_of_mask(
+        &spectrum,
+        &mask_of(&spectrum, healthy.iter().chain(&explained)),
+        lo,
+        hi,
+    );
     for s in &mut stages {
         s.nonsync_log10_p = ns.log10_p;
         s.nonsync_ratio = ns.ratio;

@@ -15,6 +15,11 @@
 //! null distribution is fixed by the noise model alone — it needs neither a baseline nor a
 //! calibration, and it does not drift with the SNR.
 //!
+//! In a diagnosis ([`super::compute_features`]) the lines a member's fault-lattice test
+//! found ([`super::fault_lattice`]) are masked too: they are explained — local-fault
+//! evidence — and counting them again here, in a feature that points to wear, made a cracked
+//! member look worn whenever its lines were strong.
+//!
 //! ## Statistic
 //! In a Hann-windowed amplitude spectrum with resolution Δ (orders):
 //! 1. **Mask** every lattice line m·q (q ∈ `lattice`, m = 1, 2, …) and, where present, its
@@ -87,10 +92,25 @@ pub fn nonsync_excess(
     lo: f64,
     hi: f64,
 ) -> NonSync {
+    let masked = mask_of(spectrum, &healthy_lines(spectrum, lattice, side, lo, hi));
+    nonsync_of_mask(spectrum, &masked, lo, hi)
+}
+
+/// [`nonsync_excess`] off the bins `masked` ([`mask_of`]), which may hold lines explained
+/// otherwise than by the healthy lattice (a member's fault lines,
+/// [`super::fault_lattice`]).
+pub(crate) fn nonsync_of_mask(spectrum: &Spectrum, masked: &[bool], lo: f64, hi: f64) -> NonSync {
     use statrs::distribution::Gamma;
     let res = spectrum.resolution;
     let n = spectrum.len();
-    if n == 0 || res.is_nan() || res <= 0.0 || hi.is_nan() || lo.is_nan() || hi <= lo {
+    if n == 0
+        || masked.len() != n
+        || res.is_nan()
+        || res <= 0.0
+        || hi.is_nan()
+        || lo.is_nan()
+        || hi <= lo
+    {
         return NonSync::NONE;
     }
     let a = &spectrum.values;
@@ -98,7 +118,6 @@ pub fn nonsync_excess(
     if ihi <= ilo + 2 * GROUP {
         return NonSync::NONE;
     }
-    let masked = mask_of(spectrum, &healthy_lines(spectrum, lattice, side, lo, hi));
     // Every other unmasked bin (decorrelation), as powers.
     let mut kept: Vec<(usize, f64)> = Vec::new();
     let mut last: Option<usize> = None;
