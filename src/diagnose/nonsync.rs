@@ -192,6 +192,18 @@ pub(crate) fn nonsync_of_mask(spectrum: &Spectrum, masked: &[bool], lo: f64, hi:
     }
 }
 
+/// The median amplitude of the bins in [`lo`, `hi`] (at least the smallest positive value),
+/// or `None` for an empty band or a spectrum without a positive resolution.
+fn band_floor(spectrum: &Spectrum, lo: f64, hi: f64) -> Option<f64> {
+    let res = spectrum.resolution;
+    let (ilo, ihi) = spectrum.band_indices(lo, hi);
+    if spectrum.is_empty() || ihi <= ilo || res.is_nan() || res <= 0.0 {
+        return None;
+    }
+    let mut v: Vec<f64> = spectrum.values[ilo..ihi].to_vec();
+    Some(median(&mut v).max(f64::MIN_POSITIVE))
+}
+
 /// One line of the healthy lattice found in a spectrum ([`healthy_lines`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct HealthyLine {
@@ -217,16 +229,11 @@ pub(crate) fn healthy_lines(
     lo: f64,
     hi: f64,
 ) -> Vec<HealthyLine> {
-    let res = spectrum.resolution;
-    let n = spectrum.len();
-    let a = &spectrum.values;
-    let (ilo, ihi) = spectrum.band_indices(lo, hi);
     let mut out = Vec::new();
-    if n == 0 || ihi <= ilo || (res.is_nan() || res <= 0.0) {
+    let Some(floor) = band_floor(spectrum, lo, hi) else {
         return out;
-    }
-    let mut floor_v: Vec<f64> = a[ilo..ihi].to_vec();
-    let floor = median(&mut floor_v).max(f64::MIN_POSITIVE);
+    };
+    let (res, n, a) = (spectrum.resolution, spectrum.len(), &spectrum.values);
     let f0 = spectrum.frequencies[0];
     let level = |f: f64| -> Option<f64> {
         let c = (f - f0) / res;
@@ -298,17 +305,16 @@ pub(crate) fn present_lines(
     lo: f64,
     hi: f64,
 ) -> Vec<HealthyLine> {
-    let res = spectrum.resolution;
-    let n = spectrum.len();
-    let a = &spectrum.values;
-    let (ilo, ihi) = spectrum.band_indices(lo, hi);
+    let Some(floor) = band_floor(spectrum, lo, hi) else {
+        return Vec::new();
+    };
+    let (res, n, a, f0) = (
+        spectrum.resolution,
+        spectrum.len(),
+        &spectrum.values,
+        spectrum.frequencies[0],
+    );
     let mut out = Vec::new();
-    if n == 0 || ihi <= ilo || (res.is_nan() || res <= 0.0) {
-        return out;
-    }
-    let mut floor_v: Vec<f64> = a[ilo..ihi].to_vec();
-    let floor = median(&mut floor_v).max(f64::MIN_POSITIVE);
-    let f0 = spectrum.frequencies[0];
     for &q in rates.iter().filter(|q| q.is_finite() && **q > 0.0) {
         let mut m = 1.0;
         while m * q <= hi {
