@@ -63,10 +63,11 @@ pub struct MemberFeatures {
     /// non-mesh component; a local fault repeating once per period raises it. NaN with fewer
     /// than 2 revolutions.
     pub sync_excess: f64,
-    /// log₁₀ of the Fisher p-value of the member's fault lattice a·P + b·fc (P its averaging
-    /// rate; b = −2…2 for a sun or planet, 0 otherwise) over the whole analysed band, against
-    /// the off-lattice floor beside the lines, off the healthy lattice of the other members
-    /// and the input shaft ([`super::fault_lattice`]), ≤ 0.
+    /// log₁₀ of the combined p-value (Fisher and the strongest line) of the member's fault
+    /// lattice a·P + b·fc (P its averaging rate; b = −2…2 for a sun or planet, on the
+    /// carrier-synchronous residual; 0 otherwise) over the whole analysed band, against the
+    /// off-lattice floor beside the lines, off the healthy lattice of the other members and
+    /// the input shaft ([`super::fault_lattice`]), ≤ 0.
     pub fault_lines_log10_p: f64,
 }
 
