@@ -19,6 +19,13 @@
 //! | helper, loaded (load ≈ 3.5) | 479, 454, 523 ms | 458, 350, 400 ms |
 //! | 17:53 UTC (load 1.3–1.9) | 571 [541, 599], 580 [563, 599] ms | 454 [436, 472], 489 [476, 502] ms |
 //!
+//! **After the fault-lattice test** (bed9eab…08a3592: carrier-synchronous residual of the
+//! record, per-member lattice masks), 23:01 UTC, otherwise idle: **839 ms [802, 873]**
+//! (+71 %): over the 0.5 s target. `perf` on the CLI: page faults 17 % (fresh 25 MB residual,
+//! its spectrum, one mask per member), `sincos` 6.8 % and `Window::kernel` 4.1 % (the
+//! residual FFT's Hann window; the peak refinement on a padded spectrum takes the searched
+//! path), the residual itself 5 %, the TSAs 15 %. Not yet optimised (issue-7 note).
+//!
 //! Peak RSS of the CLI command above: 241 MB before, 194 MB after. Remaining cost (quiet):
 //! TSAs ≈ 85 ms, kurtogram ≈ 65 ms, resampling ≈ 55 ms, FFT planning 30–55 ms, order-spectrum
 //! FFT ≈ 25 ms.
