@@ -214,9 +214,7 @@ pub fn fault_lattice(
             .min(floor.len() - FLOOR_BINS);
         pool.clear();
         pool.extend(floor[s..s + FLOOR_BINS].iter().map(|&i| v[i] * v[i]));
-        let mid = pool.len() / 2;
-        let med = *pool.select_nth_unstable_by(mid, f64::total_cmp).1;
-        let mean = med / std::f64::consts::LN_2;
+        let mean = super::nonsync::median(&mut pool) / std::f64::consts::LN_2;
         if mean.is_nan() || mean <= 0.0 {
             continue;
         }

@@ -329,13 +329,16 @@ pub(crate) fn present_lines(
                 continue;
             };
             let level = 20.0 * (a[k] / floor).max(1e-300).log10();
+            if level < 12.0 {
+                continue;
+            }
             // At m·q to the precision its level allows (as a fault line must be at its
             // lattice point, [`super::fault_lattice`]): a stronger line nearby that is not
             // there is not this one.
             let x = 10f64.powf(level / 10.0) * std::f64::consts::LN_2;
             let tol = (1.5 / x.max(1.0).sqrt()).max(0.15) * res;
-            let at = is_local_max(spectrum, k) && (peak_at(spectrum, k).frequency - f).abs() <= tol;
-            if level >= 12.0 && at {
+            // Refined only for lines that stand out (the fit is the costly part).
+            if is_local_max(spectrum, k) && (peak_at(spectrum, k).frequency - f).abs() <= tol {
                 out.push(HealthyLine {
                     at: f,
                     level_db: level,
@@ -393,7 +396,7 @@ pub(crate) fn ln_gamma_sf(gamma: &statrs::distribution::Gamma, k: f64, x: f64) -
     -0.5 * z * z - (z * (2.0 * std::f64::consts::PI).sqrt()).ln()
 }
 
-fn median(v: &mut [f64]) -> f64 {
+pub(crate) fn median(v: &mut [f64]) -> f64 {
     if v.is_empty() {
         return f64::NAN;
     }
