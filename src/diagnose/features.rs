@@ -20,7 +20,8 @@ use crate::sideband::{sideband_families, Family, SidebandParams};
 use crate::spectral::{AmplitudeScaling, Planner, Spectrum, Window};
 use crate::tsa::{
     gear_signals_with, synchronous_residual_cached, time_synchronous_average_cached,
-    GearSignalParams, SplineCache,
+    time_synchronous_average_with_residual_cached, whole_density, GearSignalParams, SplineCache,
+    Tsa,
 };
 use crate::{Error, Result, Signal};
 
@@ -199,8 +200,15 @@ pub fn features_of_angle_signal_with(
     let mut explained: Vec<HealthyLine> = Vec::new();
     // One NaN check and one spline prefilter of the record for every member's TSA.
     let mut cache = SplineCache::new(x);
-    for m in members {
-        let mut f = member_features(planner, &mut cache, x, &spectrum, m, stages_n)?;
+    // A ring's TSA made together with its stage's carrier residual (one pass: same rate,
+    // same grid), by member index.
+    let mut made: Vec<(usize, Tsa)> = Vec::new();
+    for (i, m) in members.iter().enumerate() {
+        let pre = made
+            .iter()
+            .position(|(j, _)| *j == i)
+            .map(|k| made.swap_remove(k).1);
+        let mut f = member_features(planner, &mut cache, x, &spectrum, m, stages_n, pre)?;
         // A ring's fault lattice (ring fixed: its period is the carrier's) is the planet-pass
         // lattice every healthy planetary set has (McFadden & Smith 1985; oracles.md B3): no
         // evidence there.
@@ -219,7 +227,36 @@ pub fn features_of_angle_signal_with(
                 // by the subtraction and kept out of the floor.
                 Some(fc) => {
                     if !residuals.iter().any(|(st, _)| *st == m.stage) {
-                        let r = carrier_residual_spectrum(planner, &mut cache, fc).ok();
+                        // The stage's ring (fixed: its averaging period is the carrier's), if
+                        // its TSA is still to come, gives the residual from its own pass.
+                        let ring = members.iter().enumerate().skip(i + 1).find(|(_, r)| {
+                            r.stage == m.stage
+                                && r.member == "ring"
+                                && (r.period_order - fc).abs() <= 1e-12 * fc
+                        });
+                        let r = match ring {
+                            Some((j, r)) => time_synchronous_average_with_residual_cached(
+                                planner,
+                                &mut cache,
+                                fc,
+                                tsa_density(x, r),
+                            )
+                            .and_then(|(tsa, res)| {
+                                made.push((j, tsa));
+                                match res {
+                                    Some(res) => Ok(res),
+                                    None => synchronous_residual_cached(planner, &mut cache, fc),
+                                }
+                            }),
+                            None => synchronous_residual_cached(planner, &mut cache, fc),
+                        };
+                        let r = r
+                            .and_then(|r| {
+                                let s = carrier_residual_spectrum(planner, &r, fc);
+                                planner.recycle_real(r.samples);
+                                s
+                            })
+                            .ok();
                         residuals.push((m.stage, r));
                     }
                     match residuals.iter().find(|(st, _)| *st == m.stage) {
@@ -306,6 +343,17 @@ pub fn features_of_angle_signal_with(
     })
 }
 
+/// TSA density of member `m` (samples per averaging period): enough to hold every order of
+/// the input (no decimation), at least 8 samples per tooth, a 5-smooth count (fast FFTs of
+/// the average, and the carrier residual's grid for a ring), at most 2¹⁶.
+fn tsa_density(x: &AngleSignal, m: &GearMember) -> usize {
+    whole_density(x.samples_per_rev, m.period_order)
+        .max(crate::order::next_fast_len(8 * m.teeth as usize))
+        .min(1 << 16)
+}
+
+/// Features of member `m`; `pre` is its TSA when already made (a ring's, with the carrier
+/// residual).
 fn member_features(
     planner: &mut Planner,
     cache: &mut SplineCache<'_>,
@@ -313,14 +361,12 @@ fn member_features(
     spectrum: &Spectrum,
     m: &GearMember,
     stages: usize,
+    pre: Option<Tsa>,
 ) -> Result<MemberFeatures> {
-    // Output density: enough for the TSA to hold every order of the input (no decimation),
-    // at least 8 samples per tooth.
-    let spr_out = ((x.samples_per_rev as f64 / m.period_order).ceil() as usize)
-        .next_power_of_two()
-        .max((8 * m.teeth as usize).next_power_of_two())
-        .min(1 << 16);
-    let tsa = time_synchronous_average_cached(planner, cache, m.period_order, spr_out)?;
+    let tsa = match pre {
+        Some(t) => t,
+        None => time_synchronous_average_cached(planner, cache, m.period_order, tsa_density(x, m))?,
+    };
     if tsa.revolutions < 2 {
         return Err(Error::TooShort {
             analysis: format!(
@@ -391,19 +437,14 @@ fn member_features(
     })
 }
 
-/// Hann amplitude spectrum, in orders of the input shaft, of the record with its
+/// Hann amplitude spectrum, in orders of the input shaft, of `r`, the record with its
 /// carrier-synchronous part removed ([`crate::tsa`]'s synchronous residual at the carrier
 /// rate `fc`, orders): every healthy line of a planetary stage with a fixed ring is a multiple
 /// of fc (McFadden & Smith 1985; oracles.md B3), so what remains is the stage's
 /// non-carrier-periodic content — a sun or planet fault's lines a·P + b·fc among it — with no
 /// healthy line leaking into it.
-fn carrier_residual_spectrum(
-    planner: &mut Planner,
-    cache: &mut SplineCache<'_>,
-    fc: f64,
-) -> Result<Spectrum> {
-    let r = synchronous_residual_cached(planner, cache, fc)?;
-    let mut s = order_spectrum_with(planner, &r, Window::Hann, AmplitudeScaling::Peak)?;
+fn carrier_residual_spectrum(planner: &mut Planner, r: &AngleSignal, fc: f64) -> Result<Spectrum> {
+    let mut s = order_spectrum_with(planner, r, Window::Hann, AmplitudeScaling::Peak)?;
     // Carrier orders → input orders.
     for f in &mut s.frequencies {
         *f *= fc;

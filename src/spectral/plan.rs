@@ -2,7 +2,7 @@
 
 use std::collections::HashMap;
 use std::fmt;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 use realfft::num_complex::Complex;
 use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
@@ -14,7 +14,10 @@ use super::window::Window;
 /// coefficients, so that repeated analyses of the same length plan once.
 ///
 /// Every spectrum function that needs an FFT has a `*_with(&mut Planner, …)` form; the plain
-/// form makes a temporary planner. Plans are `Arc<dyn …>` and `Send + Sync`: plan once, then
+/// form makes a temporary planner. FFT plans are also kept in one process-wide,
+/// least-recently-used list bounded to 2^23 points per kind (as scipy.fft keeps its plans),
+/// so a new planner reuses the plans of earlier ones; windows and work buffers stay per
+/// planner. Plans are `Arc<dyn …>` and `Send + Sync`: plan once, then
 /// share them across threads.
 ///
 /// ```
@@ -91,7 +94,9 @@ impl Planner {
         self.threads
     }
 
-    // Each length is planned by a fresh rustfft/realfft planner and cached here. A shared
+    // Each length is planned by a fresh rustfft/realfft planner and cached here and in the
+    // process-wide `SHARED` list (so a new planner, e.g. one per file or per plain-form call,
+    // does not plan again the lengths another planner already planned). A shared
     // rustfft planner is history-dependent: its AVX planner re-bases a new plan on the largest
     // already-cached FFT among the plan's sub-lengths (`replan_with_cache`), so the
     // decomposition of length N (and its last-digit rounding) depended on which lengths this
@@ -104,7 +109,11 @@ impl Planner {
     pub fn forward(&mut self, n: usize) -> Arc<dyn RealToComplex<f64>> {
         self.forward
             .entry(n)
-            .or_insert_with(|| RealFftPlanner::new().plan_fft_forward(n))
+            .or_insert_with(|| {
+                shared(&SHARED.forward, n, || {
+                    RealFftPlanner::new().plan_fft_forward(n)
+                })
+            })
             .clone()
     }
 
@@ -114,7 +123,11 @@ impl Planner {
     pub fn inverse(&mut self, n: usize) -> Arc<dyn ComplexToReal<f64>> {
         self.inverse
             .entry(n)
-            .or_insert_with(|| RealFftPlanner::new().plan_fft_inverse(n))
+            .or_insert_with(|| {
+                shared(&SHARED.inverse, n, || {
+                    RealFftPlanner::new().plan_fft_inverse(n)
+                })
+            })
             .clone()
     }
 
@@ -123,7 +136,11 @@ impl Planner {
     pub fn complex_forward(&mut self, n: usize) -> Arc<dyn Fft<f64>> {
         self.complex_forward
             .entry(n)
-            .or_insert_with(|| FftPlanner::new().plan_fft_forward(n))
+            .or_insert_with(|| {
+                shared(&SHARED.complex_forward, n, || {
+                    FftPlanner::new().plan_fft_forward(n)
+                })
+            })
             .clone()
     }
 
@@ -132,7 +149,11 @@ impl Planner {
     pub fn complex_inverse(&mut self, n: usize) -> Arc<dyn Fft<f64>> {
         self.complex_inverse
             .entry(n)
-            .or_insert_with(|| FftPlanner::new().plan_fft_inverse(n))
+            .or_insert_with(|| {
+                shared(&SHARED.complex_inverse, n, || {
+                    FftPlanner::new().plan_fft_inverse(n)
+                })
+            })
             .clone()
     }
 
@@ -214,6 +235,67 @@ impl Planner {
     }
 }
 
+/// Plans shared by every [`Planner`] of the process, most recently used last (the role of
+/// scipy.fft's process-wide plan cache). Each kind keeps the plans whose lengths sum to at
+/// most [`SHARED_POINTS`]; a planner's own map keeps the plans it has used for its lifetime.
+struct SharedPlans {
+    forward: PlanList<dyn RealToComplex<f64>>,
+    inverse: PlanList<dyn ComplexToReal<f64>>,
+    complex_forward: PlanList<dyn Fft<f64>>,
+    complex_inverse: PlanList<dyn Fft<f64>>,
+}
+
+/// Plans by length, least recently used first.
+type PlanList<P> = Mutex<Vec<(usize, Arc<P>)>>;
+
+static SHARED: SharedPlans = SharedPlans {
+    forward: Mutex::new(Vec::new()),
+    inverse: Mutex::new(Vec::new()),
+    complex_forward: Mutex::new(Vec::new()),
+    complex_inverse: Mutex::new(Vec::new()),
+};
+
+/// Total transform length each kind of [`SharedPlans`] keeps (2^23 points: a 3 M-point
+/// plan holds ≈ 60 MB of twiddles, so this bounds the shared cache to a few hundred MB).
+const SHARED_POINTS: usize = 1 << 23;
+
+/// The shared plan of length `n`, made by `make` (outside the lock) when absent. Plans depend
+/// only on `n` (see [`Planner::forward`]), so which planner made one does not matter.
+fn shared<P: ?Sized>(cache: &PlanList<P>, n: usize, make: impl FnOnce() -> Arc<P>) -> Arc<P> {
+    shared_within(cache, n, SHARED_POINTS, make)
+}
+
+/// [`shared`] with the bound `limit` (total length kept) as a parameter.
+fn shared_within<P: ?Sized>(
+    cache: &PlanList<P>,
+    n: usize,
+    limit: usize,
+    make: impl FnOnce() -> Arc<P>,
+) -> Arc<P> {
+    let lookup = |v: &mut Vec<(usize, Arc<P>)>| {
+        let i = v.iter().position(|(m, _)| *m == n)?;
+        let e = v.remove(i);
+        let plan = e.1.clone();
+        v.push(e);
+        Some(plan)
+    };
+    // A poisoned lock only means another thread panicked while holding it; the list is
+    // still a valid cache.
+    if let Some(p) = lookup(&mut cache.lock().unwrap_or_else(|e| e.into_inner())) {
+        return p;
+    }
+    let plan = make();
+    let mut v = cache.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(p) = lookup(&mut v) {
+        return p;
+    }
+    v.push((n, plan.clone()));
+    while v.len() > 1 && v.iter().map(|(m, _)| *m).sum::<usize>() > limit {
+        v.remove(0);
+    }
+    plan
+}
+
 /// The smallest pooled buffer with capacity ≥ `n`, else the largest (to be grown), else new.
 fn take<T>(pool: &mut Vec<Vec<T>>, n: usize) -> Vec<T> {
     let best = (0..pool.len())
@@ -236,5 +318,49 @@ fn give<T>(pool: &mut Vec<Vec<T>>, v: Vec<T>) {
         if let Some(i) = (0..pool.len()).min_by_key(|&i| pool[i].capacity()) {
             pool.swap_remove(i);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The shared list returns the plan it made, keeps the most recently used plans within
+    /// its bound and drops the least recently used one first.
+    #[test]
+    fn shared_plans_are_reused_and_bounded_least_recently_used_first() {
+        let cache: PlanList<dyn Fft<f64>> = Mutex::new(Vec::new());
+        let mut made = 0;
+        let mut get = |n: usize| {
+            shared_within(&cache, n, 100, || {
+                made += 1;
+                FftPlanner::new().plan_fft_forward(n)
+            })
+        };
+        let a = get(40);
+        assert!(Arc::ptr_eq(&a, &get(40)));
+        let _ = get(50); // 40 + 50 ≤ 100
+        let _ = get(40); // 40 is now the most recent
+        let _ = get(30); // 50 + 40 + 30 > 100: 50 goes
+        assert!(Arc::ptr_eq(&a, &get(40)));
+        let _ = get(50); // made again
+        assert_eq!(made, 4, "40, 50, 30, 50 again");
+        let lengths: Vec<usize> = cache.lock().unwrap().iter().map(|(n, _)| *n).collect();
+        assert_eq!(
+            lengths,
+            vec![40, 50],
+            "30 was the least recent when 50 came back"
+        );
+        assert_eq!(a.len(), 40);
+    }
+
+    /// Two planners share one plan per length.
+    #[test]
+    fn new_planners_reuse_the_process_wide_plan() {
+        // A length no other test uses, so no concurrent test evicts it in between.
+        let n = 7 * 11 * 13 * 2;
+        let a = Planner::new().forward(n);
+        let b = Planner::new().forward(n);
+        assert!(Arc::ptr_eq(&a, &b));
     }
 }

@@ -229,7 +229,7 @@ pub(crate) fn synchronous_residual_cached(
     cache.check_finite()?;
     let spr_in = x.samples_per_rev as f64;
     // A 5-smooth density, so the residual's order spectrum has a fast whole-revolution length.
-    let mi = crate::order::next_fast_len(((spr_in / ratio) - 1e-9).ceil().max(4.0) as usize);
+    let mi = whole_density(x.samples_per_rev, ratio);
     let step = spr_in / (ratio * mi as f64);
     let spline = cache.spline(planner);
     let mut y = vec![0.0; revs * mi];
@@ -244,17 +244,35 @@ pub(crate) fn synchronous_residual_cached(
         }
     }
     let inv = 1.0 / revs as f64;
+    for m in &mut mean {
+        *m *= inv;
+    }
+    Ok(residual_of_rows(y, &mean, first, x.unit))
+}
+
+/// Every row of `y` (one target revolution each, `mean.len()` samples) less `mean`: the
+/// synchronous residual, in target revolutions from `first`.
+fn residual_of_rows(mut y: Vec<f64>, mean: &[f64], first: i64, unit: crate::Unit) -> AngleSignal {
+    let mi = mean.len();
     for row in y.chunks_exact_mut(mi) {
-        for (v, m) in row.iter_mut().zip(&mean) {
-            *v -= m * inv;
+        for (v, m) in row.iter_mut().zip(mean) {
+            *v -= m;
         }
     }
-    Ok(AngleSignal {
+    AngleSignal {
         samples: y,
         samples_per_rev: mi,
         start_rev: first as f64,
-        unit: x.unit,
-    })
+        unit,
+    }
+}
+
+/// The 5-smooth sample count per target revolution at or above the record's density
+/// `spr / ratio` (no information lost; fast FFT lengths): the grid of
+/// [`synchronous_residual_cached`], and the TSA grid on which
+/// [`time_synchronous_average_with_residual_cached`] can return the residual too.
+pub(crate) fn whole_density(samples_per_rev: usize, ratio: f64) -> usize {
+    crate::order::next_fast_len(((samples_per_rev as f64 / ratio) - 1e-9).ceil().max(4.0) as usize)
 }
 
 /// [`time_synchronous_average_with`] of the signal of `cache`, reusing (or building once)
@@ -265,6 +283,30 @@ pub(crate) fn time_synchronous_average_cached(
     ratio: f64,
     samples_per_rev_out: usize,
 ) -> Result<Tsa> {
+    Ok(tsa_pass(planner, cache, ratio, samples_per_rev_out, false)?.0)
+}
+
+/// [`time_synchronous_average_cached`] and, from the same pass over the record, its
+/// synchronous residual ([`synchronous_residual_cached`], mean from the same rows). The
+/// residual is `None` when the average is decimated (`samples_per_rev_out` below the
+/// record's density): its grid is then not the average's.
+pub(crate) fn time_synchronous_average_with_residual_cached(
+    planner: &mut Planner,
+    cache: &mut SplineCache<'_>,
+    ratio: f64,
+    samples_per_rev_out: usize,
+) -> Result<(Tsa, Option<AngleSignal>)> {
+    tsa_pass(planner, cache, ratio, samples_per_rev_out, true)
+}
+
+/// One pass of the TSA over the record; with `keep`, its rows too, less their mean.
+fn tsa_pass(
+    planner: &mut Planner,
+    cache: &mut SplineCache<'_>,
+    ratio: f64,
+    samples_per_rev_out: usize,
+    keep: bool,
+) -> Result<(Tsa, Option<AngleSignal>)> {
     let x = cache.x;
     if samples_per_rev_out < 4 {
         return Err(Error::invalid(
@@ -295,6 +337,8 @@ pub(crate) fn time_synchronous_average_cached(
     // When the average is decimated, the scatter is measured in the output band: the mean
     // square of each revolution's band-limited (decimated) version, by Parseval on its FFT.
     let decimating = mi != m;
+    // (a pooled buffer: the caller may recycle the residual's samples after use)
+    let mut rows = (keep && !decimating && revs >= 2).then(|| planner.real_empty(revs * mi));
     let fft = planner.forward(mi);
     let mut fft_in = fft.make_input_vec();
     let mut fft_out = fft.make_output_vec();
@@ -338,6 +382,9 @@ pub(crate) fn time_synchronous_average_cached(
         for ((mu, s2), v) in mean.iter_mut().zip(m2.iter_mut()).zip(&row) {
             welford(mu, s2, *v);
         }
+        if let Some(rows) = &mut rows {
+            rows.extend_from_slice(&row);
+        }
     }
     let (scatter_rms, noise_rms) = if revs >= 2 {
         let ss = if decimating {
@@ -354,8 +401,9 @@ pub(crate) fn time_synchronous_average_cached(
     } else {
         (None, None)
     };
+    let residual = rows.map(|rows| residual_of_rows(rows, &mean, first, x.unit));
     let average = decimate_periodic(planner, &mean, m)?;
-    Ok(Tsa {
+    let tsa = Tsa {
         average,
         revolutions: revs,
         samples_per_rev: m,
@@ -364,7 +412,8 @@ pub(crate) fn time_synchronous_average_cached(
         scatter_rms,
         noise_rms,
         unit: x.unit,
-    })
+    };
+    Ok((tsa, residual))
 }
 
 #[cfg(test)]
@@ -425,5 +474,49 @@ mod tests {
             "{}",
             rms(&r.samples)
         );
+    }
+
+    /// The one-pass TSA and residual equal the two separate computations (the residual's
+    /// mean comes from a Welford update instead of a sum: equal to rounding), and a
+    /// decimated average gives no residual.
+    #[test]
+    fn tsa_with_residual_equals_the_separate_passes() {
+        let ratio = 28.0 / 99.0;
+        let y = record(0.01);
+        let mi = whole_density(1024, ratio);
+        assert_eq!(mi, 3750);
+        let mut p = Planner::new();
+        let (tsa, res) = time_synchronous_average_with_residual_cached(
+            &mut p,
+            &mut SplineCache::new(&y),
+            ratio,
+            mi,
+        )
+        .unwrap();
+        let plain =
+            time_synchronous_average_cached(&mut p, &mut SplineCache::new(&y), ratio, mi).unwrap();
+        assert_eq!(tsa.average, plain.average);
+        assert_eq!(tsa.scatter_rms, plain.scatter_rms);
+        let res = res.expect("not decimated");
+        let sep = synchronous_residual_cached(&mut p, &mut SplineCache::new(&y), ratio).unwrap();
+        assert_eq!(
+            (res.samples_per_rev, res.samples.len(), res.start_rev),
+            (sep.samples_per_rev, sep.samples.len(), sep.start_rev)
+        );
+        let worst = res
+            .samples
+            .iter()
+            .zip(&sep.samples)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-14, "{worst}");
+        let (_, none) = time_synchronous_average_with_residual_cached(
+            &mut p,
+            &mut SplineCache::new(&y),
+            ratio,
+            1024,
+        )
+        .unwrap();
+        assert!(none.is_none());
     }
 }

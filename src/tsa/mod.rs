@@ -36,7 +36,8 @@ pub(crate) mod order_domain;
 mod planetary;
 
 pub(crate) use average::{
-    synchronous_residual_cached, time_synchronous_average_cached, SplineCache,
+    synchronous_residual_cached, time_synchronous_average_cached,
+    time_synchronous_average_with_residual_cached, whole_density, SplineCache,
 };
 pub use average::{time_synchronous_average, time_synchronous_average_with, Tsa};
 pub(crate) use gear_signals::check_gear;
