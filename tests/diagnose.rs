@@ -367,6 +367,58 @@ fn readme_fixtures_are_labelled_with_their_evidence() {
     );
 }
 
+/// A nominal speed 1 % low (the fixtures are simulated at exactly 1500 r/min, their
+/// sidecars' truth): the record's own healthy lines give the speed back, and both README
+/// fixtures keep their labels (before the check, 1485 r/min turned the healthy one cracked).
+#[test]
+fn a_nominal_speed_one_percent_off_is_measured_from_the_healthy_lines() {
+    let dir = util::fixture("diagnose");
+    for (file, label) in [
+        ("xiao2020_sun_crack.wav", "cracked"),
+        ("xiao2020_healthy.wav", "healthy"),
+    ] {
+        let path = dir.join(file);
+        let o = gearscope(&[
+            "diagnose",
+            path.to_str().unwrap(),
+            "--rpm",
+            "1485",
+            "--format",
+            "json",
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let r = &json(&o)[0];
+        assert_eq!(r["label"], label, "{file}: {r}");
+        let notes = r["notes"].to_string();
+        assert!(notes.contains("1500.000 r/min"), "{file}: {notes}");
+        assert!(
+            !notes.contains("rpm from"),
+            "the sidecar's speed was not used: {notes}"
+        );
+    }
+    // The same record through the library: the exact speed is kept as given, 1 % off is
+    // measured to 1e-5 of the truth, 2.4 % off (outside the ±2 % searched) is left alone.
+    let rec = gearscope::io::read(&dir.join("xiao2020_healthy.wav"), &Default::default()).unwrap();
+    let sig = rec
+        .signal(&gearscope::io::ChannelSelector::Index(0))
+        .unwrap();
+    let g = gearscope::gearbox::preset("xiao2020").unwrap();
+    let members = gearscope::diagnose::gear_members(&g).unwrap();
+    let fc = members.iter().find_map(|m| m.modulation_order);
+    let comb = gearscope::diagnose::healthy_comb(members[0].mesh_order, fc);
+    let mut p = Planner::new();
+    let check = |p: &mut Planner, hz: f64| gearscope::diagnose::check_speed(p, &sig, hz, &comb);
+    let exact = check(&mut p, 25.0).unwrap();
+    assert!(!exact.refined && exact.hz == 25.0, "{exact:?}");
+    let low = check(&mut p, 24.75).unwrap();
+    assert!(low.refined && (low.hz / 25.0 - 1.0).abs() < 1e-5, "{low:?}");
+    let far = check(&mut p, 24.4).unwrap();
+    assert!(
+        !far.refined && far.hz == 24.4 && far.measured_hz.is_none(),
+        "{far:?}"
+    );
+}
+
 #[test]
 fn a_bad_file_is_reported_and_the_rest_go_on() {
     let good = util::fixture("diagnose/xiao2020_healthy.wav");

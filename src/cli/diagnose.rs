@@ -126,7 +126,12 @@ impl Ctx<'_> {
             st.notes
                 .push("sample rate unknown: frequencies in cycles per sample".into());
         }
-        st.notes.extend(desc.notes);
+        // Only what was used: the command line's gearbox and speed come before the file's.
+        let speed_given = self.args.rpm.is_some() || self.args.tach_channel.is_some();
+        st.notes.extend(desc.notes.into_iter().filter(|n| {
+            !(n.starts_with("gearbox from") && self.gearbox.is_some()
+                || n.starts_with("rpm from") && speed_given)
+        }));
         Ok((sig, st))
     }
 }

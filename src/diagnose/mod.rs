@@ -4,7 +4,9 @@
 //! ## Pipeline
 //! 1. **Setup** ([`setup`]): the toothed members of the gearbox ([`gear_members`]) and the
 //!    input-shaft angle (constant `--rpm`, a tach channel, or the file's own sidecar /
-//!    metadata). Without a gearbox, **blind mode** ([`discover`]) finds the dominant mesh-like
+//!    metadata). A constant speed is checked against the record's healthy lines
+//!    ([`check_speed`]) and replaced by the measured one when it is off by more than half a
+//!    bin at the highest line used (every lattice test needs exact orders). Without a gearbox, **blind mode** ([`discover`]) finds the dominant mesh-like
 //!    line, a shaft whose multiple it is, and analyses that one gear; without a sample rate it
 //!    works in cycles per sample and says so.
 //! 2. **Features** ([`compute_features`]), all in the input shaft's angle domain and scale-free
@@ -105,6 +107,7 @@ mod pipeline;
 mod reference;
 mod sidecar;
 mod signature;
+mod speed;
 mod validate;
 
 pub use baseline_case::{
@@ -133,6 +136,9 @@ pub use reference::{
 };
 pub use sidecar::{self_description, SelfDescription};
 pub use signature::{fault_signature, Signature, LOAD_STEP};
+pub use speed::{
+    check_speed, healthy_comb, SpeedCheck, HARMONICS, MIN_LINES, PROMINENCE, SEARCH, SIDEBANDS,
+};
 pub use validate::{
     roc_auc, validate, CaseReference, CaseResult, SignatureSummary, SnrBand, ValidationReport,
     LABELS,

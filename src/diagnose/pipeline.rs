@@ -8,6 +8,7 @@ use super::decide::{decide, Diagnosis};
 use super::features::{compute_features_with, Features, MemberFeatures, StageFeatures};
 use super::members::{bearing_orders, gear_members, GearMember};
 use super::reference::Reference;
+use super::speed::{check_speed, healthy_comb};
 use crate::gearbox::{Gearbox, Kinematics};
 use crate::order::{process_tach, ShaftAngle, TachParams};
 use crate::spectral::Planner;
@@ -62,15 +63,29 @@ pub fn setup(
     let duration = signal.duration();
     match gearbox {
         Some(g) => {
+            let members = gear_members(g)?;
             let (angle, note) =
                 match speed {
                     Some(Speed::Rpm(rpm)) => {
                         if !(rpm.is_finite() && *rpm > 0.0) {
                             return Err(Error::invalid("rpm", format!("must be > 0, got {rpm}")));
                         }
+                        // A nominal speed checked against the record's healthy lines.
+                        // (per stage: a planetary stage's carrier comb, else its mesh harmonics)
+                        let comb: Vec<f64> = members
+                            .iter()
+                            .flat_map(|m| {
+                                let fc = members
+                                    .iter()
+                                    .filter(|o| o.stage == m.stage)
+                                    .find_map(|o| o.modulation_order);
+                                healthy_comb(m.mesh_order, fc)
+                            })
+                            .collect();
+                        let c = check_speed(planner, signal, rpm / 60.0, &comb)?;
                         (
-                            ShaftAngle::constant(rpm / 60.0, duration)?,
-                            format!("speed: constant {rpm:.1} r/min"),
+                            ShaftAngle::constant(c.hz, duration)?,
+                            format!("speed: constant {rpm:.1} r/min given; {}", c.note),
                         )
                     }
                     Some(Speed::Tach {
@@ -94,7 +109,6 @@ pub fn setup(
             let (t0, t1) = angle.span();
             let mean_hz = (angle.revolutions_at(t1) - angle.revolutions_at(t0)) / (t1 - t0);
             let kin = Kinematics::compute(g, mean_hz)?;
-            let members = gear_members(g)?;
             if members.is_empty() && kin.bearings.is_empty() {
                 return Err(Error::invalid(
                     "gearbox",

@@ -1,0 +1,429 @@
+//! A nominal constant speed (`--rpm`) checked against the record's own healthy lines.
+//!
+//! Everything the diagnosis computes assumes exact orders: with a constant speed off by ε
+//! (an induction motor's slip, a nameplate speed, a rounded log entry) the angle of turn k
+//! drifts by k·ε revolutions, so a 60 s record at 1500 r/min and ε = 0.1 % drifts 1.5 turns —
+//! the TSAs average out, and every lattice test misses its lines by 1.5·order bins. But a
+//! healthy gearbox's strongest lines sit on a lattice fixed by its kinematics, so the record
+//! measures its own speed:
+//!
+//! * a planetary stage with a fixed ring: every line is a multiple of the carrier rate fc
+//!   (McFadden & Smith 1985; oracles.md B3), the strongest ones about the mesh harmonics —
+//!   the mesh fundamental itself is often weaker than a sideband there, so no single line is
+//!   trusted, the comb is;
+//! * a parallel stage: the mesh harmonics l·fm.
+//!
+//! 1. **Comb search.** For input rates f over ±[`SEARCH`] of the nominal, the comb's score
+//!    Σ ln⁺(A(o·f) / (10·floor)) over its orders o ([`healthy_comb`]: carrier multiples about
+//!    the mesh harmonics for a planetary stage, the mesh harmonics for a parallel one; A the
+//!    Hann amplitude spectrum, floor its median over the searched band) is maximised on a
+//!    grid fine enough that the highest order moves ¼ bin per step. Positions on the floor
+//!    add nothing, however it is coloured; the log makes the score a count of lines more
+//!    than a sum of power, so one strong line off the comb (a resonance-amplified sideband,
+//!    20 dB over the mesh lines in a simulated xiao2020 set) cannot pull it.
+//! 2. **Refinement.** At that rate, each comb order whose bin within ±1 bin is a local
+//!    maximum standing [`PROMINENCE`] (20 dB) over its ±60-bin median gives f = f_line / o
+//!    (refined frequency, window-kernel fit as in [`crate::spectral::find_peaks`]); these are
+//!    combined with weights o²·A² (the inverse variance: a line located to δ bins gives f to
+//!    δ·res/o). Lines of the comb agree to a small fraction of a bin, while lines that fell
+//!    near a comb position by chance scatter over ±1 bin: only lines within ¼ bin of the
+//!    combined estimate count, and at least [`MIN_LINES`] must, else the nominal is kept
+//!    (e.g. when the true speed is outside the searched range).
+//! 3. **Decision.** The nominal is kept when it puts the highest-order line used within half
+//!    a bin of where it is, or when its own comb holds at least half as many consistent
+//!    lines as the best rate's (a spectrum rich in lines — a set near parametric resonance —
+//!    can line up a few at a wrong rate; a speed truly off by more than a bin at the lowest
+//!    orders has none at the nominal): exact speeds, e.g. a simulator's, are not touched.
+//!    Otherwise the measured rate replaces it, and the note says so.
+//!
+//! The speed is assumed constant over the record (a varying one needs a tach).
+
+use crate::spectral::peaks::{is_local_max, peak_at};
+use crate::spectral::{amplitude_spectrum_with, AmplitudeScaling, Planner, Spectrum, Window};
+use crate::{Result, Signal};
+
+/// Largest relative speed error searched (±2 %: an induction motor's full-load slip is
+/// 1–5 % of synchronous speed, a nameplate speed already includes most of it).
+pub const SEARCH: f64 = 0.02;
+
+/// Amplitude ratio over the band median a mesh line must reach (20 dB).
+pub const PROMINENCE: f64 = 10.0;
+
+/// Comb lines that must stand out, and agree, for a measurement.
+pub const MIN_LINES: usize = 4;
+
+/// Largest offset, bins, of a counted line from where the estimated rate puts it.
+const CONSISTENT: f64 = 0.25;
+
+/// A constant speed checked against the healthy lines ([`check_speed`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpeedCheck {
+    /// Input-shaft rate to use, Hz.
+    pub hz: f64,
+    /// The rate the mesh lines give, Hz (`None`: no usable mesh line).
+    pub measured_hz: Option<f64>,
+    /// Whether `hz` is the measured rate (the nominal was off by more than half a bin).
+    pub refined: bool,
+    /// One line for the evidence: what was found and what was used.
+    pub note: String,
+}
+
+/// A comb of healthy lines of one stage ([`check_speed`]), orders of the input shaft: for a
+/// planetary stage (`carrier` = the carrier rate fc, orders) the multiples of fc within
+/// ±[`SIDEBANDS`]·fc of the mesh harmonics l·fm, l = 1…[`HARMONICS`] (where the planet-pass
+/// sidebands are, McFadden & Smith 1985); for a parallel one the mesh harmonics l·fm.
+///
+/// ```
+/// use gearscope::diagnose::healthy_comb;
+/// let c = healthy_comb(30.0, None);
+/// assert_eq!((c.len(), c[0], c[1], c[39]), (40, 30.0, 60.0, 1200.0));
+/// // fm = 10 fc: each harmonic with its 6 carrier lines either side, 40 × 13 lines.
+/// let c = healthy_comb(10.0, Some(1.0));
+/// assert_eq!((c.len(), c[0], c[12], c[13]), (520, 4.0, 16.0, 14.0));
+/// ```
+pub fn healthy_comb(mesh_order: f64, carrier: Option<f64>) -> Vec<f64> {
+    if !(mesh_order > 0.0 && mesh_order.is_finite()) {
+        return Vec::new();
+    }
+    let harmonics = (1..=HARMONICS).map(|l| l as f64 * mesh_order);
+    match carrier {
+        Some(fc) if fc > 0.0 && fc.is_finite() => harmonics
+            .flat_map(|h| {
+                let k0 = ((h / fc).round() as i64 - SIDEBANDS).max(1);
+                (k0..=(h / fc).round() as i64 + SIDEBANDS).map(move |k| k as f64 * fc)
+            })
+            .collect(),
+        _ => harmonics.collect(),
+    }
+}
+
+/// Mesh harmonics in [`healthy_comb`] (the strongest gear lines are often high harmonics,
+/// where the mesh excites a structural resonance: the 15th–18th of stage 2 in the simulated
+/// dds rig). [`check_speed`] keeps those below 0.45·fs.
+pub const HARMONICS: usize = 40;
+
+/// Carrier lines either side of a mesh harmonic in [`healthy_comb`] (the planet-pass
+/// sidebands of up to 12 planets fall within ±N/2).
+pub const SIDEBANDS: i64 = 6;
+
+/// Checks the nominal input rate `nominal_hz` (Hz) of `signal` against the comb of healthy
+/// lines `comb` (orders of the input shaft, e.g. from [`healthy_comb`]).
+///
+/// 1. **Comb search**: the rate f within ±[`SEARCH`] of the nominal maximising
+///    Σ ln⁺(A(o·f) / (10·floor)) over the comb's orders o (A the Hann amplitude spectrum,
+///    floor its median over the searched band), first on a segment of 2¹⁸ samples, then on
+///    the whole record, on grids where the highest order moves ¼ bin per step.
+/// 2. **Refinement**: comb lines standing [`PROMINENCE`] over their ±60-bin median, refined
+///    by the window-kernel fit, combined with weights o²·A²; only lines within ¼ bin of the
+///    combined estimate count, and at least [`MIN_LINES`] must.
+/// 3. **Decision**: the nominal is kept when it puts the highest-order line used within half
+///    a bin of where it is, or when its own comb holds at least half as many consistent
+///    lines as the best rate's; otherwise the measured rate is returned with `refined = true`.
+///
+/// Physical basis: a fixed-ring planetary stage's lines are carrier multiples (McFadden &
+/// Smith 1985; oracles.md B3), a parallel stage's strongest are mesh harmonics.
+///
+/// # Errors
+/// Errors of the amplitude spectrum (e.g. NaN samples).
+///
+/// # Example
+/// ```
+/// use gearscope::diagnose::{check_speed, healthy_comb};
+/// use gearscope::spectral::Planner;
+/// use gearscope::{Signal, Unit};
+/// // A 30-tooth gear on a shaft at 24.9 Hz, logged as 25 Hz: mesh at 747 Hz, 4 harmonics.
+/// let fs = 8192.0;
+/// let x: Vec<f64> = (0..8 * 8192)
+///     .map(|i| {
+///         let t = i as f64 / fs;
+///         (1..=4).map(|h| (std::f64::consts::TAU * h as f64 * 747.0 * t).sin() / h as f64).sum()
+///     })
+///     .collect();
+/// let s = Signal::new(x, fs, Unit::MetrePerSecondSquared).unwrap();
+/// let c = check_speed(&mut Planner::new(), &s, 25.0, &healthy_comb(30.0, None)).unwrap();
+/// assert!(c.refined);
+/// assert!((c.hz - 24.9).abs() < 1e-5, "{}", c.hz);
+/// ```
+pub fn check_speed(
+    planner: &mut Planner,
+    signal: &Signal,
+    nominal_hz: f64,
+    comb: &[f64],
+) -> Result<SpeedCheck> {
+    let keep = |note: String| SpeedCheck {
+        hz: nominal_hz,
+        measured_hz: None,
+        refined: false,
+        note,
+    };
+    let not_enough = || {
+        format!(
+            "not checked: fewer than {MIN_LINES} healthy lines stand 20 dB over their floor \
+             at one rate within ±{:.0} %",
+            100.0 * SEARCH
+        )
+    };
+    let fmax = 0.45 * signal.fs();
+    let mut orders: Vec<f64> = comb
+        .iter()
+        .copied()
+        .filter(|o| o.is_finite() && *o > 0.0 && o * nominal_hz * (1.0 + SEARCH) < fmax)
+        .collect();
+    orders.sort_by(f64::total_cmp);
+    orders.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * *b);
+    if orders.len() < MIN_LINES || signal.len() < 4096 {
+        return Ok(keep("not checked against the healthy lines".into()));
+    }
+    let spectrum = |planner: &mut Planner, x: &[f64]| {
+        amplitude_spectrum_with(
+            planner,
+            x,
+            signal.fs(),
+            Window::Hann,
+            AmplitudeScaling::Peak,
+        )
+    };
+    let omax = orders[orders.len() - 1];
+    let (f_lo, f_hi) = (nominal_hz * (1.0 - SEARCH), nominal_hz * (1.0 + SEARCH));
+    // 1. Comb search, first on a segment of at most SEGMENT samples (coarse grid of 1 bin at
+    // the highest order, each position the best of ±1 bin, then ¼ bin), then on the whole
+    // record about that rate (¼ bin of its finer resolution).
+    let x = signal.samples();
+    let seg = &x[..x.len().min(SEGMENT)];
+    let short_spec = spectrum(planner, seg)?;
+    let short = Scores::new(&short_spec, &orders, f_lo, f_hi);
+    let r1 = short.res / omax;
+    let Some(f1) = short
+        .argmax(
+            &orders,
+            f_lo,
+            r1,
+            ((f_hi - f_lo) / r1).ceil() as usize,
+            true,
+        )
+        .and_then(|f| short.argmax(&orders, f - 2.0 * r1, r1 / 4.0, 16, false))
+    else {
+        return Ok(keep(not_enough()));
+    };
+    let spec = if seg.len() < x.len() {
+        spectrum(planner, x)?
+    } else {
+        short_spec
+    };
+    let res = spec.resolution;
+    let coarse = if seg.len() < x.len() {
+        let full = Scores::new(&spec, &orders, f_lo, f_hi);
+        let r = res / omax / 4.0;
+        let n = (4.0 * r1 / r).ceil() as usize;
+        match full.argmax(&orders, f1 - 2.0 * r1, r, n, false) {
+            Some(f) => f,
+            None => return Ok(keep(not_enough())),
+        }
+    } else {
+        f1
+    };
+    // 2. Refinement from the comb lines that stand out at that rate.
+    let cand = comb_lines(&spec, &orders, coarse);
+    if cand.len() < MIN_LINES {
+        return Ok(keep(not_enough()));
+    }
+    let hz = weighted_rate(&cand);
+    let lines = cand.len();
+    let top = cand.iter().map(|c| c.0).fold(0.0, f64::max);
+    // 3. The nominal rate stands if its own comb holds at least half as many lines (a
+    // speed truly off by more than a bin at the low orders has none there): a spectrum
+    // rich in lines can line up a few of them at a wrong rate as well.
+    let at_nominal = comb_lines(&spec, &orders, nominal_hz)
+        .iter()
+        .filter(|(o, f, _)| (f - o * nominal_hz).abs() <= CONSISTENT * res)
+        .count();
+    if at_nominal >= MIN_LINES && 2 * at_nominal >= lines {
+        return Ok(SpeedCheck {
+            measured_hz: Some(hz),
+            ..keep(format!(
+                "{at_nominal} healthy lines agree with it (the best rate within ±{:.0} %, \
+                 {:.6} Hz, holds {lines})",
+                100.0 * SEARCH,
+                hz
+            ))
+        });
+    }
+    let off_bins = (hz - nominal_hz).abs() * top / res;
+    if off_bins <= 0.5 {
+        return Ok(SpeedCheck {
+            measured_hz: Some(hz),
+            ..keep(format!(
+                "{lines} healthy lines agree with it ({off_bins:.2} bins at order {top:.2})"
+            ))
+        });
+    }
+    Ok(SpeedCheck {
+        hz,
+        measured_hz: Some(hz),
+        refined: true,
+        note: format!(
+            "measured from {lines} healthy lines (up to order {top:.2}): {:.3} r/min, the given \
+             speed off by {:+.3} %",
+            hz * 60.0,
+            100.0 * (nominal_hz / hz - 1.0)
+        ),
+    })
+}
+
+/// The comb lines about `rate` (Hz) that stand out ([`check_speed`], step 2), each as
+/// (order, refined frequency Hz, weight o²·A²), less those more than ¼ bin from the
+/// weighted estimate they give: lines of the comb agree on one rate to a small fraction of
+/// a bin, lines that merely fell within a bin of a comb position scatter over ±1 bin.
+fn comb_lines(spec: &Spectrum, orders: &[f64], rate: f64) -> Vec<(f64, f64, f64)> {
+    let res = spec.resolution;
+    let mut cand: Vec<(f64, f64, f64)> = Vec::new();
+    for &o in orders {
+        let c = ((o * rate - spec.frequencies[0]) / res).round();
+        if c < 61.0 || c as usize + 61 >= spec.len() {
+            continue;
+        }
+        let c = c as usize;
+        let k = (c - 1..=c + 1)
+            .max_by(|&i, &j| spec.values[i].total_cmp(&spec.values[j]))
+            .expect("3 bins");
+        let floor = median(&mut spec.values[c - 60..=c + 60].to_vec());
+        let a = spec.values[k];
+        if a >= PROMINENCE * floor && is_local_max(spec, k) {
+            cand.push((o, peak_at(spec, k).frequency, (o * a).powi(2)));
+        }
+    }
+    if cand.is_empty() {
+        return cand;
+    }
+    let first = weighted_rate(&cand);
+    cand.retain(|(o, f, _)| (f - o * first).abs() <= CONSISTENT * res);
+    cand
+}
+
+/// Σ w·f/o / Σ w over comb lines (order o, frequency f, weight w): the rate they give, Hz.
+fn weighted_rate(lines: &[(f64, f64, f64)]) -> f64 {
+    let (n, d) = lines
+        .iter()
+        .fold((0.0, 0.0), |(n, d), (o, f, w)| (n + w * f / o, d + w));
+    n / d
+}
+
+/// Samples of the segment the comb search starts on (2¹⁸: 5.1 s at 51.2 kHz).
+const SEGMENT: usize = 1 << 18;
+
+/// The comb score's per-bin terms ln⁺(A / (10·floor)) over the searched band of a spectrum
+/// ([`check_speed`], step 1), for the grid search.
+struct Scores {
+    /// ln⁺ terms of bins `b0..b0 + table.len()`.
+    table: Vec<f64>,
+    b0: usize,
+    f0: f64,
+    res: f64,
+}
+
+impl Scores {
+    fn new(spec: &Spectrum, orders: &[f64], f_lo: f64, f_hi: f64) -> Scores {
+        let res = spec.resolution;
+        let (b0, b1) = spec.band_indices(
+            orders[0] * f_lo - 2.0 * res,
+            orders[orders.len() - 1] * f_hi + 2.0 * res,
+        );
+        let band = &spec.values[b0..b1];
+        let mut sample: Vec<f64> = band
+            .iter()
+            .step_by(band.len().div_ceil(65_536).max(1))
+            .copied()
+            .collect();
+        let ln_min = (PROMINENCE * median(&mut sample)).ln();
+        let table = band
+            .iter()
+            .map(|v| (v.max(f64::MIN_POSITIVE).ln() - ln_min).max(0.0))
+            .collect();
+        Scores {
+            table,
+            b0,
+            f0: spec.frequencies[0],
+            res,
+        }
+    }
+
+    /// The term of the bin nearest `f` (with `wide`, the largest of it and its neighbours).
+    fn at(&self, f: f64, wide: bool) -> f64 {
+        let k = ((f - self.f0) / self.res).round() as i64 - self.b0 as i64;
+        let d = i64::from(wide);
+        (k - d..=k + d)
+            .filter(|&i| i >= 0 && (i as usize) < self.table.len())
+            .map(|i| self.table[i as usize])
+            .fold(0.0, f64::max)
+    }
+
+    /// The rate of `from + i·step`, i = 0…n, with the highest comb score.
+    fn argmax(&self, orders: &[f64], from: f64, step: f64, n: usize, wide: bool) -> Option<f64> {
+        (0..=n)
+            .map(|i| from + i as f64 * step)
+            .map(|f| (f, orders.iter().map(|o| self.at(o * f, wide)).sum::<f64>()))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(f, _)| f)
+    }
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    super::nonsync::median(v).max(f64::MIN_POSITIVE)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::random::Rng;
+    use crate::Unit;
+
+    /// White noise has no comb: the nominal is kept and nothing is claimed measured.
+    #[test]
+    fn white_noise_keeps_the_nominal() {
+        let mut rng = Rng::new(3);
+        let x: Vec<f64> = (0..1 << 16).map(|_| rng.normal()).collect();
+        let s = Signal::new(x, 8192.0, Unit::MetrePerSecondSquared).unwrap();
+        let c = check_speed(&mut Planner::new(), &s, 25.0, &healthy_comb(30.0, None)).unwrap();
+        assert_eq!(
+            (c.hz, c.refined, c.measured_hz),
+            (25.0, false, None),
+            "{c:?}"
+        );
+    }
+
+    /// A strong line off the comb does not pull it: a planetary comb (fc = 0.25, fm = 20
+    /// orders) at 24.8 Hz with its lines at fm and fm ± fc, 2fm ± fc, … plus one line 30 dB
+    /// stronger 1 % above 3·fm + fc at the true rate (where the 3fm + fc comb position lands
+    /// for a rate 1 % too high).
+    #[test]
+    fn one_strong_line_off_the_comb_does_not_pull_the_rate() {
+        let (fs, f) = (8192.0, 24.8);
+        let mut rng = Rng::new(4);
+        let mut lines: Vec<(f64, f64)> = Vec::new();
+        for l in 1..=5 {
+            for k in -2..=2 {
+                lines.push(((20.0 * l as f64 + 0.25 * k as f64) * f, 0.1));
+            }
+        }
+        lines.push((1.01 * (60.25 * f), 3.0));
+        let x: Vec<f64> = (0..1 << 16)
+            .map(|i| {
+                let t = i as f64 / fs;
+                lines
+                    .iter()
+                    .map(|(fr, a)| a * (std::f64::consts::TAU * fr * t).sin())
+                    .sum::<f64>()
+                    + 0.01 * rng.normal()
+            })
+            .collect();
+        let s = Signal::new(x, fs, Unit::MetrePerSecondSquared).unwrap();
+        let c = check_speed(
+            &mut Planner::new(),
+            &s,
+            25.0,
+            &healthy_comb(20.0, Some(0.25)),
+        )
+        .unwrap();
+        assert!(c.refined && (c.hz / f - 1.0).abs() < 1e-6, "{c:?}");
+    }
+}
