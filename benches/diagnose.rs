@@ -24,9 +24,31 @@
 //! (+71 %): over the 0.5 s target. `perf` on the CLI: page faults 17 % (fresh 25 MB residual,
 //! its spectrum, one mask per member), `sincos` 6.8 % and `Window::kernel` 4.1 % (the
 //! residual FFT's Hann window; the peak refinement on a padded spectrum takes the searched
-//! path), the residual itself 5 %, the TSAs 15 %. Not yet optimised (issue-7 note).
+//! path), the residual itself 5 %, the TSAs 15 %. Re-timed at 23:33 UTC with f9945f3 (which
+//! skips the peak fit for lines that fail the level test): 598 ms [586, 609].
 //!
-//! Peak RSS of the CLI command above: 241 MB before, 194 MB after. Remaining cost (quiet):
+//! **After the speed work** (this session's commits 4554a76…: FFT plans and windows shared
+//! process-wide in a bounded least-recently-used list, as scipy.fft keeps its plans; the
+//! ring's TSA and the carrier residual from one pass on a 5-smooth grid; TSA densities
+//! 5-smooth instead of powers of two), old = f9945f3, runs alternated, criterion means:
+//!
+//! | sitting (01:00–01:02 UTC) | old | new | ratio |
+//! |---|---|---|---|
+//! | quieter | 634, 567 ms | 464, 416 ms | 0.73, 0.73 |
+//! | slower (the VM's speed varies ±30 % within minutes) | 795, 793 ms | 562, 573 ms | 0.71, 0.72 |
+//!
+//! At 23:33 UTC, the quietest sitting of the session, old measured 598 ms; at the ratio 0.72
+//! that is ≈ 430 ms, inside the 0.5 s target, but the slower sitting above is not. Each
+//! iteration makes a fresh `Planner`, so after the first iteration plans and windows come
+//! from the shared list: the figure is a batch's per-file cost. A single-file CLI run pays
+//! planning once (≈ 70 ms, `perf`): `/usr/bin/time` of the command above, alternated,
+//! 1.05–1.09 s new against 1.08–1.18 s old in the slow sitting (it also reads the 2-channel
+//! WAV). Same-sitting on-CPU medians of a scratch loop (fresh planner per run, 12 runs):
+//! 700/696 → 536/520 ms with the shared plans and the one-pass residual.
+//!
+//! Peak RSS of the CLI command above: 241 MB before the TSA row work, 194 MB after it,
+//! 333 MB with the fault-lattice test (the residual's plan, window and spectrum); the speed
+//! work leaves it at 334 MB. Remaining cost (quiet):
 //! TSAs ≈ 85 ms, kurtogram ≈ 65 ms, resampling ≈ 55 ms, FFT planning 30–55 ms, order-spectrum
 //! FFT ≈ 25 ms.
 

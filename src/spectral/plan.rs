@@ -14,10 +14,9 @@ use super::window::Window;
 /// coefficients, so that repeated analyses of the same length plan once.
 ///
 /// Every spectrum function that needs an FFT has a `*_with(&mut Planner, …)` form; the plain
-/// form makes a temporary planner. FFT plans are also kept in one process-wide,
+/// form makes a temporary planner. FFT plans and windows are also kept in one process-wide,
 /// least-recently-used list bounded to 2^23 points per kind (as scipy.fft keeps its plans),
-/// so a new planner reuses the plans of earlier ones; windows and work buffers stay per
-/// planner. Plans are `Arc<dyn …>` and `Send + Sync`: plan once, then
+/// so a new planner reuses those of earlier ones; work buffers stay per planner. Plans are `Arc<dyn …>` and `Send + Sync`: plan once, then
 /// share them across threads.
 ///
 /// ```
@@ -218,7 +217,11 @@ impl Planner {
     pub fn window(&mut self, window: Window, n: usize) -> Arc<[f64]> {
         self.windows
             .entry((window, n))
-            .or_insert_with(|| window.coefficients_shared(n))
+            .or_insert_with(|| {
+                shared(&SHARED.windows, (window, n), || {
+                    window.coefficients_shared(n)
+                })
+            })
             .clone()
     }
 
@@ -235,45 +238,71 @@ impl Planner {
     }
 }
 
-/// Plans shared by every [`Planner`] of the process, most recently used last (the role of
-/// scipy.fft's process-wide plan cache). Each kind keeps the plans whose lengths sum to at
-/// most [`SHARED_POINTS`]; a planner's own map keeps the plans it has used for its lifetime.
+/// Plans and windows shared by every [`Planner`] of the process, most recently used last
+/// (the role of scipy.fft's process-wide plan cache). Each kind keeps the entries whose
+/// lengths sum to at most [`SHARED_POINTS`]; a planner's own maps keep what it has used for
+/// its lifetime.
 struct SharedPlans {
-    forward: PlanList<dyn RealToComplex<f64>>,
-    inverse: PlanList<dyn ComplexToReal<f64>>,
-    complex_forward: PlanList<dyn Fft<f64>>,
-    complex_inverse: PlanList<dyn Fft<f64>>,
+    forward: SharedList<usize, dyn RealToComplex<f64>>,
+    inverse: SharedList<usize, dyn ComplexToReal<f64>>,
+    complex_forward: SharedList<usize, dyn Fft<f64>>,
+    complex_inverse: SharedList<usize, dyn Fft<f64>>,
+    windows: SharedList<(Window, usize), [f64]>,
 }
 
-/// Plans by length, least recently used first.
-type PlanList<P> = Mutex<Vec<(usize, Arc<P>)>>;
+/// Shared entries by key (a length, or a window and its length), least recently used first.
+type SharedList<K, P> = Mutex<Vec<(K, Arc<P>)>>;
 
 static SHARED: SharedPlans = SharedPlans {
     forward: Mutex::new(Vec::new()),
     inverse: Mutex::new(Vec::new()),
     complex_forward: Mutex::new(Vec::new()),
     complex_inverse: Mutex::new(Vec::new()),
+    windows: Mutex::new(Vec::new()),
 };
 
-/// Total transform length each kind of [`SharedPlans`] keeps (2^23 points: a 3 M-point
-/// plan holds ≈ 60 MB of twiddles, so this bounds the shared cache to a few hundred MB).
+/// Total length each kind of [`SharedPlans`] keeps (2^23 points: a 3 M-point plan holds
+/// ≈ 60 MB of twiddles, a window of that length 24 MB, so this bounds the shared cache to a
+/// few hundred MB).
 const SHARED_POINTS: usize = 1 << 23;
 
-/// The shared plan of length `n`, made by `make` (outside the lock) when absent. Plans depend
-/// only on `n` (see [`Planner::forward`]), so which planner made one does not matter.
-fn shared<P: ?Sized>(cache: &PlanList<P>, n: usize, make: impl FnOnce() -> Arc<P>) -> Arc<P> {
-    shared_within(cache, n, SHARED_POINTS, make)
+/// A key's length, points.
+trait Points {
+    fn points(&self) -> usize;
+}
+
+impl Points for usize {
+    fn points(&self) -> usize {
+        *self
+    }
+}
+
+impl Points for (Window, usize) {
+    fn points(&self) -> usize {
+        self.1
+    }
+}
+
+/// The shared entry of key `k`, made by `make` (outside the lock) when absent. Plans depend
+/// only on their length (see [`Planner::forward`]) and windows on window and length, so
+/// which planner made one does not matter.
+fn shared<K: PartialEq + Points, P: ?Sized>(
+    cache: &SharedList<K, P>,
+    k: K,
+    make: impl FnOnce() -> Arc<P>,
+) -> Arc<P> {
+    shared_within(cache, k, SHARED_POINTS, make)
 }
 
 /// [`shared`] with the bound `limit` (total length kept) as a parameter.
-fn shared_within<P: ?Sized>(
-    cache: &PlanList<P>,
-    n: usize,
+fn shared_within<K: PartialEq + Points, P: ?Sized>(
+    cache: &SharedList<K, P>,
+    k: K,
     limit: usize,
     make: impl FnOnce() -> Arc<P>,
 ) -> Arc<P> {
-    let lookup = |v: &mut Vec<(usize, Arc<P>)>| {
-        let i = v.iter().position(|(m, _)| *m == n)?;
+    let lookup = |v: &mut Vec<(K, Arc<P>)>| {
+        let i = v.iter().position(|(m, _)| *m == k)?;
         let e = v.remove(i);
         let plan = e.1.clone();
         v.push(e);
@@ -289,8 +318,8 @@ fn shared_within<P: ?Sized>(
     if let Some(p) = lookup(&mut v) {
         return p;
     }
-    v.push((n, plan.clone()));
-    while v.len() > 1 && v.iter().map(|(m, _)| *m).sum::<usize>() > limit {
+    v.push((k, plan.clone()));
+    while v.len() > 1 && v.iter().map(|(m, _)| m.points()).sum::<usize>() > limit {
         v.remove(0);
     }
     plan
@@ -329,7 +358,7 @@ mod tests {
     /// its bound and drops the least recently used one first.
     #[test]
     fn shared_plans_are_reused_and_bounded_least_recently_used_first() {
-        let cache: PlanList<dyn Fft<f64>> = Mutex::new(Vec::new());
+        let cache: SharedList<usize, dyn Fft<f64>> = Mutex::new(Vec::new());
         let mut made = 0;
         let mut get = |n: usize| {
             shared_within(&cache, n, 100, || {
@@ -354,7 +383,8 @@ mod tests {
         assert_eq!(a.len(), 40);
     }
 
-    /// Two planners share one plan per length.
+    /// Two planners share one plan per length, and one window per window and length (a
+    /// periodic Hann window sums to N/2).
     #[test]
     fn new_planners_reuse_the_process_wide_plan() {
         // A length no other test uses, so no concurrent test evicts it in between.
@@ -362,5 +392,8 @@ mod tests {
         let a = Planner::new().forward(n);
         let b = Planner::new().forward(n);
         assert!(Arc::ptr_eq(&a, &b));
+        let w = Planner::new().window(Window::Hann, n);
+        assert!(Arc::ptr_eq(&w, &Planner::new().window(Window::Hann, n)));
+        assert!((w.iter().sum::<f64>() - n as f64 / 2.0).abs() < 1e-9);
     }
 }
