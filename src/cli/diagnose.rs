@@ -128,10 +128,9 @@ impl Ctx<'_> {
         }
         // Only what was used: the command line's gearbox and speed come before the file's.
         let speed_given = self.args.rpm.is_some() || self.args.tach_channel.is_some();
-        st.notes.extend(desc.notes.into_iter().filter(|n| {
-            !(n.starts_with("gearbox from") && self.gearbox.is_some()
-                || n.starts_with("rpm from") && speed_given)
-        }));
+        st.notes
+            .extend(desc.gearbox_note.filter(|_| self.gearbox.is_none()));
+        st.notes.extend(desc.rpm_note.filter(|_| !speed_given));
         Ok((sig, st))
     }
 }

@@ -74,7 +74,9 @@ pub fn setup(
                         // (per stage: a planetary stage's carrier comb, else its mesh harmonics)
                         let comb: Vec<f64> = members
                             .iter()
-                            .flat_map(|m| {
+                            .enumerate()
+                            .filter(|(i, m)| !members[..*i].iter().any(|o| o.stage == m.stage))
+                            .flat_map(|(_, m)| {
                                 let fc = members
                                     .iter()
                                     .filter(|o| o.stage == m.stage)

@@ -15,8 +15,10 @@ pub struct SelfDescription {
     pub rpm: Option<f64>,
     /// Channel names (sidecar `channels`), e.g. `housing_accel`, `tach`.
     pub channels: Vec<String>,
-    /// Where each item came from.
-    pub notes: Vec<String>,
+    /// Where the gearbox came from (`gearbox from …`), when it did.
+    pub gearbox_note: Option<String>,
+    /// Where the speed came from (`rpm from …`), when it did.
+    pub rpm_note: Option<String>,
 }
 
 /// Reads the sidecar beside `path` (if any) and the recording's numeric metadata. Only the
@@ -33,7 +35,7 @@ pub fn self_description(path: &Path, rec: &Recording) -> SelfDescription {
                     .and_then(|g| serde_json::from_value::<Gearbox>(g.clone()).ok())
                 {
                     d.gearbox = Some(g);
-                    d.notes.push(format!("gearbox from {}", side.display()));
+                    d.gearbox_note = Some(format!("gearbox from {}", side.display()));
                 }
                 if let Some(c) = v.get("channels").and_then(|c| c.as_array()) {
                     d.channels = c
@@ -43,7 +45,7 @@ pub fn self_description(path: &Path, rec: &Recording) -> SelfDescription {
                 }
                 if let Some(r) = v.get("rpm").and_then(|r| r.as_f64()) {
                     d.rpm = Some(r);
-                    d.notes.push(format!("rpm from {}", side.display()));
+                    d.rpm_note = Some(format!("rpm from {}", side.display()));
                 }
             }
         }
@@ -55,7 +57,7 @@ pub fn self_description(path: &Path, rec: &Recording) -> SelfDescription {
             .find(|(k, v)| k.to_ascii_uppercase().ends_with("RPM") && v.is_finite() && *v > 0.0)
         {
             d.rpm = Some(*v);
-            d.notes.push(format!("rpm from metadata `{k}`"));
+            d.rpm_note = Some(format!("rpm from metadata `{k}`"));
         }
     }
     d

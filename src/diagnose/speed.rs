@@ -46,7 +46,8 @@ use crate::{Result, Signal};
 /// 1–5 % of synchronous speed, a nameplate speed already includes most of it).
 pub const SEARCH: f64 = 0.02;
 
-/// Amplitude ratio over the band median a mesh line must reach (20 dB).
+/// Amplitude ratio over its floor a comb line must reach to count (20 dB): over the searched
+/// band's median in the comb score, over its ±60-bin median in the refinement.
 pub const PROMINENCE: f64 = 10.0;
 
 /// Comb lines that must stand out, and agree, for a measurement.
