@@ -57,6 +57,41 @@ fn blind_mode_finds_mesh_teeth_and_shaft_of_a_synthetic_gear() {
     assert!((b.mesh_hz - 370.0).abs() < 0.05, "{b:?}");
     assert_eq!(b.teeth, 37, "{b:?}");
     assert!((b.shaft_hz - 10.0).abs() < 1e-3, "{b:?}");
+    // One shaft modulates the mesh: no mate (its spacings are the shaft's harmonics).
+    assert_eq!(b.mate_teeth, None, "{b:?}");
+}
+
+/// A gear pair: Z = 37 on a 10 Hz shaft meshing Z' = 15 (24.667 Hz), fs = 10 kHz; the mesh
+/// (370 Hz, harmonics 1, 0.5, 0.3) is amplitude-modulated once per turn of each shaft by a
+/// short bump. Blind discovery must find the slower shaft (Z = 37, the analysed `gear`) and
+/// report its mate's Z' = 15 (the tooth relation fm = Z·f = Z'·f').
+#[test]
+fn blind_mode_finds_both_shafts_of_a_gear_pair() {
+    let (fs, f, z, zp) = (10_000.0, 10.0, 37.0, 15.0);
+    let fp = f * z / zp;
+    let mut rng = Rng::new(8);
+    let bump = |ph: f64| 1.0 + 0.5 * (-((ph - 0.3) / 0.01).powi(2)).exp();
+    let x: Vec<f64> = (0..200_000)
+        .map(|i| {
+            let t = i as f64 / fs;
+            let mesh: f64 = [1.0, 0.5, 0.3]
+                .iter()
+                .enumerate()
+                .map(|(l, a)| a * (2.0 * PI * (l + 1) as f64 * z * f * t).cos())
+                .sum();
+            bump((f * t).fract()) * bump((fp * t).fract()) * mesh + 0.05 * rng.normal()
+        })
+        .collect();
+    let s = Signal::new(x, fs, Unit::MetrePerSecondSquared).unwrap();
+    let b = discover(&mut Planner::new(), &s).unwrap();
+    assert_eq!(b.teeth, 37, "{b:?}");
+    assert_eq!(b.mate_teeth, Some(15), "{b:?}");
+    assert!((b.shaft_hz - f).abs() < 1e-3, "{b:?}");
+    assert!(
+        b.notes.iter().any(|n| n.contains("mesh / 15 teeth")),
+        "{:?}",
+        b.notes
+    );
 }
 
 fn member(name: &str, fm4: f64) -> MemberFeatures {

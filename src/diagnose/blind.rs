@@ -20,6 +20,14 @@
 //!    score.
 //! 3. f_shaft := fm / Z (exact tooth relation), member `gear` with Z teeth averaged over one
 //!    shaft turn.
+//! 4. The mate, reported in the notes: a mesh has two shafts, and fm is a multiple of both.
+//!    Of the other candidates c' = fm / Z' (Z' integer as in step 2, Z' ≠ Z), faster than
+//!    f_shaft and not a harmonic of it (c'/f_shaft not an integer: a harmonic's own
+//!    harmonics are the shaft's), with ≥ 7 of their 10 harmonics in the envelope, the longest
+//!    period. It is not analysed as a member: on the SpectraQuest records (their 80-tooth
+//!    gear's mate has 32 teeth), a second member made the gear's fault lines — integer
+//!    orders, once the mate's multiples were masked — swing with load beyond a one-load
+//!    baseline, and the healthy 40 %-load record was labelled cracked (issue-7 notes).
 //!
 //! Without a sample rate, frequencies are in cycles per sample (fs = 1) and say so.
 
@@ -40,6 +48,8 @@ pub struct BlindStructure {
     pub shaft_hz: f64,
     /// Teeth.
     pub teeth: u32,
+    /// Teeth of the mate (step 4 of the rule), when found.
+    pub mate_teeth: Option<u32>,
     /// The member to analyse (orders of the found shaft).
     pub member: GearMember,
     /// What was found, for the evidence notes.
@@ -126,27 +136,34 @@ pub fn discover(planner: &mut Planner, signal: &Signal) -> Result<BlindStructure
             .map(|p| (p.frequency - fm).abs())
             .filter(|d| *d > 3.0 * res),
     );
+    // Candidate shafts of the mesh: (harmonics present of 10, rate, teeth).
+    let shafts: Vec<(usize, f64, u32)> = cands
+        .iter()
+        .filter_map(|&c| {
+            let z = fm / c;
+            let zr = z.round();
+            if !(8.0..=400.0).contains(&zr) || (z - zr).abs() > 0.005 * zr {
+                return None;
+            }
+            let shaft = fm / zr;
+            if shaft * x.len() as f64 / fs < 20.0 {
+                return None; // fewer than 20 periods in the record: too few to average
+            }
+            let score = (1..=10)
+                .filter(|&k| local_ratio(&env, k as f64 * shaft) > 3.0)
+                .count();
+            Some((score, shaft, zr as u32))
+        })
+        .collect();
     let mut best: Option<(usize, f64, u32)> = None;
-    for c in cands {
-        let z = fm / c;
-        let zr = z.round();
-        if !(8.0..=400.0).contains(&zr) || (z - zr).abs() > 0.005 * zr {
-            continue;
-        }
-        let shaft = fm / zr;
-        if shaft * x.len() as f64 / fs < 20.0 {
-            continue; // fewer than 20 periods in the record: too few to average
-        }
-        let score = (1..=10)
-            .filter(|&k| local_ratio(&env, k as f64 * shaft) > 3.0)
-            .count();
+    for &(score, shaft, z) in &shafts {
         // The longest period whose harmonics are well present (≥ 7 of 10); else the best.
         let better = match best {
             None => true,
             Some((s, f, _)) => (score >= 7 && (s < 7 || shaft < f / 1.001)) || (s < 7 && score > s),
         };
         if better {
-            best = Some((score, shaft, zr as u32));
+            best = Some((score, shaft, z));
         }
     }
     let (score, shaft, teeth) = best.ok_or_else(|| {
@@ -155,8 +172,17 @@ pub fn discover(planner: &mut Planner, signal: &Signal) -> Result<BlindStructure
             format!("no shaft rate found whose multiple is the mesh-like line at {fm:.6}"),
         )
     })?;
+    // Step 4: the mate, the longest other period of the mesh that is not a harmonic.
+    let mate = shafts
+        .iter()
+        .filter(|&&(sc, c, z)| {
+            let r = c / shaft;
+            sc >= 7 && z != teeth && r > 1.001 && (r - r.round()).abs() > 1e-3 * r
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|&(sc, _, z)| (sc, z));
     let unit = if fs == 1.0 { "cycles/sample" } else { "Hz" };
-    let notes = vec![
+    let mut notes = vec![
         format!(
             "blind mode (no gearbox given): dominant mesh-like line {fm:.6} {unit} (harmonics 2, 3 present)"
         ),
@@ -164,10 +190,17 @@ pub fn discover(planner: &mut Planner, signal: &Signal) -> Result<BlindStructure
             "shaft {shaft:.7} {unit} = mesh / {teeth} teeth ({score} of 10 shaft harmonics in the envelope); one member `gear` averaged per shaft turn"
         ),
     ];
+    if let Some((sc, z)) = mate {
+        notes.push(format!(
+            "its mate {:.7} {unit} = mesh / {z} teeth ({sc} of 10 harmonics in the envelope); not analysed",
+            fm / z as f64
+        ));
+    }
     Ok(BlindStructure {
         mesh_hz: fm,
         shaft_hz: shaft,
         teeth,
+        mate_teeth: mate.map(|m| m.1),
         member: GearMember {
             stage: 0,
             member: "gear".into(),
