@@ -95,7 +95,7 @@ pub struct Lattice {
 }
 
 /// The fault-lattice test of `spectrum` for `lattice`, between `lo` and `hi`, off the bins
-/// `masked` (from [`super::nonsync::mask_of`]); see the module docs.
+/// `masked` (from `nonsync::mask_of`, crate-private); see the module docs.
 ///
 /// Returns [`FaultLattice::NONE`] for a non-positive base rate, a mask of the wrong length,
 /// or when no candidate line has a floor.

@@ -26,7 +26,8 @@ pub enum CaseReference<'a> {
     /// `diagnose` without `--baseline`.
     Fixed(&'a Reference),
     /// Per case, a simulated healthy baseline of the same machine near the same operating
-    /// point, with the same sensor noise ([`super::baseline_case`]), as `diagnose --baseline`.
+    /// point, with the same sensor noise ([`super::diagnose_against_baseline`]), as
+    /// `diagnose --baseline`.
     Baseline,
 }
 
