@@ -175,12 +175,13 @@ pub fn discover(planner: &mut Planner, signal: &Signal) -> Result<BlindStructure
     // Step 4: the mate, the longest other period of the mesh that is not a harmonic.
     let mate = shafts
         .iter()
-        .filter(|&&(sc, c, z)| {
+        .filter(|&&(sc, c, _)| {
+            // Faster than the shaft (so not the shaft itself) and not one of its harmonics.
             let r = c / shaft;
-            sc >= 7 && z != teeth && r > 1.001 && (r - r.round()).abs() > 1e-3 * r
+            sc >= 7 && r > 1.001 && (r - r.round()).abs() > 1e-3 * r
         })
         .min_by(|a, b| a.1.total_cmp(&b.1))
-        .map(|&(sc, _, z)| (sc, z));
+        .copied();
     let unit = if fs == 1.0 { "cycles/sample" } else { "Hz" };
     let mut notes = vec![
         format!(
@@ -190,17 +191,16 @@ pub fn discover(planner: &mut Planner, signal: &Signal) -> Result<BlindStructure
             "shaft {shaft:.7} {unit} = mesh / {teeth} teeth ({score} of 10 shaft harmonics in the envelope); one member `gear` averaged per shaft turn"
         ),
     ];
-    if let Some((sc, z)) = mate {
+    if let Some((sc, c, z)) = mate {
         notes.push(format!(
-            "its mate {:.7} {unit} = mesh / {z} teeth ({sc} of 10 harmonics in the envelope); not analysed",
-            fm / z as f64
+            "its mate {c:.7} {unit} = mesh / {z} teeth ({sc} of 10 harmonics in the envelope); not analysed"
         ));
     }
     Ok(BlindStructure {
         mesh_hz: fm,
         shaft_hz: shaft,
         teeth,
-        mate_teeth: mate.map(|m| m.1),
+        mate_teeth: mate.map(|m| m.2),
         member: GearMember {
             stage: 0,
             member: "gear".into(),
