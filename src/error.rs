@@ -68,7 +68,7 @@ pub enum Error {
     },
 
     /// The sample rate is needed and no source gives it.
-    #[error("{path}: sample rate unknown; give it with --fs HZ or add a time column")]
+    #[error("{path}: sample rate unknown; give it with --fs HZ, or name a CSV time column with --time-column COLUMN")]
     MissingSampleRate {
         /// The file that carries no sample rate.
         path: PathBuf,

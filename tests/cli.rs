@@ -196,6 +196,9 @@ fn channel_out_of_range_exits_2() {
 #[test]
 fn missing_file_exits_2() {
     assert_bad_input(&["info", "/nonexistent/recording.wav"], "recording.wav");
+    // The OS cause once, not once per layer of the error chain.
+    let e = stderr(&run(&["info", "/nonexistent/recording.wav"]));
+    assert_eq!(e.matches("os error 2").count(), 1, "{e}");
 }
 
 /// The demo fixture's lines (fixtures/README.md, from the McFadden–Smith model): the spectrum

@@ -384,6 +384,9 @@ fn readme_fixtures_are_labelled_with_their_evidence() {
         }
         let c = r["confidence"].as_f64().unwrap();
         assert!((0.0..=1.0).contains(&c));
+        // None of them is clipped: each reaches its maximum and its minimum once (numpy on
+        // the WAVs), so none may say so.
+        assert!(!r["notes"].to_string().contains("clipped"), "{r}");
     }
     // Truth from the generator (tools/gen_diagnose_fixtures.sh): sun crack / healthy.
     let c = by("xiao2020_sun_crack.wav");
@@ -474,6 +477,60 @@ fn a_bad_file_is_reported_and_the_rest_go_on() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(err.trim().lines().count(), 1, "{err}");
     assert!(err.contains("1 of 2"), "{err}");
+}
+
+/// Two inputs engineers bring: a CSV in the common `time,accel` layout (no sidecar, no
+/// `--fs`), and a dead channel. The CSV is the healthy README fixture rewritten with a
+/// time column, so its truth is the generator's sidecar (healthy, 1500 r/min, fs); its rate
+/// must come from the time column and its ramp must not be read as vibration (before, the
+/// time column was channel 0 and the file was "worn"). A constant record has no vibration
+/// and is an error naming it (before: "cracked", from 0/0 line ratios); the batch goes on.
+#[test]
+fn a_time_column_csv_is_read_and_a_dead_channel_is_an_error() {
+    use gearscope::io::{read, write_csv, write_wav, ChannelSelector, WavSampleFormat};
+    let dir = std::env::temp_dir().join(format!("gearscope-inputs-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let rec = read(
+        &util::fixture("diagnose/xiao2020_healthy.wav"),
+        &Default::default(),
+    )
+    .unwrap();
+    let x = rec.signal(&ChannelSelector::Index(0)).unwrap();
+    let sidecar: serde_json::Value = serde_json::from_slice(
+        &std::fs::read(util::fixture("diagnose/xiao2020_healthy.json")).unwrap(),
+    )
+    .unwrap();
+    let fs = sidecar["fs"].as_f64().unwrap();
+    assert_eq!(x.fs(), fs);
+    let t: Vec<f64> = (0..x.len()).map(|i| i as f64 / fs).collect();
+    let csv = dir.join("healthy_with_time.csv");
+    write_csv(&csv, &["time", "accel"], &[&t, x.samples()]).unwrap();
+    let dead = dir.join("dead.wav");
+    write_wav(&dead, &[&vec![0.0; 20_000]], fs, WavSampleFormat::Float32).unwrap();
+    let o = gearscope(&[
+        "diagnose",
+        dead.to_str().unwrap(),
+        csv.to_str().unwrap(),
+        "--gearbox",
+        "xiao2020",
+        "--rpm",
+        "1500",
+        "--format",
+        "json",
+    ]);
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let v = json(&o);
+    let a = v.as_array().unwrap();
+    let e = a[0]["error"].as_str().unwrap();
+    assert!(e.contains("constant") && e.contains("ch0"), "{e}");
+    assert!(a[0].get("label").is_none(), "{}", a[0]);
+    assert_eq!(a[1]["label"], "healthy", "{}", a[1]);
+    let notes = a[1]["notes"].to_string();
+    assert!(
+        notes.contains(&format!("sample rate {fs} Hz from the time column `time`")),
+        "{notes}"
+    );
 }
 
 #[test]

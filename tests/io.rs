@@ -441,6 +441,143 @@ fn csv_time_column_gives_fs_and_is_removed() {
     );
 }
 
+/// A header column named as time is the time column without being asked for: the
+/// common `time,accel` layout gives its rate, and its ramp is not read as vibration. The
+/// rates are worked from the steps written here (0.05 ms → 20 kHz, 250 µs → 4 kHz).
+#[test]
+fn csv_time_column_detected_by_name() {
+    let d = ReadOptions::default();
+    let rec = read_str(
+        "d.csv",
+        b"time,accel
+0,1
+0.001,2
+0.002,3
+",
+        &d,
+    )
+    .unwrap();
+    assert_eq!(rec.channel_names(), ["accel"]);
+    assert_eq!(rec.time_column.as_deref(), Some("time"));
+    assert!((rec.fs().unwrap() - 1000.0).abs() < 1e-6, "{:?}", rec.fs());
+    // The unit in the name scales the steps; position and case do not matter.
+    for (text, fs) in [
+        (
+            &b"a;Time (ms)
+1;0
+2;0.05
+3;0.1
+"[..],
+            20_000.0,
+        ),
+        (
+            b"a,t[s]
+1,0
+2,0.5
+3,1
+",
+            2.0,
+        ),
+        (
+            b"a,T_us
+1,0
+2,250
+3,500
+",
+            4000.0,
+        ),
+        (
+            b"a,time/sec
+1,0
+2,0.1
+3,0.2
+",
+            10.0,
+        ),
+    ] {
+        let rec = read_str("d.csv", text, &d).unwrap();
+        assert_eq!(
+            rec.channel_names(),
+            ["a"],
+            "{}",
+            String::from_utf8_lossy(text)
+        );
+        assert!(
+            (rec.fs().unwrap() / fs - 1.0).abs() < 1e-9,
+            "{:?} vs {fs}",
+            rec.fs()
+        );
+    }
+    // Names that are not time stay channels; so does a lone column, a header-less file,
+    // and any column when detection is off.
+    for text in [
+        &b"temp,x
+0,1
+1,2
+"[..],
+        b"tach,x
+0,1
+1,2
+",
+        b"t1,x
+0,1
+1,2
+",
+        b"time_of_day,x
+0,1
+1,2
+",
+        b"time (min),x
+0,1
+1,2
+",
+        b"time
+0
+1
+",
+        b"0,1
+1,2
+",
+    ] {
+        let rec = read_str("d.csv", text, &d).unwrap();
+        assert_eq!(rec.fs(), None, "{}", String::from_utf8_lossy(text));
+        assert_eq!(rec.time_column, None);
+    }
+    let off = ReadOptions {
+        detect_time_column: false,
+        ..Default::default()
+    };
+    let rec = read_str(
+        "d.csv",
+        b"time,accel
+0,1
+0.001,2
+",
+        &off,
+    )
+    .unwrap();
+    assert_eq!(
+        (rec.channel_names(), rec.fs()),
+        (vec!["time", "accel"], None)
+    );
+    // A detected column that is not a uniform time base is an error saying why it was
+    // taken as time and how not to.
+    let reason = format_reason(read_str(
+        "d.csv",
+        b"time,x
+0,1
+1,1
+5,1
+6,1
+",
+        &d,
+    ));
+    assert!(
+        reason.contains("taken as time from its name") && reason.contains("not uniformly"),
+        "{reason}"
+    );
+}
+
 #[test]
 fn csv_bad_files() {
     for f in ["empty.csv", "header_only.csv", "ragged.csv", "nan_cell.csv"] {

@@ -32,9 +32,13 @@ pub struct ReadArgs {
     /// CSV/TSV: there is no header row (default: detected).
     #[arg(long)]
     pub no_header: bool,
-    /// CSV/TSV: a time column (name or index) from which the sample rate is derived.
-    #[arg(long, value_name = "COLUMN")]
+    /// CSV/TSV: a time column (name or index) from which the sample rate is derived
+    /// (default: the first header column named as time: `t`, `time`, `Time (s)`, `time_ms`, …).
+    #[arg(long, value_name = "COLUMN", conflicts_with = "no_time_column")]
     pub time_column: Option<String>,
+    /// CSV/TSV: no time column; a column named as time is read as a channel.
+    #[arg(long)]
+    pub no_time_column: bool,
 }
 
 impl ReadArgs {
@@ -67,6 +71,7 @@ impl ReadArgs {
                 HeaderMode::Auto
             },
             time_column: self.time_column.as_deref().map(|s| s.parse()).transpose()?,
+            detect_time_column: !self.no_time_column,
             fs: self.fs,
             ..ReadOptions::default()
         })
@@ -177,6 +182,17 @@ pub fn hz(v: f64) -> String {
         format!("{v:.4}")
     } else {
         format!("{v:.6}")
+    }
+}
+
+/// `v` with at most 6 decimals and no trailing zeros (`20000.0000000022` → `20000`,
+/// `12.5` → `12.5`): a rate derived from printed time stamps, as a person writes it.
+pub fn decimal(v: f64) -> String {
+    let s = format!("{v:.6}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
     }
 }
 

@@ -126,6 +126,12 @@ impl Ctx<'_> {
             st.notes
                 .push("sample rate unknown: frequencies in cycles per sample".into());
         }
+        if let (Some(t), None) = (&rec.time_column, self.args.read.fs) {
+            st.notes.push(format!(
+                "sample rate {} Hz from the time column `{t}`",
+                super::common::decimal(sig.fs())
+            ));
+        }
         // Only what was used: the command line's gearbox and speed come before the file's.
         let speed_given = self.args.rpm.is_some() || self.args.tach_channel.is_some();
         st.notes
@@ -174,7 +180,7 @@ pub fn run(a: DiagnoseArgs, format: Format, out: &mut dyn Write) -> anyhow::Resu
             .and_then(|(sig, st)| Ok(diagnose_with(planner, &sig, &st, &reference, segment)?));
         let (diagnosis, error) = match r {
             Ok(d) => (Some(d), None),
-            Err(e) => (None, Some(format!("{e:#}"))),
+            Err(e) => (None, Some(super::one_line(&e))),
         };
         FileReport {
             file: path.display().to_string(),

@@ -33,6 +33,7 @@ struct Info<'a> {
     file: String,
     format: String,
     fs: Option<f64>,
+    time_column: Option<&'a str>,
     channels: Vec<ChannelInfo<'a>>,
     metadata: &'a [(String, f64)],
 }
@@ -73,6 +74,7 @@ pub fn run(a: InfoArgs, format: Format, out: &mut dyn Write) -> anyhow::Result<(
         file: a.file.display().to_string(),
         format: format!("{:?}", rec.format).to_lowercase(),
         fs,
+        time_column: rec.time_column.as_deref(),
         channels,
         metadata: &rec.metadata,
     };
@@ -81,9 +83,14 @@ pub fn run(a: InfoArgs, format: Format, out: &mut dyn Write) -> anyhow::Result<(
         Format::Text => {
             writeln!(out, "file     {}", info.file)?;
             writeln!(out, "format   {}", info.format)?;
-            match fs {
-                Some(f) => writeln!(out, "fs       {f} Hz")?,
-                None => writeln!(out, "fs       unknown (give --fs)")?,
+            match (fs, info.time_column.filter(|_| a.read.fs.is_none())) {
+                (Some(f), Some(t)) => writeln!(
+                    out,
+                    "fs       {} Hz (from the time column `{t}`)",
+                    super::common::decimal(f)
+                )?,
+                (Some(f), None) => writeln!(out, "fs       {f} Hz")?,
+                (None, _) => writeln!(out, "fs       unknown (give --fs)")?,
             }
             writeln!(
                 out,

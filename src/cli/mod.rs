@@ -153,7 +153,7 @@ pub fn main() -> ExitCode {
                     return ExitCode::SUCCESS;
                 }
             }
-            eprintln!("gearscope: error: {e:#}");
+            eprintln!("gearscope: error: {}", one_line(&e));
             ExitCode::from(exit_code(&e))
         }
         Err(_) => {
@@ -161,6 +161,24 @@ pub fn main() -> ExitCode {
             ExitCode::from(1)
         }
     }
+}
+
+/// The error and its causes on one line, `a: b: c`, leaving out a cause whose text the line
+/// already holds (a library error that prints its own source, as [`gearscope::Error::Io`]
+/// does, would otherwise repeat it).
+pub(crate) fn one_line(e: &anyhow::Error) -> String {
+    let mut line = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if line.contains(&text) {
+            continue;
+        }
+        if !line.is_empty() {
+            line.push_str(": ");
+        }
+        line.push_str(&text);
+    }
+    line
 }
 
 #[cfg(test)]

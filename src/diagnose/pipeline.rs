@@ -7,6 +7,7 @@ use super::blind::{discover, mesh_line};
 use super::decide::{decide, Diagnosis};
 use super::features::{compute_features_with, Features, MemberFeatures, StageFeatures};
 use super::members::{bearing_orders, gear_members, GearMember};
+use super::quality::{clipping, clipping_note, require_vibration};
 use super::reference::Reference;
 use super::speed::{check_speed, healthy_comb};
 use crate::gearbox::{Gearbox, Kinematics};
@@ -51,8 +52,9 @@ pub struct Setup {
 ///
 /// # Errors
 /// [`Error::InvalidParameter`] naming `speed` when a gearbox is given without a speed, or
-/// `gearbox` for a gearbox without toothed members and without bearings; errors of tach
-/// processing and blind discovery.
+/// `gearbox` for a gearbox without toothed members and without bearings; naming the signal
+/// when it is constant ([`require_vibration`]); errors of tach processing and blind
+/// discovery.
 pub fn setup(
     planner: &mut Planner,
     signal: &Signal,
@@ -60,6 +62,7 @@ pub fn setup(
     speed: Option<&Speed>,
     blind_teeth: Option<u32>,
 ) -> Result<Setup> {
+    require_vibration(signal)?;
     let duration = signal.duration();
     match gearbox {
         Some(g) => {
@@ -309,10 +312,11 @@ pub const BLIND_UNJUDGED: [&str; 7] = [
 /// (`segment_samples` = `None`) the `BLIND_UNJUDGED` features are not judged. With `segment_samples` (a baseline
 /// reference built from segments of that length), the record is analysed in segments of the
 /// same length and the feature-wise median is compared, so that record and reference average
-/// the same number of revolutions.
+/// the same number of revolutions. A clipped record ([`super::clipping`]) gets a note.
 ///
 /// # Errors
-/// Those of [`segment_features`] and of the bearing analysis.
+/// [`Error::InvalidParameter`] naming the signal when it is constant
+/// ([`require_vibration`]); those of [`segment_features`] and of the bearing analysis.
 pub fn diagnose_with(
     planner: &mut Planner,
     signal: &Signal,
@@ -320,6 +324,7 @@ pub fn diagnose_with(
     reference: &Reference,
     segment_samples: Option<usize>,
 ) -> Result<Diagnosis> {
+    require_vibration(signal)?;
     let mut d = if setup.members.is_empty() {
         Diagnosis {
             label: "healthy".into(),
@@ -335,6 +340,7 @@ pub fn diagnose_with(
         gear_diagnosis(planner, signal, setup, reference, segment_samples)?
     };
     let mut notes = setup.notes.clone();
+    notes.extend(clipping(signal.samples()).map(|c| clipping_note(&c)));
     notes.append(&mut d.notes);
     d.notes = notes;
     if let Some(k) = &setup.kinematics {

@@ -284,10 +284,14 @@ pub(crate) fn line_evidence_peak(
         .copied(),
     };
     let found_hz = peak.map_or(spectrum.frequencies[kmax], |p| p.frequency);
+    // A zero floor: a line over it is infinitely strong, but nothing over nothing (an
+    // all-zero band) is no line at all.
     let ratio = if median > 0.0 {
         amp / median
-    } else {
+    } else if amp > 0.0 {
         f64::INFINITY
+    } else {
+        0.0
     };
     let ln_p1 = -std::f64::consts::LN_2 * ratio * ratio;
     let e = LineEvidence {
@@ -535,6 +539,31 @@ pub fn fault_evidence(
 mod tests {
     use super::*;
     use statrs::distribution::{ChiSquared, ContinuousCDF};
+
+    #[test]
+    fn nothing_over_a_zero_floor_is_no_line() {
+        // An all-zero record: line and floor are both 0, which is no evidence (p = 1); a
+        // single nonzero bin over a zero floor is infinitely strong.
+        let spectrum = |x: &[f64]| {
+            crate::spectral::amplitude_spectrum(
+                x,
+                1000.0,
+                crate::spectral::Window::Rectangular,
+                crate::spectral::AmplitudeScaling::Peak,
+            )
+            .unwrap()
+        };
+        let zero = spectrum(&[0.0; 1000]);
+        let e = line_evidence(&zero, "none", 100.0, 1.0, 100, None).unwrap();
+        assert_eq!((e.ratio, e.ln_p), (0.0, 0.0), "{e:?}");
+        // 100 Hz exactly on a bin of a 1000-sample rectangular record: every other bin is 0
+        // to rounding, so compare with the floor being (near) zero rather than exactly.
+        let tone: Vec<f64> = (0..1000)
+            .map(|i| (2.0 * std::f64::consts::PI * 100.0 * i as f64 / 1000.0).cos())
+            .collect();
+        let e = line_evidence(&spectrum(&tone), "tone", 100.0, 1.0, 100, None).unwrap();
+        assert!(e.ratio > 1e10 && e.ln_p < -1e10, "{e:?}");
+    }
 
     #[test]
     fn a_line_beyond_the_spectrum_has_no_evidence() {

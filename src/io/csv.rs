@@ -100,7 +100,8 @@ pub(crate) fn parse_csv(path: &Path, bytes: &[u8], opts: &ReadOptions) -> Result
     let mut header_line = None;
     let mut first_data_line = 0u64;
     let mut data_lines: Vec<u64> = Vec::new();
-    let keep_lines = opts.time_column.is_some();
+    // Data-row line numbers, for a time column's error messages (decided at the header).
+    let mut keep_lines = opts.time_column.is_some();
     let mut rows = 0usize;
     let capacity = bytes.len() / first_line.len().max(1) + 1;
 
@@ -120,6 +121,8 @@ pub(crate) fn parse_csv(path: &Path, bytes: &[u8], opts: &ReadOptions) -> Result
                     .map(|c| String::from_utf8_lossy(c.trim_ascii()).into_owned())
                     .collect();
                 header_line = Some(line);
+                keep_lines |=
+                    opts.detect_time_column && names.iter().any(|c| time_scale(c).is_some());
                 return Ok(());
             }
             names = (0..n).map(|j| format!("col{j}")).collect();
@@ -167,25 +170,46 @@ pub(crate) fn parse_csv(path: &Path, bytes: &[u8], opts: &ReadOptions) -> Result
         ));
     }
 
-    let mut fs = None;
-    if let Some(sel) = &opts.time_column {
-        let t = match sel {
-            ChannelSelector::Index(i) if *i < names.len() => Some(*i),
-            ChannelSelector::Index(_) => None,
-            ChannelSelector::Name(n) => names.iter().position(|c| c == n),
+    // The time column: the one asked for, else (with a header of two or more columns) the
+    // first whose name reads as time ([`time_scale`]).
+    let time_index = match &opts.time_column {
+        Some(sel) => Some(
+            match sel {
+                ChannelSelector::Index(i) if *i < names.len() => Some(*i),
+                ChannelSelector::Index(_) => None,
+                ChannelSelector::Name(n) => names.iter().position(|c| c == n),
+            }
+            .ok_or_else(|| Error::Unknown {
+                kind: "time column".into(),
+                name: sel.to_string(),
+                known: known_list(names.iter().map(String::as_str)),
+            })?,
+        ),
+        None if opts.detect_time_column && header_line.is_some() && names.len() >= 2 => {
+            names.iter().position(|c| time_scale(c).is_some())
         }
-        .ok_or_else(|| Error::Unknown {
-            kind: "time column".into(),
-            name: sel.to_string(),
-            known: known_list(names.iter().map(String::as_str)),
-        })?;
-        let time = columns.remove(t);
+        None => None,
+    };
+    let mut fs = None;
+    let mut time_column = None;
+    if let Some(t) = time_index {
+        let detected = opts.time_column.is_none();
+        let mut time = columns.remove(t);
         let tname = names.remove(t);
+        let scale = time_scale(&tname).unwrap_or(1.0);
+        if scale != 1.0 {
+            time.iter_mut().for_each(|v| *v *= scale);
+        }
         fs = Some(fs_from_time(&time).map_err(|(row, reason)| {
             let at = row
                 .map(|r| format!("line {}: ", data_lines[r]))
                 .unwrap_or_default();
-            Error::format(path, format!("{at}time column `{tname}`: {reason}"))
+            let how = if detected {
+                " (taken as time from its name; --no-time-column reads it as a channel)"
+            } else {
+                ""
+            };
+            Error::format(path, format!("{at}time column `{tname}`{how}: {reason}"))
         })?);
         if columns.is_empty() {
             return Err(Error::format(
@@ -193,6 +217,7 @@ pub(crate) fn parse_csv(path: &Path, bytes: &[u8], opts: &ReadOptions) -> Result
                 "no data columns besides the time column",
             ));
         }
+        time_column = Some(tname);
     }
 
     let channels = names
@@ -210,7 +235,34 @@ pub(crate) fn parse_csv(path: &Path, bytes: &[u8], opts: &ReadOptions) -> Result
         channels,
         fs,
         metadata: Vec::new(),
+        time_column,
     })
+}
+
+/// Seconds per unit of a column whose header names time, `None` for any other name.
+///
+/// Case-insensitive: `t` or `time`, alone or followed by a unit after a blank, `_`, `/`,
+/// `-` or in brackets: none, `s`, `sec`, `secs`, `second`, `seconds` → 1; `ms`, `msec` →
+/// 10⁻³; `us`, `µs`, `usec` → 10⁻⁶. So `time`, `Time (s)`, `t[s]`, `time_ms` and `T/us`
+/// are time; `temp`, `tach`, `t1` and `time_of_day` are not.
+pub(crate) fn time_scale(name: &str) -> Option<f64> {
+    let lower = name.trim().to_lowercase();
+    let split = lower
+        .find([' ', '_', '/', '-', '(', '['])
+        .unwrap_or(lower.len());
+    let (base, rest) = lower.split_at(split);
+    if base != "t" && base != "time" {
+        return None;
+    }
+    let unit = rest.trim_matches(|c: char| {
+        c.is_whitespace() || matches!(c, '_' | '/' | '-' | '(' | ')' | '[' | ']')
+    });
+    match unit {
+        "" | "s" | "sec" | "secs" | "second" | "seconds" => Some(1.0),
+        "ms" | "msec" => Some(1e-3),
+        "us" | "µs" | "usec" => Some(1e-6),
+        _ => None,
+    }
 }
 
 /// Parses one data row into the columns.

@@ -125,6 +125,7 @@ pub(crate) fn parse_mat(path: &Path, bytes: &[u8]) -> Result<Recording> {
         channels,
         fs: None,
         metadata,
+        time_column: None,
     })
 }
 

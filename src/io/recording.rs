@@ -153,22 +153,44 @@ pub enum HeaderMode {
 /// |---|---|---|---|
 /// | `delimiter` | `None` (sniff) | CSV field separator; `b' '` means "runs of whitespace" | any ASCII byte |
 /// | `header` | [`HeaderMode::Auto`] | CSV header row | — |
-/// | `time_column` | `None` | CSV column holding time in seconds; gives `fs`, removed from the channels | — |
+/// | `time_column` | `None` | CSV column holding time (seconds, or the unit its name gives); gives `fs`, removed from the channels | — |
+/// | `detect_time_column` | `true` | without `time_column`, take the first header column named as time (`t`, `time`, `Time (s)`, `time_ms`, …) as the time column | — |
 /// | `fs` | `None` | sample rate override, Hz; wins over the file's | finite, > 0 |
 /// | `format` | `None` (extension) | file format override | — |
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct ReadOptions {
     /// CSV delimiter; `None` sniffs the first non-empty line (see [`read`]).
     pub delimiter: Option<u8>,
     /// CSV header handling.
     pub header: HeaderMode,
-    /// CSV time column (seconds). `fs = 1 / median(Δt)`; every Δt must be within a relative
-    /// 10⁻³ of the median. Only valid for CSV.
+    /// CSV time column. `fs = 1 / median(Δt)`; every Δt must be within a relative 10⁻³ of
+    /// the median. In seconds, unless its name gives `ms` or `us` (as for detection). Only
+    /// valid for CSV.
     pub time_column: Option<ChannelSelector>,
+    /// Without [`ReadOptions::time_column`], whether a CSV header column whose name reads as
+    /// time — `t` or `time`, alone or with a unit (`s`, `ms`, `us`) after a blank, `_`, `/`,
+    /// `-` or in brackets — is taken as the time column (the first such; only when the file
+    /// has a header and at least two columns). Default `true`: the common `time,accel`
+    /// layout gives its rate, and its time is not read as a vibration channel.
+    pub detect_time_column: bool,
     /// Sample-rate override in Hz (e.g. `--fs`); replaces any rate the file gives.
     pub fs: Option<f64>,
     /// Format override; `None` uses the extension.
     pub format: Option<FileFormat>,
+}
+
+impl Default for ReadOptions {
+    /// Detect everything: delimiter, header, time column (by name), format (by extension).
+    fn default() -> Self {
+        ReadOptions {
+            delimiter: None,
+            header: HeaderMode::default(),
+            time_column: None,
+            detect_time_column: true,
+            fs: None,
+            format: None,
+        }
+    }
 }
 
 /// The contents of one recording file: its channels and, when known, the sample rate.
@@ -186,6 +208,9 @@ pub struct Recording {
     /// Scalar (1×1) variables of a MAT-file, e.g. CWRU's `("X105RPM", 1797.0)`; empty for
     /// other formats.
     pub metadata: Vec<(String, f64)>,
+    /// The CSV column the sample rate came from (given or detected by name), removed from
+    /// [`Recording::channels`]; `None` otherwise.
+    pub time_column: Option<String>,
 }
 
 impl Recording {
@@ -202,6 +227,7 @@ impl Recording {
     /// let rec = Recording {
     ///     path: "x.csv".into(), format: FileFormat::Csv,
     ///     channels: vec![ch("a1"), ch("a2")], fs: Some(10.0), metadata: vec![],
+    ///     time_column: None,
     /// };
     /// assert_eq!(rec.channel(&"a2".parse().unwrap()).unwrap().name, "a2");
     /// let e = rec.channel(&ChannelSelector::Index(5)).unwrap_err().to_string();

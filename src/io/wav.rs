@@ -215,6 +215,7 @@ pub(crate) fn parse_wav(path: &Path, bytes: &[u8]) -> Result<Recording> {
         channels,
         fs: Some(f64::from(rate)),
         metadata: Vec::new(),
+        time_column: None,
     })
 }
 

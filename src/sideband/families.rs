@@ -162,7 +162,8 @@ pub struct FamilyResult {
     pub spacing_hz: f64,
     /// Lines n = −N…−1, 1…N (lines outside the spectrum left out).
     pub lines: Vec<SidebandLine>,
-    /// Σ upper amplitudes / Σ lower amplitudes.
+    /// Σ upper amplitudes / Σ lower amplitudes: ∞ when only the upper lines have
+    /// amplitude, NaN when neither has (JSON `null`).
     pub asymmetry: f64,
     /// Fisher-combined p-value of the lines.
     pub fisher_p: f64,
@@ -347,7 +348,13 @@ pub fn sideband_families(
                 name: fam.name.clone(),
                 spacing_hz: fam.spacing_hz,
                 lines,
-                asymmetry: if lo > 0.0 { up / lo } else { f64::INFINITY },
+                asymmetry: if lo > 0.0 {
+                    up / lo
+                } else if up > 0.0 {
+                    f64::INFINITY
+                } else {
+                    f64::NAN
+                },
                 fisher_p: ln_fisher.exp(),
                 n_significant,
                 n_unexpected,

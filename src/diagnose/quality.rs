@@ -1,0 +1,199 @@
+//! Checks of the record itself, before any diagnosis: a constant record carries no vibration
+//! (an error); a clipped one has its peaks cut at the acquisition's rails (a note).
+//!
+//! ## Clipping
+//! An amplifier or converter driven past its range holds every sample beyond it at the rail,
+//! so the record's extreme value repeats: the samples *pile up* at the maximum (or minimum)
+//! instead of thinning out as the tail of an unclipped distribution does. Clipping turns
+//! peaks into flat tops, which adds odd harmonics and broadband energy, and caps the very
+//! impacts a local fault makes, so harmonic ratios, the floor and kurtosis no longer measure
+//! the machine (Randall, *Vibration-based Condition Monitoring*, 2nd ed. 2021, §3.1: keep the
+//! signal inside the converter's range). A side counts as clipped when
+//! * at least [`MIN_RAIL_SAMPLES`] samples equal its extreme value, and
+//! * they outnumber, by [`PILE_UP`] times, the samples per level just inside it: the
+//!   samples within w = max(2 % of the range, 2 q) of the extreme, divided by the w / q
+//!   levels there, q the gap from the extreme to the nearest other value (one quantisation
+//!   step of integer data; for continuous data a tiny gap, so many levels of ≈ 0 each).
+//!
+//! An unclipped continuous record reaches its maximum once. An unclipped integer record
+//! reaches its extreme level about as often as the levels next to it, at most: a pure sine,
+//! whose arcsine density is highest at its peaks, puts 1.3–1.6 × the neighbours' share on
+//! its extreme level. Both pass.
+
+use crate::{Error, Result, Signal};
+
+/// Fewest samples at a rail for that side to count as clipped.
+pub const MIN_RAIL_SAMPLES: usize = 10;
+
+/// How many times the samples at a rail must outnumber those per level just inside it.
+pub const PILE_UP: f64 = 2.0;
+
+/// Checks that `signal` varies at all. A record whose every sample is the same value (a
+/// disconnected sensor, an empty channel, a dead acquisition) carries no vibration: every
+/// spectrum line and its floor are zero, and ratios of zero to zero would read as evidence.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] naming the signal (its channel name, else `signal`).
+///
+/// ```
+/// use gearscope::diagnose::require_vibration;
+/// use gearscope::{Signal, Unit};
+/// let dead = Signal::named("accel", vec![0.25; 1000], 1000.0, Unit::Unknown).unwrap();
+/// let e = require_vibration(&dead).unwrap_err().to_string();
+/// assert!(e.contains("accel") && e.contains("constant"), "{e}");
+/// let live = Signal::named("accel", vec![0.25, 0.5, 0.25], 1000.0, Unit::Unknown).unwrap();
+/// assert!(require_vibration(&live).is_ok());
+/// ```
+pub fn require_vibration(signal: &Signal) -> Result<()> {
+    let x = signal.samples();
+    match x.first() {
+        Some(&v) if x.iter().all(|&s| s == v) => Err(Error::invalid(
+            if signal.name().is_empty() {
+                "signal"
+            } else {
+                signal.name()
+            },
+            format!(
+                "every one of its {} samples is {v}: a constant record has no vibration \
+                 (sensor disconnected or channel empty?)",
+                x.len()
+            ),
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// A clipped record: how many samples sit at its rails ([`clipping`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Clipping {
+    /// Fraction of all samples that sit at a clipped rail.
+    pub fraction: f64,
+    /// The clipped rails: `(minimum, maximum)`, `None` for a side that is not clipped.
+    pub rails: (Option<f64>, Option<f64>),
+}
+
+/// Whether `x` is clipped (module docs: samples pile up at an extreme value), `None` when
+/// neither side is, or for fewer than 2 distinct values.
+///
+/// ```
+/// use gearscope::diagnose::clipping;
+/// use gearscope::random::Rng;
+/// let mut rng = Rng::new(7);
+/// let x: Vec<f64> = (0..100_000).map(|_| rng.normal()).collect();
+/// assert_eq!(clipping(&x), None);
+/// // Clipped at ±2.326, the 1st and 99th percentiles of N(0, 1): 2 % of samples on a rail.
+/// let y: Vec<f64> = x.iter().map(|v| v.clamp(-2.326, 2.326)).collect();
+/// let c = clipping(&y).unwrap();
+/// assert!((c.fraction - 0.02).abs() < 0.002, "{c:?}");
+/// assert_eq!(c.rails, (Some(-2.326), Some(2.326)));
+/// ```
+pub fn clipping(x: &[f64]) -> Option<Clipping> {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for &v in x {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    // Finite samples (a `Signal`'s are): hi ≤ lo only for fewer than 2 distinct values.
+    if hi <= lo {
+        return None;
+    }
+    // The nearest other values to each extreme (one quantisation step for integer data).
+    let (mut above_lo, mut below_hi) = (hi, lo);
+    for &v in x {
+        if v > lo && v < above_lo {
+            above_lo = v;
+        }
+        if v < hi && v > below_hi {
+            below_hi = v;
+        }
+    }
+    let range = hi - lo;
+    let w_lo = (0.02 * range).max(2.0 * (above_lo - lo));
+    let w_hi = (0.02 * range).max(2.0 * (hi - below_hi));
+    let (mut at_lo, mut near_lo, mut at_hi, mut near_hi) = (0usize, 0usize, 0usize, 0usize);
+    for &v in x {
+        if v == lo {
+            at_lo += 1;
+        } else if v <= lo + w_lo {
+            near_lo += 1;
+        }
+        if v == hi {
+            at_hi += 1;
+        } else if v >= hi - w_hi {
+            near_hi += 1;
+        }
+    }
+    // Samples per level inside the window: w / q levels of the gap q.
+    let clipped = |at: usize, near: usize, w: f64, q: f64| {
+        at >= MIN_RAIL_SAMPLES && at as f64 > PILE_UP * near as f64 * q / w
+    };
+    let (c_lo, c_hi) = (
+        clipped(at_lo, near_lo, w_lo, above_lo - lo),
+        clipped(at_hi, near_hi, w_hi, hi - below_hi),
+    );
+    if !(c_lo || c_hi) {
+        return None;
+    }
+    let count = if c_lo { at_lo } else { 0 } + if c_hi { at_hi } else { 0 };
+    Some(Clipping {
+        fraction: count as f64 / x.len() as f64,
+        rails: (c_lo.then_some(lo), c_hi.then_some(hi)),
+    })
+}
+
+/// The note `diagnose` prints for a clipped record.
+pub(crate) fn clipping_note(c: &Clipping) -> String {
+    let rails: Vec<String> = [c.rails.0, c.rails.1]
+        .iter()
+        .flatten()
+        .map(|r| {
+            let t = format!("{r:.6}");
+            t.trim_end_matches('0').trim_end_matches('.').to_string()
+        })
+        .collect();
+    format!(
+        "clipped: {:.3} % of samples sit at the rail{} {} (a pile-up, not a tail): flat \
+         tops add harmonics and floor and cap impacts, so the label is less certain than \
+         its p-values say",
+        100.0 * c.fraction,
+        if rails.len() > 1 { "s" } else { "" },
+        rails.join(" and ")
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// 16-bit integer data (levels k/32768): a sine of 10 steps' amplitude reaches its
+    /// extreme levels less often than the levels next to them (not clipped); the same sine
+    /// cut at ±8 steps piles up there (clipped on both sides).
+    #[test]
+    fn quantised_tails_are_not_clipping_and_quantised_rails_are() {
+        let q = 1.0 / 32768.0;
+        let sine: Vec<f64> = (0..50_000)
+            .map(|i| (10.0 * (i as f64 * 0.0123).sin()).round() * q)
+            .collect();
+        assert_eq!(clipping(&sine), None);
+        let cut: Vec<f64> = sine.iter().map(|v| v.clamp(-8.0 * q, 8.0 * q)).collect();
+        let c = clipping(&cut).unwrap();
+        assert_eq!(c.rails, (Some(-8.0 * q), Some(8.0 * q)));
+        // Fraction of a sine's phase with |10 sin| ≥ 7.5 (rounds to ≥ 8): 1 − (2/π)·asin(0.75).
+        let expected = 1.0 - 2.0 / std::f64::consts::PI * 0.75f64.asin();
+        assert!((c.fraction - expected).abs() < 0.01, "{c:?} vs {expected}");
+    }
+
+    #[test]
+    fn one_sided_clipping_names_one_rail() {
+        let x: Vec<f64> = (0..20_000)
+            .map(|i| (i as f64 * 0.01).sin().min(0.9))
+            .collect();
+        let c = clipping(&x).unwrap();
+        assert_eq!(c.rails, (None, Some(0.9)));
+        assert!(
+            clipping_note(&c).contains("rail 0.9 "),
+            "{}",
+            clipping_note(&c)
+        );
+    }
+}
