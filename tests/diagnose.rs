@@ -604,6 +604,44 @@ fn validate_accounts_for_every_case_and_is_deterministic() {
             extra.is_some(),
             "{reference}"
         );
+        // The AUCs by brute force over the case list: P(score₊ > score₋) + ½ P(tie).
+        let cases = v["cases"].as_array().unwrap();
+        let scores = |label: Option<&str>, key: &str, not: bool| -> Vec<f64> {
+            cases
+                .iter()
+                .filter(|c| label.is_none_or(|l| (c["truth"]["label"] == l) != not))
+                .map(|c| c[key].as_f64().unwrap())
+                .collect()
+        };
+        let brute = |p: &[f64], n: &[f64]| {
+            let mut s = 0.0;
+            for a in p {
+                for b in n {
+                    s += if a > b {
+                        1.0
+                    } else if a == b {
+                        0.5
+                    } else {
+                        0.0
+                    };
+                }
+            }
+            s / (p.len() * n.len()) as f64
+        };
+        let crack = scores(Some("cracked"), "local_score", false);
+        for (key, negatives) in [
+            ("auc_crack", scores(Some("cracked"), "local_score", true)),
+            (
+                "auc_crack_vs_healthy",
+                scores(Some("healthy"), "local_score", false),
+            ),
+        ] {
+            let want = brute(&crack, &negatives);
+            assert!((v[key].as_f64().unwrap() - want).abs() < 1e-12, "{key}");
+        }
+        let worn = scores(Some("worn"), "wear_score", false);
+        let healthy = scores(Some("healthy"), "wear_score", false);
+        assert!((v["auc_wear"].as_f64().unwrap() - brute(&worn, &healthy)).abs() < 1e-12);
         let b = gearscope(&args);
         assert_eq!(a.stdout, b.stdout, "same seed, same report");
     }

@@ -88,8 +88,9 @@ pub fn run(a: ValidateArgs, format: Format, out: &mut dyn Write) -> anyhow::Resu
     }
     writeln!(
         out,
-        "\naccuracy {:.3}; ROC AUC crack {:.3}, wear {:.3}; errors {}",
-        r.accuracy, r.auc_crack, r.auc_wear, r.errors
+        "\naccuracy {:.3}; ROC AUC crack {:.3} (vs healthy only {:.3}), wear {:.3} (vs healthy); \
+         errors {}",
+        r.accuracy, r.auc_crack, r.auc_crack_vs_healthy, r.auc_wear, r.errors
     )?;
     writeln!(out, "\naccuracy by SNR")?;
     for b in &r.by_snr {

@@ -120,8 +120,11 @@ pub struct ValidationReport {
     pub accuracy: f64,
     /// Accuracy per 5 dB SNR band.
     pub by_snr: Vec<SnrBand>,
-    /// ROC AUC of `local_score` for cracked vs the rest.
+    /// ROC AUC of `local_score` for cracked vs the rest (healthy and worn): a crack must
+    /// score above wear as well as above health.
     pub auc_crack: f64,
+    /// ROC AUC of `local_score` for cracked vs healthy only: detection, as `auc_wear` is.
+    pub auc_crack_vs_healthy: f64,
     /// ROC AUC of `wear_score` for worn vs healthy.
     pub auc_wear: f64,
     /// Cases that failed to simulate or diagnose.
@@ -294,6 +297,10 @@ pub fn validate(
         &pick(&|r| r.truth.label == "cracked", &|r| r.local_score),
         &pick(&|r| r.truth.label != "cracked", &|r| r.local_score),
     );
+    let auc_crack_vs_healthy = roc_auc(
+        &pick(&|r| r.truth.label == "cracked", &|r| r.local_score),
+        &pick(&|r| r.truth.label == "healthy", &|r| r.local_score),
+    );
     let auc_wear = roc_auc(
         &pick(&|r| r.truth.label == "worn", &|r| r.wear_score),
         &pick(&|r| r.truth.label == "healthy", &|r| r.wear_score),
@@ -310,6 +317,7 @@ pub fn validate(
         },
         by_snr,
         auc_crack,
+        auc_crack_vs_healthy,
         auc_wear,
         errors,
         signature,
