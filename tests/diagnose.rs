@@ -533,6 +533,73 @@ fn a_time_column_csv_is_read_and_a_dead_channel_is_an_error() {
     );
 }
 
+/// The README crack fixture (generator truth: sun crack, xiao2020, 1500 r/min, fs from its
+/// sidecar) decimated by 2 (a 129-tap Hann-windowed sinc low-pass written here, cut-off
+/// 0.2 × the old rate = 0.8 × the new Nyquist frequency, then every other sample). Its crack
+/// lines sit near the 3rd–5th mesh harmonics (1.5–2.5 kHz, fault_lattice.rs), inside the
+/// decimated record's fs/4, so it must still be labelled a sun crack. With the lattice band
+/// ending at an eighth of the power-of-two angle rate it was not (the band ended at 1.6 kHz).
+#[test]
+fn a_crack_is_found_at_half_the_sample_rate() {
+    use gearscope::io::{read, write_wav, ChannelSelector, WavSampleFormat};
+    let src = util::fixture("diagnose/xiao2020_sun_crack.wav");
+    let rec = read(&src, &Default::default()).unwrap();
+    let x = rec.signal(&ChannelSelector::Index(0)).unwrap();
+    let (half, m) = (64i64, 129usize);
+    // Cut-off 0.2 of the original rate (0.4 of the new one), Hann window.
+    let h: Vec<f64> = (0..m as i64)
+        .map(|k| {
+            let t = (k - half) as f64;
+            let sinc = if t == 0.0 {
+                0.4
+            } else {
+                (PI * 0.4 * t).sin() / (PI * t)
+            };
+            sinc * (0.5 - 0.5 * (2.0 * PI * k as f64 / (m - 1) as f64).cos())
+        })
+        .collect();
+    let gain: f64 = h.iter().sum();
+    let v = x.samples();
+    let y: Vec<f64> = (0..v.len() / 2)
+        .map(|j| {
+            let c = 2 * j as i64;
+            (0..m as i64)
+                .map(|k| {
+                    let i = c + k - half;
+                    if i < 0 || i >= v.len() as i64 {
+                        0.0
+                    } else {
+                        h[k as usize] * v[i as usize]
+                    }
+                })
+                .sum::<f64>()
+                / gain
+        })
+        .collect();
+    let dir = std::env::temp_dir().join(format!("gearscope-half-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("crack_half_rate.wav");
+    write_wav(&out, &[&y], x.fs() / 2.0, WavSampleFormat::Float32).unwrap();
+    let o = gearscope(&[
+        "diagnose",
+        out.to_str().unwrap(),
+        "--gearbox",
+        "xiao2020",
+        "--rpm",
+        "1500",
+        "--format",
+        "json",
+    ]);
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r = &json(&o)[0];
+    assert_eq!(
+        (r["label"].as_str(), r["member"].as_str()),
+        (Some("cracked"), Some("sun")),
+        "{r}"
+    );
+}
+
 #[test]
 fn bad_arguments_exit_2_naming_the_parameter() {
     let good = util::fixture("diagnose/xiao2020_healthy.wav");

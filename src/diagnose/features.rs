@@ -158,7 +158,8 @@ pub fn compute_features_with(
     let t1 = s1.min((signal.len().saturating_sub(1)) as f64 / signal.fs());
     let spr = samples_per_rev(signal.fs(), angle.max_hz(s0.max(0.0), t1.max(s0)));
     let x = resample_to_angle_with(planner, signal, angle, spr, &ResampleOptions::default())?;
-    features_of_angle_signal_with(planner, &x, members, side_orders)
+    let time_spr = signal.fs() / angle.max_hz(s0.max(0.0), t1.max(s0));
+    features_band(planner, &x, members, side_orders, Some(time_spr))
 }
 
 /// [`compute_features`] on a signal already sampled in input-shaft angle.
@@ -174,6 +175,8 @@ pub fn features_of_angle_signal(
 }
 
 /// [`features_of_angle_signal`] with the bearing `side_orders` of [`compute_features_with`].
+/// No time-domain rate is known here, so the lattice tests end at an eighth of
+/// `x.samples_per_rev` ([`compute_features_with`] ends them at [`BAND_TOP`] of fs).
 ///
 /// # Errors
 /// As [`compute_features`].
@@ -183,16 +186,48 @@ pub fn features_of_angle_signal_with(
     members: &[GearMember],
     side_orders: &[f64],
 ) -> Result<Features> {
+    features_band(planner, x, members, side_orders, None)
+}
+
+/// Top of the band of the lattice tests (the fault lattices and the non-synchronous excess)
+/// as a fraction of the record's sample rate: fs/4 at the fastest speed in the record, in
+/// orders `BAND_TOP · fs / f_max`.
+///
+/// Why fs/4: below every acquisition's anti-alias corner (0.4–0.45 fs), and where the cubic
+/// spline of the order tracking errs by ≤ 8 % in amplitude ((2π/p)⁴·5/384 at p = 4 samples
+/// per cycle, [`crate::order::Interpolation`]) — equally on a line and on the floor beside
+/// it, which is what the tests compare. The band used to be an eighth of the angle-domain
+/// rate, whose power-of-two rounding put its top anywhere from fs/8 to fs/4: it halved when
+/// the speed crossed a power-of-two boundary, and a record at half the sample rate lost the
+/// crack lines near the 3rd–5th mesh harmonics (measured: a 4 s xiao2020 sun crack at
+/// 1500 r/min, 20 dB, gave a sun fault-line −log₁₀ p of 165 at 25.6 kHz and 12 after
+/// decimation to 12.8 kHz; 165 with this band).
+pub const BAND_TOP: f64 = 0.25;
+
+/// [`features_of_angle_signal_with`] with the lattice band ending at `BAND_TOP · time_spr`
+/// orders, `time_spr` the record's samples per input revolution at its fastest speed
+/// (`None`: an eighth of `x.samples_per_rev`).
+fn features_band(
+    planner: &mut Planner,
+    x: &AngleSignal,
+    members: &[GearMember],
+    side_orders: &[f64],
+    time_spr: Option<f64>,
+) -> Result<Features> {
     let spectrum = order_spectrum_with(planner, x, Window::Hann, AmplitudeScaling::Peak)?;
     let stages_n = members.iter().map(|m| m.stage).max().unwrap_or(0) + 1;
     // Lines every healthy gearbox has: harmonics of each member's period and of the input.
     let mut known: Vec<f64> = members.iter().map(|m| m.period_order).collect();
     known.push(1.0);
-    // Band of the lattice tests: from twice the slowest healthy rate to an eighth of the
-    // angle-domain sample rate (well inside the anti-alias passband and where cubic
-    // interpolation error is negligible).
+    // Band of the lattice tests: from twice the slowest healthy rate to `BAND_TOP` of the
+    // record's sample rate (at the fastest speed), or without it an eighth of the
+    // angle-domain rate.
     let slowest = known.iter().copied().fold(f64::INFINITY, f64::min);
-    let (lo, hi) = (2.0 * slowest, x.samples_per_rev as f64 / 8.0);
+    let hi = match time_spr {
+        Some(t) => (BAND_TOP * t).min(x.samples_per_rev as f64 * BAND_TOP),
+        None => x.samples_per_rev as f64 / 8.0,
+    };
+    let (lo, hi) = (2.0 * slowest, hi);
     let mut out = Vec::with_capacity(members.len());
     // Per planetary stage, the amplitude spectrum of its carrier residual (None: too short).
     let mut residuals: Vec<(usize, Option<Spectrum>)> = Vec::new();

@@ -125,6 +125,7 @@ pub use fault_lattice::{fault_lattice, FaultLattice, Lattice};
 pub use features::{
     compute_features, compute_features_with, features_of_angle_signal,
     features_of_angle_signal_with, samples_per_rev, Features, MemberFeatures, StageFeatures,
+    BAND_TOP,
 };
 pub use members::{bearing_orders, gear_members, GearMember};
 pub use nonsync::{nonsync_excess, NonSync};
