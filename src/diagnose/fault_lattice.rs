@@ -228,7 +228,13 @@ pub fn fault_lattice(
         // in the 3-bin window (a parametric or quasi-periodic response at l·fm ± f_n, whose
         // offset from the lattice is arbitrary) is no evidence: p = 1.
         let tol = (1.5 / x.max(1.0).sqrt()).max(0.15) * res;
-        let on = is_local_max(spectrum, k) && (peak_at(spectrum, k).frequency - f).abs() <= tol;
+        // A refined peak lies within half a bin of its bin (`peaks::refine` searches
+        // δ ∈ [−½, ½]): a bin farther than tol + ½ bin from the lattice point cannot refine
+        // onto it, and its (costly) fit is skipped — the same answer, sooner.
+        let reachable = (spectrum.frequencies[k] - f).abs() <= tol + 0.5 * res * (1.0 + 1e-9);
+        let on = reachable
+            && is_local_max(spectrum, k)
+            && (peak_at(spectrum, k).frequency - f).abs() <= tol;
         if !on {
             continue;
         }

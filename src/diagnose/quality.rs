@@ -88,13 +88,30 @@ pub struct Clipping {
 /// assert_eq!(c.rails, (Some(-2.326), Some(2.326)));
 /// ```
 pub fn clipping(x: &[f64]) -> Option<Clipping> {
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for &v in x {
-        lo = lo.min(v);
-        hi = hi.max(v);
+    // Eight lanes, so the loop vectorises (min/max of finite values is order-free).
+    let (mut los, mut his) = ([f64::INFINITY; 8], [f64::NEG_INFINITY; 8]);
+    let chunks = x.chunks_exact(8);
+    for &v in chunks.remainder() {
+        los[0] = los[0].min(v);
+        his[0] = his[0].max(v);
     }
+    for c in chunks {
+        for j in 0..8 {
+            los[j] = los[j].min(c[j]);
+            his[j] = his[j].max(c[j]);
+        }
+    }
+    let lo = los.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = his.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     // Finite samples (a `Signal`'s are): hi ≤ lo only for fewer than 2 distinct values.
     if hi <= lo {
+        return None;
+    }
+    // The common case, an unclipped record, ends here after two vectorisable passes.
+    let (n_lo, n_hi) = x.iter().fold((0usize, 0usize), |(a, b), &v| {
+        (a + usize::from(v == lo), b + usize::from(v == hi))
+    });
+    if n_lo < MIN_RAIL_SAMPLES && n_hi < MIN_RAIL_SAMPLES {
         return None;
     }
     // The nearest other values to each extreme (one quantisation step for integer data).
