@@ -51,6 +51,22 @@
 //! work leaves it at 334 MB. Remaining cost (quiet):
 //! TSAs ≈ 85 ms, kurtogram ≈ 65 ms, resampling ≈ 55 ms, FFT planning 30–55 ms, order-spectrum
 //! FFT ≈ 25 ms.
+//!
+//! **The lattice band at fs/4** (`BAND_TOP`, 2026-12-14; old = the build before it, runs
+//! alternated): at 51.2 kHz the lattice tests now reach 12.8 kHz instead of 6.4 kHz, twice
+//! the candidates. With every candidate's peak fit it cost +60–130 ms here
+//! (criterion 592/551 → 647/683 ms). Skipping the fit of bins that cannot refine onto the
+//! lattice point (same answers, byte-identical validate output) took most of that back:
+//!
+//! | measure (same sitting, alternated) | old | new |
+//! |---|---|---|
+//! | scratch loop, on-CPU min / median of 12, fresh planner (slow sitting) | 550–566 / 574–581 ms | 613–622 / 624–629 ms |
+//! | the same, quieter sitting (8 runs) | 364–368 / 388 ms | 380–392 / 392–400 ms |
+//! | criterion mean (noisy sitting) | 446, 471 ms | 561, 595 ms |
+//! | CLI, `/usr/bin/time` user / peak RSS | 0.75–0.78 s / 333.5 MB | 0.81–0.83 s / 333.5 MB |
+//!
+//! So ≈ +5–10 % in the quieter measures; the criterion pair, taken while the VM's speed
+//! swung by ±30 %, says more. The 0.5 s target holds only in a quiet sitting.
 
 use std::hint::black_box;
 
