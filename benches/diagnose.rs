@@ -63,10 +63,11 @@
 //! | scratch loop, on-CPU min / median of 12, fresh planner (slow sitting) | 550–566 / 574–581 ms | 613–622 / 624–629 ms |
 //! | the same, quieter sitting (8 runs) | 364–368 / 388 ms | 380–392 / 392–400 ms |
 //! | criterion mean (noisy sitting) | 446, 471 ms | 561, 595 ms |
+//! | criterion mean (steady sitting, intervals ±4 ms) | 579, 570 ms | 618, 623 ms |
 //! | CLI, `/usr/bin/time` user / peak RSS | 0.75–0.78 s / 333.5 MB | 0.81–0.83 s / 333.5 MB |
 //!
-//! So ≈ +5–10 % in the quieter measures; the criterion pair, taken while the VM's speed
-//! swung by ±30 %, says more. The 0.5 s target holds only in a quiet sitting.
+//! So ≈ +7–10 % (the steady criterion pair: +8 %); the noisy pair, taken while the VM's
+//! speed swung by ±30 %, says more. The 0.5 s target holds only in a quiet sitting.
 
 use std::hint::black_box;
 
