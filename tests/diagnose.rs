@@ -479,6 +479,15 @@ fn a_bad_file_is_reported_and_the_rest_go_on() {
     assert!(err.contains("1 of 2"), "{err}");
 }
 
+/// `gearscope diagnose FILES --gearbox xiao2020 --rpm 1500 --format json` (for records
+/// without a sidecar).
+fn diagnose_as_xiao2020_at_1500(files: &[&std::path::Path]) -> Output {
+    let mut args: Vec<&str> = vec!["diagnose"];
+    args.extend(files.iter().map(|f| f.to_str().unwrap()));
+    args.extend(["--gearbox", "xiao2020", "--rpm", "1500", "--format", "json"]);
+    gearscope(&args)
+}
+
 /// Two inputs engineers bring: a CSV in the common `time,accel` layout (no sidecar, no
 /// `--fs`), and a dead channel. The CSV is the healthy README fixture rewritten with a
 /// time column, so its truth is the generator's sidecar (healthy, 1500 r/min, fs); its rate
@@ -507,17 +516,7 @@ fn a_time_column_csv_is_read_and_a_dead_channel_is_an_error() {
     write_csv(&csv, &["time", "accel"], &[&t, x.samples()]).unwrap();
     let dead = dir.join("dead.wav");
     write_wav(&dead, &[&vec![0.0; 20_000]], fs, WavSampleFormat::Float32).unwrap();
-    let o = gearscope(&[
-        "diagnose",
-        dead.to_str().unwrap(),
-        csv.to_str().unwrap(),
-        "--gearbox",
-        "xiao2020",
-        "--rpm",
-        "1500",
-        "--format",
-        "json",
-    ]);
+    let o = diagnose_as_xiao2020_at_1500(&[&dead, &csv]);
     std::fs::remove_dir_all(&dir).unwrap();
     assert_eq!(o.status.code(), Some(2));
     let v = json(&o);
@@ -580,16 +579,7 @@ fn a_crack_is_found_at_half_the_sample_rate() {
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("crack_half_rate.wav");
     write_wav(&out, &[&y], x.fs() / 2.0, WavSampleFormat::Float32).unwrap();
-    let o = gearscope(&[
-        "diagnose",
-        out.to_str().unwrap(),
-        "--gearbox",
-        "xiao2020",
-        "--rpm",
-        "1500",
-        "--format",
-        "json",
-    ]);
+    let o = diagnose_as_xiao2020_at_1500(&[&out]);
     std::fs::remove_dir_all(&dir).unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let r = &json(&o)[0];
@@ -671,7 +661,7 @@ fn validate_accounts_for_every_case_and_is_deterministic() {
             extra.is_some(),
             "{reference}"
         );
-        // The AUCs by brute force over the case list: P(score₊ > score₋) + ½ P(tie).
+        // The AUCs over the case list: P(score₊ > score₋) + ½ P(tie).
         let cases = v["cases"].as_array().unwrap();
         let scores = |label: Option<&str>, key: &str, not: bool| -> Vec<f64> {
             cases
@@ -680,21 +670,8 @@ fn validate_accounts_for_every_case_and_is_deterministic() {
                 .map(|c| c[key].as_f64().unwrap())
                 .collect()
         };
-        let brute = |p: &[f64], n: &[f64]| {
-            let mut s = 0.0;
-            for a in p {
-                for b in n {
-                    s += if a > b {
-                        1.0
-                    } else if a == b {
-                        0.5
-                    } else {
-                        0.0
-                    };
-                }
-            }
-            s / (p.len() * n.len()) as f64
-        };
+        // `roc_auc` is checked against a count by hand (`roc_auc_matches_a_brute_force_count`);
+        // here what is checked is which cases each AUC is over.
         let crack = scores(Some("cracked"), "local_score", false);
         for (key, negatives) in [
             ("auc_crack", scores(Some("cracked"), "local_score", true)),
@@ -703,12 +680,12 @@ fn validate_accounts_for_every_case_and_is_deterministic() {
                 scores(Some("healthy"), "local_score", false),
             ),
         ] {
-            let want = brute(&crack, &negatives);
+            let want = roc_auc(&crack, &negatives);
             assert!((v[key].as_f64().unwrap() - want).abs() < 1e-12, "{key}");
         }
         let worn = scores(Some("worn"), "wear_score", false);
         let healthy = scores(Some("healthy"), "wear_score", false);
-        assert!((v["auc_wear"].as_f64().unwrap() - brute(&worn, &healthy)).abs() < 1e-12);
+        assert!((v["auc_wear"].as_f64().unwrap() - roc_auc(&worn, &healthy)).abs() < 1e-12);
         let b = gearscope(&args);
         assert_eq!(a.stdout, b.stdout, "same seed, same report");
     }

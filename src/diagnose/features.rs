@@ -224,6 +224,8 @@ fn features_band(
     // angle-domain rate.
     let slowest = known.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = match time_spr {
+        // t ≤ samples_per_rev unless that was clamped at 2¹⁶ (a very slow shaft at a high
+        // rate): then the angle grid, not the record, bounds the band.
         Some(t) => (BAND_TOP * t).min(x.samples_per_rev as f64 * BAND_TOP),
         None => x.samples_per_rev as f64 / 8.0,
     };
