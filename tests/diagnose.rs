@@ -387,6 +387,8 @@ fn readme_fixtures_are_labelled_with_their_evidence() {
         // None of them is clipped: each reaches its maximum and its minimum once (numpy on
         // the WAVs), so none may say so.
         assert!(!r["notes"].to_string().contains("clipped"), "{r}");
+        // 20.48 kHz puts the band's top at 5120 Hz, above 5 × the 502 Hz mesh.
+        assert!(!r["notes"].to_string().contains("band:"), "{r}");
     }
     // Truth from the generator (tools/gen_diagnose_fixtures.sh): sun crack / healthy.
     let c = by("xiao2020_sun_crack.wav");
@@ -558,36 +560,48 @@ fn a_crack_is_found_at_half_the_sample_rate() {
         })
         .collect();
     let gain: f64 = h.iter().sum();
-    let v = x.samples();
-    let y: Vec<f64> = (0..v.len() / 2)
-        .map(|j| {
-            let c = 2 * j as i64;
-            (0..m as i64)
-                .map(|k| {
-                    let i = c + k - half;
-                    if i < 0 || i >= v.len() as i64 {
-                        0.0
-                    } else {
-                        h[k as usize] * v[i as usize]
-                    }
-                })
-                .sum::<f64>()
-                / gain
-        })
-        .collect();
+    let decimate = |v: &[f64]| -> Vec<f64> {
+        (0..v.len() / 2)
+            .map(|j| {
+                let c = 2 * j as i64;
+                (0..m as i64)
+                    .map(|k| {
+                        let i = c + k - half;
+                        if i < 0 || i >= v.len() as i64 {
+                            0.0
+                        } else {
+                            h[k as usize] * v[i as usize]
+                        }
+                    })
+                    .sum::<f64>()
+                    / gain
+            })
+            .collect()
+    };
+    let y = decimate(x.samples());
+    let quarter = decimate(&y);
     let dir = std::env::temp_dir().join(format!("gearscope-half-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("crack_half_rate.wav");
     write_wav(&out, &[&y], x.fs() / 2.0, WavSampleFormat::Float32).unwrap();
-    let o = diagnose_as_xiao2020_at_1500(&[&out]);
+    let out4 = dir.join("crack_quarter_rate.wav");
+    write_wav(&out4, &[&quarter], x.fs() / 4.0, WavSampleFormat::Float32).unwrap();
+    let o = diagnose_as_xiao2020_at_1500(&[&out, &out4]);
     std::fs::remove_dir_all(&dir).unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let r = &json(&o)[0];
+    let v = json(&o);
+    let r = &v[0];
     assert_eq!(
         (r["label"].as_str(), r["member"].as_str()),
         (Some("cracked"), Some("sun")),
         "{r}"
     );
+    // fm = 20.08 orders × 25 Hz = 502 Hz (xiao2020 at 1500 r/min). At half the rate the band
+    // ends at fs/4 = 2560 Hz, above 5·fm = 2510 Hz: no band note. At a quarter it ends at
+    // 1280 Hz, and the record must say that a crack may go unseen.
+    let band = |r: &serde_json::Value| r["notes"].to_string().contains("band:");
+    assert!(!band(r), "{r}");
+    assert!(band(&v[1]), "{}", v[1]);
 }
 
 #[test]

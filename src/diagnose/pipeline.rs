@@ -7,7 +7,7 @@ use super::blind::{discover, mesh_line};
 use super::decide::{decide, Diagnosis};
 use super::features::{compute_features_with, Features, MemberFeatures, StageFeatures};
 use super::members::{bearing_orders, gear_members, GearMember};
-use super::quality::{clipping, clipping_note, require_vibration};
+use super::quality::{band_note, clipping, clipping_note, require_vibration};
 use super::reference::Reference;
 use super::speed::{check_speed, healthy_comb};
 use crate::gearbox::{Gearbox, Kinematics};
@@ -312,7 +312,8 @@ pub const BLIND_UNJUDGED: [&str; 7] = [
 /// (`segment_samples` = `None`) the `BLIND_UNJUDGED` features are not judged. With `segment_samples` (a baseline
 /// reference built from segments of that length), the record is analysed in segments of the
 /// same length and the feature-wise median is compared, so that record and reference average
-/// the same number of revolutions. A clipped record ([`super::clipping`]) gets a note.
+/// the same number of revolutions. A clipped record ([`super::clipping`]) gets a note, and so
+/// does one whose lattice band ends below a stage's 5th mesh harmonic ([`super::band_note`]).
 ///
 /// # Errors
 /// [`Error::InvalidParameter`] naming the signal when it is constant
@@ -341,6 +342,23 @@ pub fn diagnose_with(
     };
     let mut notes = setup.notes.clone();
     notes.extend(clipping(signal.samples()).map(|c| clipping_note(&c)));
+    if setup.blind_teeth.is_none() && !setup.members.is_empty() {
+        // Per stage, its mesh order (members of one stage share it), at the fastest speed.
+        let stages = setup.members.iter().map(|m| m.stage).max().unwrap_or(0) + 1;
+        let meshes: Vec<f64> = (0..stages)
+            .map(|k| {
+                setup
+                    .members
+                    .iter()
+                    .find(|m| m.stage == k)
+                    .map_or(0.0, |m| m.mesh_order)
+            })
+            .collect();
+        let (t0, t1) = setup.angle.span();
+        let t1 = t1.min(signal.duration());
+        let max_hz = setup.angle.max_hz(t0.max(0.0), t1.max(t0));
+        notes.extend(band_note(signal.fs(), max_hz, &meshes));
+    }
     notes.append(&mut d.notes);
     d.notes = notes;
     if let Some(k) = &setup.kinematics {

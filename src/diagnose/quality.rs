@@ -1,5 +1,7 @@
 //! Checks of the record itself, before any diagnosis: a constant record carries no vibration
-//! (an error); a clipped one has its peaks cut at the acquisition's rails (a note).
+//! (an error); a clipped one has its peaks cut at the acquisition's rails (a note); one
+//! sampled too slowly for its mesh leaves the crack lines out of the analysed band (a note,
+//! [`band_note`]).
 //!
 //! ## Clipping
 //! An amplifier or converter driven past its range holds every sample beyond it at the rail,
@@ -158,6 +160,48 @@ pub fn clipping(x: &[f64]) -> Option<Clipping> {
     })
 }
 
+/// Highest mesh harmonic that must lie inside the lattice band ([`super::BAND_TOP`] · fs):
+/// simulated crack lines concentrate near the 3rd–5th mesh harmonics (`fault_lattice.rs`,
+/// measured on six sun and planet cracks), so a band ending below the 5th leaves part of
+/// them out.
+pub const CRACK_HARMONIC: f64 = 5.0;
+
+/// A note when a stage's [`CRACK_HARMONIC`]-th mesh harmonic, at the record's fastest input
+/// speed `max_input_hz`, lies above the lattice band's top `BAND_TOP · fs`; `None` otherwise.
+/// `mesh_orders` are the stages' mesh frequencies in orders of the input shaft, in stage
+/// order (stage k+1 is the (k+1)-th entry).
+///
+/// Measured (README "Sample rate"): a 4 s xiao2020 sun crack at 1500 r/min (fm = 502 Hz)
+/// is found at 12.8 kHz (band 3.2 kHz, 6.4 fm) and missed at 6.4 kHz (band 1.6 kHz, 3.2 fm).
+///
+/// ```
+/// use gearscope::diagnose::band_note;
+/// // fm = 20.08 orders at 25 Hz = 502 Hz: 6.4 kHz puts the band's top at 1.6 kHz < 5·fm.
+/// let n = band_note(6400.0, 25.0, &[20.08]).unwrap();
+/// assert!(n.contains("1600 Hz") && n.contains("stage 1"), "{n}");
+/// assert_eq!(band_note(12_800.0, 25.0, &[20.08]), None);
+/// ```
+pub fn band_note(fs: f64, max_input_hz: f64, mesh_orders: &[f64]) -> Option<String> {
+    let top = super::BAND_TOP * fs;
+    let short: Vec<String> = mesh_orders
+        .iter()
+        .enumerate()
+        .filter(|(_, &o)| CRACK_HARMONIC * o * max_input_hz > top)
+        .map(|(k, &o)| format!("stage {} (mesh {:.1} Hz)", k + 1, o * max_input_hz))
+        .collect();
+    if short.is_empty() || !top.is_finite() {
+        return None;
+    }
+    let need = mesh_orders.iter().fold(0.0f64, |a, &o| a.max(o)) * max_input_hz;
+    Some(format!(
+        "band: the lattice tests end at fs/4 = {top:.0} Hz, below the {CRACK_HARMONIC:.0}th mesh \
+         harmonic of {}; simulated crack lines sit near the 3rd–5th, so a crack there may go \
+         unseen (a sample rate ≥ {:.0} Hz covers it)",
+        short.join(", "),
+        4.0 * CRACK_HARMONIC * need
+    ))
+}
+
 /// The note `diagnose` prints for a clipped record.
 pub(crate) fn clipping_note(c: &Clipping) -> String {
     let rails: Vec<String> = [c.rails.0, c.rails.1]
@@ -198,6 +242,19 @@ mod tests {
         // Fraction of a sine's phase with |10 sin| ≥ 7.5 (rounds to ≥ 8): 1 − (2/π)·asin(0.75).
         let expected = 1.0 - 2.0 / std::f64::consts::PI * 0.75f64.asin();
         assert!((c.fraction - expected).abs() < 0.01, "{c:?} vs {expected}");
+    }
+
+    #[test]
+    fn the_band_note_names_the_stages_it_leaves_short() {
+        // Two stages at 25 Hz input: meshes 100 Hz and 1000 Hz. fs = 10 kHz: band 2.5 kHz,
+        // 5·100 = 500 Hz inside, 5·1000 = 5 kHz outside → only stage 2, and 20 kHz asked.
+        let n = band_note(10_000.0, 25.0, &[4.0, 40.0]).unwrap();
+        assert!(
+            n.contains("stage 2 (mesh 1000.0 Hz)") && !n.contains("stage 1"),
+            "{n}"
+        );
+        assert!(n.contains("≥ 20000 Hz"), "{n}");
+        assert_eq!(band_note(20_000.0, 25.0, &[4.0, 40.0]), None);
     }
 
     #[test]
