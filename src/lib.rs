@@ -10,6 +10,7 @@
 //! |---|---|---|
 //! | [`error`] | the one error type, [`Error`], and [`Result`] | 2 |
 //! | [`units`] | physical [`Unit`]s and accelerometer [`Sensitivity`] | 2 |
+//! | [`text`] | numbers written for people ([`text::decimal`]) | 7 |
 //! | [`signal`] | [`Signal`]: samples + `fs` + unit, validated | 2 |
 //! | [`io`] | readers (WAV, CSV/TSV, MATLAB v5) into a multi-channel [`io::Recording`]; atomic writers | 2 |
 //! | [`gearbox`] | gearbox descriptions (TOML), presets, kinematics, bearing frequencies | 2 |
@@ -53,6 +54,7 @@ pub mod signal;
 pub mod sim;
 pub mod spectral;
 pub mod sysid;
+pub mod text;
 pub mod tsa;
 pub mod units;
 

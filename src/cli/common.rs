@@ -185,17 +185,6 @@ pub fn hz(v: f64) -> String {
     }
 }
 
-/// `v` with at most 6 decimals and no trailing zeros (`20000.0000000022` → `20000`,
-/// `12.5` → `12.5`): a rate derived from printed time stamps, as a person writes it.
-pub fn decimal(v: f64) -> String {
-    let s = format!("{v:.6}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

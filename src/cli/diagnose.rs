@@ -129,7 +129,7 @@ impl Ctx<'_> {
         if let (Some(t), None) = (&rec.time_column, self.args.read.fs) {
             st.notes.push(format!(
                 "sample rate {} Hz from the time column `{t}`",
-                super::common::decimal(sig.fs())
+                gearscope::text::decimal(sig.fs())
             ));
         }
         // Only what was used: the command line's gearbox and speed come before the file's.

@@ -87,7 +87,7 @@ pub fn run(a: InfoArgs, format: Format, out: &mut dyn Write) -> anyhow::Result<(
                 (Some(f), Some(t)) => writeln!(
                     out,
                     "fs       {} Hz (from the time column `{t}`)",
-                    super::common::decimal(f)
+                    gearscope::text::decimal(f)
                 )?,
                 (Some(f), None) => writeln!(out, "fs       {f} Hz")?,
                 (None, _) => writeln!(out, "fs       unknown (give --fs)")?,

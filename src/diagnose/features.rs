@@ -154,12 +154,23 @@ pub fn compute_features_with(
     if members.is_empty() {
         return Err(Error::invalid("members", "no toothed member to analyse"));
     }
+    let max_hz = fastest_input_hz(signal, angle);
+    let spr = samples_per_rev(signal.fs(), max_hz);
+    let x = resample_to_angle_with(planner, signal, angle, spr, &ResampleOptions::default())?;
+    features_band(
+        planner,
+        &x,
+        members,
+        side_orders,
+        Some(signal.fs() / max_hz),
+    )
+}
+
+/// The input shaft's fastest rate (Hz) over the part of `angle` that `signal` covers.
+pub(crate) fn fastest_input_hz(signal: &Signal, angle: &ShaftAngle) -> f64 {
     let (s0, s1) = angle.span();
     let t1 = s1.min((signal.len().saturating_sub(1)) as f64 / signal.fs());
-    let spr = samples_per_rev(signal.fs(), angle.max_hz(s0.max(0.0), t1.max(s0)));
-    let x = resample_to_angle_with(planner, signal, angle, spr, &ResampleOptions::default())?;
-    let time_spr = signal.fs() / angle.max_hz(s0.max(0.0), t1.max(s0));
-    features_band(planner, &x, members, side_orders, Some(time_spr))
+    angle.max_hz(s0.max(0.0), t1.max(s0))
 }
 
 /// [`compute_features`] on a signal already sampled in input-shaft angle.

@@ -5,7 +5,9 @@
 use super::bearing::bearing_findings;
 use super::blind::{discover, mesh_line};
 use super::decide::{decide, Diagnosis};
-use super::features::{compute_features_with, Features, MemberFeatures, StageFeatures};
+use super::features::{
+    compute_features_with, fastest_input_hz, Features, MemberFeatures, StageFeatures,
+};
 use super::members::{bearing_orders, gear_members, GearMember};
 use super::quality::{band_note, clipping, clipping_note, require_vibration};
 use super::reference::Reference;
@@ -354,9 +356,7 @@ pub fn diagnose_with(
                     .map_or(0.0, |m| m.mesh_order)
             })
             .collect();
-        let (t0, t1) = setup.angle.span();
-        let t1 = t1.min(signal.duration());
-        let max_hz = setup.angle.max_hz(t0.max(0.0), t1.max(t0));
+        let max_hz = fastest_input_hz(signal, &setup.angle);
         notes.extend(band_note(signal.fs(), max_hz, &meshes));
     }
     notes.append(&mut d.notes);

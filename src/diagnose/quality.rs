@@ -129,16 +129,14 @@ pub fn clipping(x: &[f64]) -> Option<Clipping> {
     let range = hi - lo;
     let w_lo = (0.02 * range).max(2.0 * (above_lo - lo));
     let w_hi = (0.02 * range).max(2.0 * (hi - below_hi));
-    let (mut at_lo, mut near_lo, mut at_hi, mut near_hi) = (0usize, 0usize, 0usize, 0usize);
+    // The samples just inside each rail (those at the rails were counted above).
+    let (at_lo, at_hi) = (n_lo, n_hi);
+    let (mut near_lo, mut near_hi) = (0usize, 0usize);
     for &v in x {
-        if v == lo {
-            at_lo += 1;
-        } else if v <= lo + w_lo {
+        if v > lo && v <= lo + w_lo {
             near_lo += 1;
         }
-        if v == hi {
-            at_hi += 1;
-        } else if v >= hi - w_hi {
+        if v < hi && v >= hi - w_hi {
             near_hi += 1;
         }
     }
@@ -207,10 +205,7 @@ pub(crate) fn clipping_note(c: &Clipping) -> String {
     let rails: Vec<String> = [c.rails.0, c.rails.1]
         .iter()
         .flatten()
-        .map(|r| {
-            let t = format!("{r:.6}");
-            t.trim_end_matches('0').trim_end_matches('.').to_string()
-        })
+        .map(|&r| crate::text::decimal(r))
         .collect();
     format!(
         "clipped: {:.3} % of samples sit at the rail{} {} (a pile-up, not a tail): flat \

@@ -164,8 +164,7 @@ impl FromStr for ToothFault {
 
 /// Up to 6 decimals, trailing zeros trimmed (1.8000000000000003 → "1.8").
 fn short(x: f64) -> String {
-    let s = format!("{x:.6}");
-    s.trim_end_matches('0').trim_end_matches('.').to_string()
+    crate::text::decimal(x)
 }
 
 impl fmt::Display for ToothFault {
