@@ -534,20 +534,10 @@ fn a_time_column_csv_is_read_and_a_dead_channel_is_an_error() {
     );
 }
 
-/// The README crack fixture (generator truth: sun crack, xiao2020, 1500 r/min, fs from its
-/// sidecar) decimated by 2 (a 129-tap Hann-windowed sinc low-pass written here, cut-off
-/// 0.2 × the old rate = 0.8 × the new Nyquist frequency, then every other sample). Its crack
-/// lines sit near the 3rd–5th mesh harmonics (1.5–2.5 kHz, fault_lattice.rs), inside the
-/// decimated record's fs/4, so it must still be labelled a sun crack. With the lattice band
-/// ending at an eighth of the power-of-two angle rate it was not (the band ended at 1.6 kHz).
-#[test]
-fn a_crack_is_found_at_half_the_sample_rate() {
-    use gearscope::io::{read, write_wav, ChannelSelector, WavSampleFormat};
-    let src = util::fixture("diagnose/xiao2020_sun_crack.wav");
-    let rec = read(&src, &Default::default()).unwrap();
-    let x = rec.signal(&ChannelSelector::Index(0)).unwrap();
+/// `v` decimated by 2: a 129-tap Hann-windowed sinc low-pass (cut-off 0.2 × the old rate,
+/// i.e. 0.8 × the new Nyquist frequency; unit DC gain), then every other sample.
+fn decimate_by_2(v: &[f64]) -> Vec<f64> {
     let (half, m) = (64i64, 129usize);
-    // Cut-off 0.2 of the original rate (0.4 of the new one), Hann window.
     let h: Vec<f64> = (0..m as i64)
         .map(|k| {
             let t = (k - half) as f64;
@@ -560,36 +550,75 @@ fn a_crack_is_found_at_half_the_sample_rate() {
         })
         .collect();
     let gain: f64 = h.iter().sum();
-    let decimate = |v: &[f64]| -> Vec<f64> {
-        (0..v.len() / 2)
-            .map(|j| {
-                let c = 2 * j as i64;
-                (0..m as i64)
-                    .map(|k| {
-                        let i = c + k - half;
-                        if i < 0 || i >= v.len() as i64 {
-                            0.0
-                        } else {
-                            h[k as usize] * v[i as usize]
-                        }
-                    })
-                    .sum::<f64>()
-                    / gain
-            })
-            .collect()
-    };
-    let y = decimate(x.samples());
-    let quarter = decimate(&y);
-    let dir = std::env::temp_dir().join(format!("gearscope-half-{}", std::process::id()));
+    (0..v.len() / 2)
+        .map(|j| {
+            let c = 2 * j as i64;
+            (0..m as i64)
+                .map(|k| {
+                    let i = c + k - half;
+                    if i < 0 || i >= v.len() as i64 {
+                        0.0
+                    } else {
+                        h[k as usize] * v[i as usize]
+                    }
+                })
+                .sum::<f64>()
+                / gain
+        })
+        .collect()
+}
+
+/// The README fixture `name` (channel 0) decimated by 2^k for each k of `halvings`, written
+/// as float WAVs to a fresh directory; returns the directory and the files.
+fn decimated_fixture(
+    name: &str,
+    halvings: &[u32],
+) -> (std::path::PathBuf, Vec<std::path::PathBuf>) {
+    use gearscope::io::{read, write_wav, ChannelSelector, WavSampleFormat};
+    let src = util::fixture(&format!("diagnose/{name}.wav"));
+    let rec = read(&src, &Default::default()).unwrap();
+    let x = rec.signal(&ChannelSelector::Index(0)).unwrap();
+    let dir = std::env::temp_dir().join(format!("gearscope-{name}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let out = dir.join("crack_half_rate.wav");
-    write_wav(&out, &[&y], x.fs() / 2.0, WavSampleFormat::Float32).unwrap();
-    let out4 = dir.join("crack_quarter_rate.wav");
-    write_wav(&out4, &[&quarter], x.fs() / 4.0, WavSampleFormat::Float32).unwrap();
-    let o = diagnose_as_xiao2020_at_1500(&[&out, &out4]);
+    let files = halvings
+        .iter()
+        .map(|&k| {
+            let mut y = x.samples().to_vec();
+            for _ in 0..k {
+                y = decimate_by_2(&y);
+            }
+            let out = dir.join(format!("{name}_by{}.wav", 1u32 << k));
+            write_wav(
+                &out,
+                &[&y],
+                x.fs() / f64::from(1u32 << k),
+                WavSampleFormat::Float32,
+            )
+            .unwrap();
+            out
+        })
+        .collect();
+    (dir, files)
+}
+
+/// [`diagnose_as_xiao2020_at_1500`] of the [`decimated_fixture`]s: the JSON document.
+fn diagnose_decimated(name: &str, halvings: &[u32]) -> serde_json::Value {
+    let (dir, files) = decimated_fixture(name, halvings);
+    let refs: Vec<&std::path::Path> = files.iter().map(|f| f.as_path()).collect();
+    let o = diagnose_as_xiao2020_at_1500(&refs);
     std::fs::remove_dir_all(&dir).unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v = json(&o);
+    json(&o)
+}
+
+/// The README crack fixture (generator truth: sun crack, xiao2020, 1500 r/min, fs from its
+/// sidecar) decimated by 2 ([`decimate_by_2`]). Its crack lines sit near the 3rd–5th mesh
+/// harmonics (1.5–2.5 kHz, fault_lattice.rs), inside the decimated record's fs/4, so it must
+/// still be labelled a sun crack. With the lattice band ending at an eighth of the
+/// power-of-two angle rate it was not (the band ended at 1.6 kHz).
+#[test]
+fn a_crack_is_found_at_half_the_sample_rate() {
+    let v = diagnose_decimated("xiao2020_sun_crack", &[1, 2]);
     let r = &v[0];
     assert_eq!(
         (r["label"].as_str(), r["member"].as_str()),
@@ -602,6 +631,62 @@ fn a_crack_is_found_at_half_the_sample_rate() {
     let band = |r: &serde_json::Value| r["notes"].to_string().contains("band:");
     assert!(!band(r), "{r}");
     assert!(band(&v[1]), "{}", v[1]);
+}
+
+/// The README healthy fixture (generator truth: healthy; xiao2020 at 1500 r/min, fm = 20.08
+/// orders × 25 Hz = 502 Hz; fs = 20.48 kHz, so fs/2 holds 20.4 mesh harmonics) decimated by
+/// 8: fs/2 = 1280 Hz holds 2.55. FM0's and the energy ratio's denominators lose the mesh
+/// harmonics above the band, so against the calibration (whose records hold more than
+/// `MIN_MESH_HARMONICS`) the record read as worn: ring FM0 1240 against 24, confidence 0.99,
+/// measured with the rule disabled in place. It must be labelled healthy, with a note that
+/// says those features were not judged; at the full rate there is no such note.
+#[test]
+fn a_record_with_few_mesh_harmonics_is_not_judged_on_fm0() {
+    let v = diagnose_decimated("xiao2020_healthy", &[0, 3]);
+    let note = |r: &serde_json::Value| r["notes"].to_string().contains("mesh band:");
+    assert_eq!(v[0]["label"], "healthy", "{}", v[0]);
+    assert!(!note(&v[0]), "{}", v[0]);
+    let r = &v[1];
+    assert_eq!(r["label"], "healthy", "{r}");
+    assert!(
+        note(r) && r["notes"].to_string().contains("holds 2.5 harmonics"),
+        "{r}"
+    );
+    let judged = |f: &str| {
+        r["evidence"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|e| e["feature"] == f)
+    };
+    assert!(
+        !judged("fm0") && !judged("energy_ratio") && judged("fm4"),
+        "{r}"
+    );
+}
+
+/// [`MIN_MESH_HARMONICS`] stands for the calibration's coverage: every one of its cases
+/// (`calibrate --cases 60 --seed 2026 --snr=-5:40`, as `tools/gen_calibration.sh`; case i is
+/// draw 3i) holds more mesh harmonics of each stage below fs/2 than the bound, computed from
+/// the drawn gearbox's kinematics (mesh order × input speed) and sample rate.
+#[test]
+fn every_calibration_record_holds_more_mesh_harmonics_than_the_bound() {
+    use gearscope::diagnose::MIN_MESH_HARMONICS;
+    use gearscope::diagnose::{draw_case, gear_members, mesh_harmonics, GeometryPool};
+    let mut fewest = f64::INFINITY;
+    for i in 0..60 {
+        let (cfg, truth) = draw_case(2026, 3 * i, (-5.0, 40.0), &GeometryPool::Mixed).unwrap();
+        assert_eq!(truth.label, "healthy");
+        let meshes: Vec<f64> = gear_members(&cfg.gearbox)
+            .unwrap()
+            .iter()
+            .map(|m| m.mesh_order)
+            .collect();
+        for h in mesh_harmonics(cfg.fs, cfg.rpm / 60.0, &meshes) {
+            fewest = fewest.min(h);
+        }
+    }
+    assert!(fewest > MIN_MESH_HARMONICS, "{fewest}");
 }
 
 #[test]

@@ -84,7 +84,7 @@
 //! | `decide.rs` | [`decide`], [`Diagnosis`], [`Evidence`], [`Finding`] |
 //! | `bearing.rs` | [`bearing_findings`] |
 //! | `pipeline.rs` | [`setup`], [`diagnose_with`], [`baseline_reference`], segments |
-//! | `quality.rs` | [`require_vibration`], [`clipping`], [`band_note`]: checks of the record itself |
+//! | `quality.rs` | [`require_vibration`], [`clipping`], [`band_note`], [`MIN_MESH_HARMONICS`]: checks of the record itself |
 //! | `sidecar.rs` | [`self_description`]: gearbox and speed from a file's own metadata |
 //! | `calibration.rs` | [`calibration`], [`calibrate`] (`calibration_v1.json`) |
 //! | `cases.rs` | [`draw_case`]: random simulated cases |
@@ -134,7 +134,8 @@ pub use pipeline::{
     baseline_reference, diagnose_with, median_features, segment_features, setup, Setup, Speed,
 };
 pub use quality::{
-    band_note, clipping, require_vibration, Clipping, CRACK_HARMONIC, MIN_RAIL_SAMPLES, PILE_UP,
+    band_note, clipping, mesh_harmonics, require_vibration, Clipping, CRACK_HARMONIC,
+    MESH_NORMALISED, MIN_MESH_HARMONICS, MIN_RAIL_SAMPLES, PILE_UP,
 };
 pub use reference::{
     member_points_to, member_value, min_sd, role, stage_value, Reference, Stat, MEMBER_FEATURES,

@@ -9,7 +9,10 @@ use super::features::{
     compute_features_with, fastest_input_hz, Features, MemberFeatures, StageFeatures,
 };
 use super::members::{bearing_orders, gear_members, GearMember};
-use super::quality::{band_note, clipping, clipping_note, require_vibration};
+use super::quality::{
+    band_note, clipping, clipping_note, mesh_band_note, mesh_harmonics, require_vibration,
+    MESH_NORMALISED, MIN_MESH_HARMONICS,
+};
 use super::reference::Reference;
 use super::speed::{check_speed, healthy_comb};
 use crate::gearbox::{Gearbox, Kinematics};
@@ -316,6 +319,9 @@ pub const BLIND_UNJUDGED: [&str; 7] = [
 /// same length and the feature-wise median is compared, so that record and reference average
 /// the same number of revolutions. A clipped record ([`super::clipping`]) gets a note, and so
 /// does one whose lattice band ends below a stage's 5th mesh harmonic ([`super::band_note`]).
+/// Against the calibration (no `segment_samples`), a stage with fewer than
+/// [`super::MIN_MESH_HARMONICS`] mesh harmonics below fs/2 has its
+/// [`super::MESH_NORMALISED`] features left unjudged, with a note.
 ///
 /// # Errors
 /// [`Error::InvalidParameter`] naming the signal when it is constant
@@ -345,19 +351,12 @@ pub fn diagnose_with(
     let mut notes = setup.notes.clone();
     notes.extend(clipping(signal.samples()).map(|c| clipping_note(&c)));
     if setup.blind_teeth.is_none() && !setup.members.is_empty() {
-        // Per stage, its mesh order (members of one stage share it), at the fastest speed.
-        let stages = setup.members.iter().map(|m| m.stage).max().unwrap_or(0) + 1;
-        let meshes: Vec<f64> = (0..stages)
-            .map(|k| {
-                setup
-                    .members
-                    .iter()
-                    .find(|m| m.stage == k)
-                    .map_or(0.0, |m| m.mesh_order)
-            })
-            .collect();
         let max_hz = fastest_input_hz(signal, &setup.angle);
-        notes.extend(band_note(signal.fs(), max_hz, &meshes));
+        notes.extend(band_note(
+            signal.fs(),
+            max_hz,
+            &stage_mesh_orders(&setup.members),
+        ));
     }
     notes.append(&mut d.notes);
     d.notes = notes;
@@ -369,6 +368,49 @@ pub fn diagnose_with(
         d.findings = findings;
     }
     Ok(d)
+}
+
+/// Per stage (in stage order), its mesh order: members of one stage share it.
+fn stage_mesh_orders(members: &[GearMember]) -> Vec<f64> {
+    let stages = members.iter().map(|m| m.stage).max().unwrap_or(0) + 1;
+    (0..stages)
+        .map(|k| {
+            members
+                .iter()
+                .find(|m| m.stage == k)
+                .map_or(0.0, |m| m.mesh_order)
+        })
+        .collect()
+}
+
+/// `reference` without the [`MESH_NORMALISED`] features of the members of each stage whose
+/// mesh has fewer than [`MIN_MESH_HARMONICS`] harmonics below fs/2 at the record's fastest
+/// speed, with a note per such stage. For the simulator calibration only: its records all
+/// hold more; a machine baseline recorded at the same rate holds as many as the record.
+fn calibration_for_band(
+    signal: &Signal,
+    setup: &Setup,
+    reference: Reference,
+) -> (Reference, Vec<String>) {
+    let max_hz = fastest_input_hz(signal, &setup.angle);
+    let stages = stage_mesh_orders(&setup.members);
+    // Blind mode without a sample rate works at fs = 1 (cycles per sample).
+    let fs_known = !(setup.blind_teeth.is_some() && signal.fs() == 1.0);
+    let mut r = reference;
+    let mut notes = Vec::new();
+    for (k, h) in mesh_harmonics(signal.fs(), max_hz, &stages)
+        .into_iter()
+        .enumerate()
+    {
+        if h >= MIN_MESH_HARMONICS {
+            continue;
+        }
+        for m in setup.members.iter().filter(|m| m.stage == k) {
+            r = r.without_for(&m.label(stages.len()), &MESH_NORMALISED);
+        }
+        notes.push(mesh_band_note(k, h, stages[k] * max_hz, fs_known));
+    }
+    (r, notes)
 }
 
 /// The toothed members' part of [`diagnose_with`] (no bearing findings, no setup notes):
@@ -390,21 +432,29 @@ pub(super) fn gear_diagnosis(
     } else {
         median_features(&parts)
     };
-    Ok(
-        if setup.blind_teeth.is_some() && segment_samples.is_none() {
-            // Blind mode against the simulator calibration: the line families of a found
-            // shaft (its harmonics, its sidebands) exist on every real machine and the mesh
-            // structure depends on its transfer path, so only the self-normalised TSA
-            // indicators are judged; the rest needs a baseline of the machine (a real
-            // machine's other shafts put lines off a found shaft's lattice, so the
-            // non-synchronous excess is not judged either, nor the floor colour: a real
-            // floor is shaped by the structure even when healthy).
-            let r = reference.without(&BLIND_UNJUDGED);
-            decide(&f, &r)
-        } else {
-            decide(&f, reference)
-        },
-    )
+    // Against the calibration (no segments: no machine baseline), a stage with fewer mesh
+    // harmonics in the band than the calibration's records has its mesh-normalised features
+    // left unjudged (quality::MIN_MESH_HARMONICS).
+    let (reference, band_notes) = match segment_samples {
+        None => calibration_for_band(signal, setup, reference.clone()),
+        Some(_) => (reference.clone(), Vec::new()),
+    };
+    let reference = &reference;
+    let mut d = if setup.blind_teeth.is_some() && segment_samples.is_none() {
+        // Blind mode against the simulator calibration: the line families of a found
+        // shaft (its harmonics, its sidebands) exist on every real machine and the mesh
+        // structure depends on its transfer path, so only the self-normalised TSA
+        // indicators are judged; the rest needs a baseline of the machine (a real
+        // machine's other shafts put lines off a found shaft's lattice, so the
+        // non-synchronous excess is not judged either, nor the floor colour: a real
+        // floor is shaped by the structure even when healthy).
+        let r = reference.without(&BLIND_UNJUDGED);
+        decide(&f, &r)
+    } else {
+        decide(&f, reference)
+    };
+    d.notes.extend(band_notes);
+    Ok(d)
 }
 
 /// A machine baseline from healthy recordings, each split into `segments` parts; returns the

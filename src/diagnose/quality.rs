@@ -1,7 +1,8 @@
 //! Checks of the record itself, before any diagnosis: a constant record carries no vibration
 //! (an error); a clipped one has its peaks cut at the acquisition's rails (a note); one
 //! sampled too slowly for its mesh leaves the crack lines out of the analysed band (a note,
-//! [`band_note`]).
+//! [`band_note`]), and with fewer mesh harmonics than the calibration's records it cannot
+//! have its mesh-normalised features judged against the calibration ([`MIN_MESH_HARMONICS`]).
 //!
 //! ## Clipping
 //! An amplifier or converter driven past its range holds every sample beyond it at the rail,
@@ -198,6 +199,72 @@ pub fn band_note(fs: f64, max_input_hz: f64, mesh_orders: &[f64]) -> Option<Stri
         short.join(", "),
         4.0 * CRACK_HARMONIC * need
     ))
+}
+
+/// Fewest mesh harmonics below the Nyquist frequency, fs/2, for a stage's
+/// mesh-normalised features ([`MESH_NORMALISED`]) to be judged against the simulator
+/// calibration. The calibration's records hold 8.9 to 30 harmonics of their fastest mesh
+/// (fs = 25.6 kHz; `tests/diagnose.rs` checks every calibration case against this bound), so
+/// a record with fewer lies outside what it saw.
+///
+/// Measured on the README's healthy xiao2020 fixture (fm = 502 Hz, 20.4 harmonics below
+/// fs/2), decimated with `scipy.signal.resample_poly`: the ring's FM0 is 17 at 20.48 and
+/// 10.24 kHz, 583 at 5.12 kHz (5.1 harmonics) and 1309 at 2.56 kHz, against the
+/// calibration's 24; at 2.56 kHz the record was labelled worn. The simulated mesh puts most
+/// of its power in harmonics above the 5th (the transfer path's resonances), so a narrow band
+/// drops most of FM0's and the energy ratio's denominator while their numerators keep the
+/// low-order content.
+pub const MIN_MESH_HARMONICS: f64 = 8.0;
+
+/// Features whose denominator is the stage's regular meshing components (Stewart 1977: FM0
+/// = peak-to-peak of the TSA over the sum of the mesh harmonic amplitudes; Swansson 1980:
+/// energy ratio = RMS(difference)/RMS(regular)): they depend on how many mesh harmonics the
+/// band holds ([`MIN_MESH_HARMONICS`]).
+pub const MESH_NORMALISED: [&str; 2] = ["fm0", "energy_ratio"];
+
+/// How many harmonics of each stage's mesh lie below fs/2 at the record's fastest input
+/// speed `max_input_hz`: (fs/2) / (mesh order · `max_input_hz`), one entry per entry of
+/// `mesh_orders` (orders of the input shaft, in stage order). In blind mode without a
+/// sample rate, fs = 1 and the speed is in cycles per sample: the same ratio.
+///
+/// ```
+/// use gearscope::diagnose::mesh_harmonics;
+/// // fm = 20.08 orders at 25 Hz = 502 Hz: fs/2 = 2560 Hz holds 2560 / 502 = 5.10 harmonics.
+/// let h = mesh_harmonics(5120.0, 25.0, &[20.08]);
+/// assert!((h[0] - 2560.0 / 502.0).abs() < 1e-9);
+/// ```
+pub fn mesh_harmonics(fs: f64, max_input_hz: f64, mesh_orders: &[f64]) -> Vec<f64> {
+    mesh_orders
+        .iter()
+        .map(|&o| fs / 2.0 / (o * max_input_hz))
+        .collect()
+}
+
+/// The note `diagnose` prints for a stage with fewer than [`MIN_MESH_HARMONICS`] mesh
+/// harmonics below fs/2, whose [`MESH_NORMALISED`] features are therefore not judged
+/// against the calibration (`stage` 0-based; `harmonics` from [`mesh_harmonics`]; `fm` the
+/// mesh at the fastest speed, Hz, or cycles/sample when the sample rate is unknown, `fs_known`
+/// false, and no rate can be suggested).
+pub(crate) fn mesh_band_note(stage: usize, harmonics: f64, fm: f64, fs_known: bool) -> String {
+    let (mesh, remedy) = if fs_known {
+        (
+            format!("{fm:.0} Hz"),
+            format!(
+                ", as does a sample rate ≥ {:.0} Hz",
+                2.0 * MIN_MESH_HARMONICS * fm
+            ),
+        )
+    } else {
+        (format!("{fm:.6} cycles/sample"), String::new())
+    };
+    format!(
+        "mesh band: fs/2 holds {harmonics:.1} harmonics of stage {}'s mesh ({mesh}), fewer \
+         than the {MIN_MESH_HARMONICS:.0} every calibration record exceeds; FM0 and the energy \
+         ratio, whose denominators are the mesh harmonics, are not judged for its members \
+         against the calibration (a baseline of this machine at this sample rate judges \
+         them{remedy})",
+        stage + 1
+    )
 }
 
 /// The note `diagnose` prints for a clipped record.

@@ -243,6 +243,13 @@ impl Reference {
     /// owner's own key, else its role's (`sun`, `planet`, `ring`, `pinion`, `gear`, or
     /// `multistage.<kind>`; see [`role`]), else the generic one.
     pub fn get(&self, owner: &str, feature: &str) -> Option<&Stat> {
+        if self
+            .unjudged
+            .iter()
+            .any(|u| u.strip_prefix(owner).and_then(|r| r.strip_prefix('/')) == Some(feature))
+        {
+            return None;
+        }
         let find = |key: String| self.stats.iter().find(|(k, _)| *k == key).map(|(_, s)| s);
         find(format!("{owner}/{feature}"))
             .or_else(|| find(format!("{}/{feature}", role(owner))))
@@ -267,6 +274,27 @@ impl Reference {
                 .chain(features.iter().map(|f| f.to_string()))
                 .collect(),
         }
+    }
+
+    /// This reference without the statistics of `features` for `owner` alone (a member label
+    /// or `stage<k>`; [`Reference::get`] then has none for it, so [`super::decide`] does not
+    /// judge them there), the other owners' unchanged. Recorded in `unjudged` as
+    /// `"<owner>/<feature>"`.
+    ///
+    /// ```
+    /// use gearscope::diagnose::{Reference, Stat};
+    /// let s = Stat { n: 10, mean: 1.0, sd: 0.1 };
+    /// let r = Reference { stats: vec![("sun/fm0".into(), s.clone())], ..Default::default() };
+    /// assert!(r.get("sun", "fm0").is_some());
+    /// assert!(r.without_for("sun", &["fm0"]).get("sun", "fm0").is_none());
+    /// assert!(r.without_for("sun", &["fm0"]).judges("fm0")); // other owners still judge it
+    /// assert!(r.without_for("planet", &["fm0"]).get("sun", "fm0").is_some());
+    /// ```
+    pub fn without_for(&self, owner: &str, features: &[&str]) -> Reference {
+        let mut r = self.clone();
+        r.unjudged
+            .extend(features.iter().map(|f| format!("{owner}/{f}")));
+        r
     }
 
     /// Whether `feature` is judged at all (see [`Reference::without`]).
