@@ -578,6 +578,36 @@ fn csv_time_column_detected_by_name() {
     );
 }
 
+/// A European spreadsheet export: `;` between cells and a decimal comma. The values and the
+/// rate (from the `Time (s)` steps of 0,0005 s: 2000 Hz) are those written. A comma file
+/// keeps its commas as delimiters, and a cell with both a comma and a point is no number.
+#[test]
+fn csv_decimal_comma_with_semicolons_or_tabs() {
+    let d = ReadOptions::default();
+    for text in [
+        &b"Time (s);a1;a2
+0;1,25;-0,5
+0,0005;2,5e-3;7
+0,001;-3;1,0
+"[..],
+        b"Time (s)\ta1\ta2
+0\t1,25\t-0,5
+0,0005\t2,5e-3\t7
+0,001\t-3\t1,0
+",
+    ] {
+        let rec = read_str("eu.csv", text, &d).unwrap();
+        assert_eq!(rec.channel_names(), ["a1", "a2"]);
+        assert_eq!(rec.channels[0].samples, [1.25, 2.5e-3, -3.0]);
+        assert_eq!(rec.channels[1].samples, [-0.5, 7.0, 1.0]);
+        assert!((rec.fs().unwrap() - 2000.0).abs() < 1e-9, "{:?}", rec.fs());
+    }
+    let rec = read_str("us.csv", b"a,b\n1,5\n2,6\n", &d).unwrap();
+    assert_eq!(rec.channels[1].samples, [5.0, 6.0]);
+    let reason = format_reason(read_str("mixed.csv", b"a;b\n1,5;2\n1.000,5;3\n", &d));
+    assert!(reason.contains("`1.000,5` is not a number"), "{reason}");
+}
+
 #[test]
 fn csv_bad_files() {
     for f in ["empty.csv", "header_only.csv", "ragged.csv", "nan_cell.csv"] {

@@ -4,7 +4,9 @@
 //! so no cell allocates; "runs of whitespace" (delimiter `b' '`) is split by hand, since the
 //! `csv` crate would turn repeated blanks into empty fields. Cells are trimmed and parsed with
 //! `str::parse::<f64>`, which accepts `nan`, `inf` and `infinity` in any case — those cells
-//! are reported as [`Error::NonFinite`], not as parse errors.
+//! are reported as [`Error::NonFinite`], not as parse errors. When the delimiter is not a
+//! comma, a cell with one comma and no point has a decimal comma (`0,125;-1,5`, the European
+//! spreadsheet export).
 
 use super::atomic::write_atomic;
 use super::recording::{
@@ -37,8 +39,23 @@ fn sniff_delimiter(line: &[u8]) -> u8 {
 }
 
 /// Parses a trimmed cell as `f64`; `None` if it is not a number.
-fn parse_cell(cell: &[u8]) -> Option<f64> {
-    std::str::from_utf8(cell.trim_ascii()).ok()?.parse().ok()
+/// With `decimal_comma` (the delimiter is not a comma), a cell with one comma and no point
+/// reads the comma as the decimal separator (`1,25` = 1.25, as spreadsheets and DAQ exports
+/// in much of Europe write numbers, with `;` or tab between cells).
+fn parse_cell(cell: &[u8], decimal_comma: bool) -> Option<f64> {
+    let s = std::str::from_utf8(cell.trim_ascii()).ok()?;
+    if let Ok(v) = s.parse() {
+        return Some(v);
+    }
+    let comma = s.bytes().position(|b| b == b',')?;
+    if !decimal_comma || s.len() > 64 || s.bytes().filter(|&b| b == b',' || b == b'.').count() != 1
+    {
+        return None;
+    }
+    let mut buf = [0u8; 64];
+    buf[..s.len()].copy_from_slice(s.as_bytes());
+    buf[comma] = b'.';
+    std::str::from_utf8(&buf[..s.len()]).ok()?.parse().ok()
 }
 
 /// Calls `f(line, n_fields, fields)` for each non-blank row, with 1-based line numbers.
@@ -94,6 +111,7 @@ pub(crate) fn parse_csv(path: &Path, bytes: &[u8], opts: &ReadOptions) -> Result
     let delimiter = opts
         .delimiter
         .unwrap_or_else(|| sniff_delimiter(first_line));
+    let decimal_comma = delimiter != b',';
 
     let mut names: Vec<String> = Vec::new();
     let mut columns: Vec<Vec<f64>> = Vec::new();
@@ -112,7 +130,7 @@ pub(crate) fn parse_csv(path: &Path, bytes: &[u8], opts: &ReadOptions) -> Result
             let is_header = match opts.header {
                 HeaderMode::Present => true,
                 HeaderMode::Absent => false,
-                HeaderMode::Auto => cells.iter().any(|c| parse_cell(c).is_none()),
+                HeaderMode::Auto => cells.iter().any(|c| parse_cell(c, decimal_comma).is_none()),
             };
             columns = (0..n).map(|_| Vec::with_capacity(capacity)).collect();
             if is_header {
@@ -133,6 +151,7 @@ pub(crate) fn parse_csv(path: &Path, bytes: &[u8], opts: &ReadOptions) -> Result
                 &names,
                 &mut columns,
                 &mut cells.into_iter(),
+                decimal_comma,
             )
             .map(|()| {
                 first_data_line = line;
@@ -152,7 +171,15 @@ pub(crate) fn parse_csv(path: &Path, bytes: &[u8], opts: &ReadOptions) -> Result
                 ),
             ));
         }
-        push_row(path, line, rows, &names, &mut columns, fields)?;
+        push_row(
+            path,
+            line,
+            rows,
+            &names,
+            &mut columns,
+            fields,
+            decimal_comma,
+        )?;
         if keep_lines {
             data_lines.push(line);
         }
@@ -273,9 +300,10 @@ fn push_row(
     names: &[String],
     columns: &mut [Vec<f64>],
     fields: &mut dyn Iterator<Item = &[u8]>,
+    decimal_comma: bool,
 ) -> Result<()> {
     for (j, cell) in fields.enumerate() {
-        let Some(v) = parse_cell(cell) else {
+        let Some(v) = parse_cell(cell, decimal_comma) else {
             return Err(Error::format(
                 path,
                 format!(
