@@ -162,7 +162,7 @@ fn reference() -> Reference {
     Reference {
         source: "test".into(),
         stats,
-        unjudged: Vec::new(),
+        ..Default::default()
     }
 }
 
@@ -662,6 +662,39 @@ fn a_record_with_few_mesh_harmonics_is_not_judged_on_fm0() {
     assert!(
         !judged("fm0") && !judged("energy_ratio") && judged("fm4"),
         "{r}"
+    );
+}
+
+/// A baseline is a reference only at its own sample rate. The README healthy fixture at its
+/// rate (20.48 kHz) and decimated by 2, both diagnosed against the full-rate record as
+/// baseline: the first is healthy (its own baseline), the second an error that names both
+/// rates (before, it was labelled worn: ring synchronous excess 130 against 40), and the
+/// batch exits 2. A baseline of records at two rates is itself an error.
+#[test]
+fn a_baseline_judges_records_at_its_own_sample_rate_only() {
+    let (dir, files) = decimated_fixture("xiao2020_healthy", &[0, 1]);
+    let (full, half) = (files[0].to_str().unwrap(), files[1].to_str().unwrap());
+    let common = ["--gearbox", "xiao2020", "--rpm", "1500", "--format", "json"];
+    let mut args = vec!["diagnose", full, half, "--baseline", full];
+    args.extend(common);
+    let o = gearscope(&args);
+    let mut mixed = vec!["diagnose", full, "--baseline", full, half];
+    mixed.extend(common);
+    let m = gearscope(&mixed);
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let v = json(&o);
+    assert_eq!(v[0]["label"], "healthy", "{}", v[0]);
+    let e = v[1]["error"].as_str().unwrap();
+    assert!(
+        e.contains("recorded at 20480 Hz, this record at 10240 Hz"),
+        "{e}"
+    );
+    assert_eq!(m.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&m.stderr);
+    assert!(
+        err.contains("sampled at 10240 Hz") && err.contains("at 20480 Hz"),
+        "{err}"
     );
 }
 

@@ -18,6 +18,7 @@ use super::speed::{check_speed, healthy_comb};
 use crate::gearbox::{Gearbox, Kinematics};
 use crate::order::{process_tach, ShaftAngle, TachParams};
 use crate::spectral::Planner;
+use crate::text::decimal;
 use crate::{Error, Result, Signal};
 
 /// How the input-shaft speed is known.
@@ -325,7 +326,9 @@ pub const BLIND_UNJUDGED: [&str; 7] = [
 ///
 /// # Errors
 /// [`Error::InvalidParameter`] naming the signal when it is constant
-/// ([`require_vibration`]); those of [`segment_features`] and of the bearing analysis.
+/// ([`require_vibration`]), or naming `baseline` when the reference is a machine baseline
+/// ([`Reference::sample_rate`]) recorded at another sample rate; those of
+/// [`segment_features`] and of the bearing analysis.
 pub fn diagnose_with(
     planner: &mut Planner,
     signal: &Signal,
@@ -334,6 +337,24 @@ pub fn diagnose_with(
     segment_samples: Option<usize>,
 ) -> Result<Diagnosis> {
     require_vibration(signal)?;
+    if let Some(fs) = reference
+        .sample_rate
+        .filter(|&fs| !same_rate(fs, signal.fs()))
+    {
+        // Measured: the README healthy fixture decimated to 10.24 kHz, against a baseline of
+        // itself at 20.48 kHz, reads as worn (ring synchronous excess 130 against 40).
+        return Err(Error::invalid(
+            "baseline",
+            format!(
+                "recorded at {} Hz, this record at {} Hz: every feature depends on the analysed \
+                 band, so a record is judged only against a baseline at its own rate (resample \
+                 one of them, or give a baseline recorded at {} Hz)",
+                decimal(fs),
+                decimal(signal.fs()),
+                decimal(signal.fs())
+            ),
+        ));
+    }
     let mut d = if setup.members.is_empty() {
         Diagnosis {
             label: "healthy".into(),
@@ -461,8 +482,8 @@ pub(super) fn gear_diagnosis(
 /// reference and the segment length used (samples, the shortest baseline's part).
 ///
 /// # Errors
-/// [`Error::InvalidParameter`] naming `baseline` for an empty list or `segments` = 0; errors
-/// of the feature computation.
+/// [`Error::InvalidParameter`] naming `baseline` for an empty list, for recordings at
+/// different sample rates, or `segments` = 0; errors of the feature computation.
 pub fn baseline_reference(
     planner: &mut Planner,
     baselines: &[(String, Signal, Setup)],
@@ -483,8 +504,20 @@ pub fn baseline_reference(
     for (_, s, st) in baselines {
         all.extend(segment_features(planner, s, st, Some(seg))?);
     }
+    let fs = baselines[0].1.fs();
+    if let Some((n, s, _)) = baselines.iter().find(|(_, s, _)| !same_rate(s.fs(), fs)) {
+        return Err(Error::invalid(
+            "baseline",
+            format!(
+                "{n} is sampled at {} Hz, {} at {} Hz: a baseline's records share one rate",
+                decimal(s.fs()),
+                baselines[0].0,
+                decimal(fs)
+            ),
+        ));
+    }
     let names: Vec<&str> = baselines.iter().map(|(n, _, _)| n.as_str()).collect();
-    let r = Reference::from_baseline(
+    let mut r = Reference::from_baseline(
         format!(
             "baseline {} ({} segments of {seg} samples)",
             names.join(", "),
@@ -492,5 +525,12 @@ pub fn baseline_reference(
         ),
         &all,
     );
+    r.sample_rate = Some(fs);
     Ok((r, seg))
+}
+
+/// Whether two sample rates are the same (to 1 ppm: a WAV header rounds to whole hertz, a
+/// time column to its printed digits).
+fn same_rate(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-6 * a.abs().max(b.abs())
 }

@@ -236,6 +236,11 @@ pub struct Reference {
     /// [`SELF_REFERENCED`] feature listed here is not judged on its own p-value either.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub unjudged: Vec<String>,
+    /// Sample rate of the records behind a machine baseline, Hz (`None` for the simulator
+    /// calibration): every feature depends on the analysed band, so a record is judged
+    /// against a baseline only at the same rate ([`super::diagnose_with`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sample_rate: Option<f64>,
 }
 
 impl Reference {
@@ -273,6 +278,7 @@ impl Reference {
                 .cloned()
                 .chain(features.iter().map(|f| f.to_string()))
                 .collect(),
+            sample_rate: self.sample_rate,
         }
     }
 
@@ -331,7 +337,7 @@ impl Reference {
         Reference {
             source: source.into(),
             stats,
-            unjudged: Vec::new(),
+            ..Default::default()
         }
     }
 
@@ -380,7 +386,7 @@ impl Reference {
         Reference {
             source: source.into(),
             stats,
-            unjudged: Vec::new(),
+            ..Default::default()
         }
     }
 }
