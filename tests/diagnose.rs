@@ -99,6 +99,7 @@ fn member(name: &str, fm4: f64) -> MemberFeatures {
         member: name.into(),
         stage: 0,
         teeth: 20,
+        fault_order: 1.0,
         revolutions: 50,
         fm4,
         m6a: 15.0,
@@ -107,6 +108,8 @@ fn member(name: &str, fm4: f64) -> MemberFeatures {
         energy_ratio: 0.5,
         sideband_log10_p: -0.3,
         sideband_lines: 0,
+        regular_sideband_log10_p: -0.3,
+        regular_dominance: 1.0,
         sync_excess: 1.0,
         fault_lines_log10_p: -0.3,
     }
@@ -463,13 +466,7 @@ fn a_nominal_speed_one_percent_off_is_measured_from_the_healthy_lines() {
 fn a_bad_file_is_reported_and_the_rest_go_on() {
     let good = util::fixture("diagnose/xiao2020_healthy.wav");
     let bad = util::fixture("io/empty.csv");
-    let o = gearscope(&[
-        "diagnose",
-        bad.to_str().unwrap(),
-        good.to_str().unwrap(),
-        "--format",
-        "json",
-    ]);
+    let o = diagnose_json(&[&bad, &good], &[]);
     assert_eq!(o.status.code(), Some(2));
     let v = json(&o);
     let a = v.as_array().unwrap();
@@ -481,13 +478,19 @@ fn a_bad_file_is_reported_and_the_rest_go_on() {
     assert!(err.contains("1 of 2"), "{err}");
 }
 
+/// `gearscope diagnose FILES EXTRA… --format json`.
+fn diagnose_json(files: &[&std::path::Path], extra: &[&str]) -> Output {
+    let mut args: Vec<&str> = vec!["diagnose"];
+    args.extend(files.iter().map(|f| f.to_str().unwrap()));
+    args.extend(extra);
+    args.extend(["--format", "json"]);
+    gearscope(&args)
+}
+
 /// `gearscope diagnose FILES --gearbox xiao2020 --rpm 1500 --format json` (for records
 /// without a sidecar).
 fn diagnose_as_xiao2020_at_1500(files: &[&std::path::Path]) -> Output {
-    let mut args: Vec<&str> = vec!["diagnose"];
-    args.extend(files.iter().map(|f| f.to_str().unwrap()));
-    args.extend(["--gearbox", "xiao2020", "--rpm", "1500", "--format", "json"]);
-    gearscope(&args)
+    diagnose_json(files, &["--gearbox", "xiao2020", "--rpm", "1500"])
 }
 
 /// Two inputs engineers bring: a CSV in the common `time,accel` layout (no sidecar, no
@@ -698,6 +701,66 @@ fn a_baseline_judges_records_at_its_own_sample_rate_only() {
     );
 }
 
+/// A misaligned sun is not a cracked one. The helicopter preset (the misalignment paper's
+/// stage, DIGEST §3) at its design point, simulated with a sun shaft offset of 0.3 mm
+/// (generator truth: no tooth fault, the sun misaligned) and as its healthy twin (same seed
+/// and noise). An eccentric sun modulates each mesh once per turn, so its power sits in the
+/// 1st- and 2nd-order sidebands of the sun rate (DIGEST §3: strong 1× and 2× components):
+/// the offset record must be labelled healthy with a misalignment finding on the sun, the
+/// twin healthy without one. Before the regular sidebands were set apart, the offset record
+/// was labelled cracked/sun (local p 1.4e-13, from those sidebands).
+#[test]
+fn a_misaligned_sun_is_a_finding_not_a_crack() {
+    let dir = std::env::temp_dir().join(format!("gearscope-misalign-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (off, twin) = (dir.join("offset.wav"), dir.join("twin.wav"));
+    for (out, fault) in [
+        (&off, Some("misalign:tilt=0deg,offset=0.3mm")),
+        (&twin, None),
+    ] {
+        let mut args = vec![
+            "simulate",
+            "-g",
+            "helicopter",
+            "--rpm",
+            "1207.5",
+            "--torque",
+            "18737",
+            "--duration",
+            "2",
+            "--fs",
+            "25600",
+            "--snr",
+            "20",
+            "--seed",
+            "3",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend(fault.iter().flat_map(|f| ["--fault", f]));
+        let o = gearscope(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let o = diagnose_json(&[&off, &twin], &[]);
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = json(&o);
+    let (r, t) = (&v[0], &v[1]);
+    assert_eq!(
+        (r["label"].as_str(), r["member"].as_str()),
+        (Some("healthy"), Some("sun")),
+        "{r}"
+    );
+    let f = r["findings"].as_array().unwrap();
+    assert!(
+        f.iter()
+            .any(|f| f["kind"] == "misalignment" && f["member"] == "sun"),
+        "{r}"
+    );
+    assert_eq!(t["label"], "healthy", "{t}");
+    assert!(t["findings"].as_array().unwrap().is_empty(), "{t}");
+}
+
 /// [`MIN_MESH_HARMONICS`] stands for the calibration's coverage: every one of its cases
 /// (`calibrate --cases 60 --seed 2026 --snr=-5:40`, as `tools/gen_calibration.sh`; case i is
 /// draw 3i) holds more mesh harmonics of each stage below fs/2 than the bound, computed from
@@ -818,6 +881,19 @@ fn validate_accounts_for_every_case_and_is_deterministic() {
         let worn = scores(Some("worn"), "wear_score", false);
         let healthy = scores(Some("healthy"), "wear_score", false);
         assert!((v["auc_wear"].as_f64().unwrap() - roc_auc(&worn, &healthy)).abs() < 1e-12);
+        // The healthy-findings count is over the healthy case list; a simulated healthy
+        // case has no misalignment, so there is none.
+        let with = cases
+            .iter()
+            .filter(|c| c["truth"]["label"] == "healthy" && c["findings"] != serde_json::json!([]))
+            .count();
+        let h = &v["healthy_findings"];
+        assert_eq!(
+            (h[0].as_u64(), h[1].as_u64()),
+            (Some(with as u64), Some(2)),
+            "{h}"
+        );
+        assert_eq!(with, 0);
         let b = gearscope(&args);
         assert_eq!(a.stdout, b.stdout, "same seed, same report");
     }

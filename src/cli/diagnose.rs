@@ -264,10 +264,11 @@ fn write_text(
         for f in &d.findings {
             writeln!(
                 out,
-                "  finding: {} — {}: expected {:.3}, found {}, p {:.2e}",
+                "  finding: {} — {}: expected {:.3} {}, found {}, p {:.2e}",
                 f.kind,
                 f.what,
                 f.expected,
+                f.unit,
                 f.found.map_or("-".into(), |x| format!("{x:.3}")),
                 f.p_value
             )?;

@@ -89,8 +89,14 @@ pub fn run(a: ValidateArgs, format: Format, out: &mut dyn Write) -> anyhow::Resu
     writeln!(
         out,
         "\naccuracy {:.3}; ROC AUC crack {:.3} (vs healthy only {:.3}), wear {:.3} (vs healthy); \
-         errors {}",
-        r.accuracy, r.auc_crack, r.auc_crack_vs_healthy, r.auc_wear, r.errors
+         errors {}; healthy cases with a finding beyond the label {} of {}",
+        r.accuracy,
+        r.auc_crack,
+        r.auc_crack_vs_healthy,
+        r.auc_wear,
+        r.errors,
+        r.healthy_findings.0,
+        r.healthy_findings.1
     )?;
     writeln!(out, "\naccuracy by SNR")?;
     for b in &r.by_snr {

@@ -74,6 +74,8 @@ pub fn bearing_findings(
         })
         .map(|e| Finding {
             kind: "bearing".into(),
+            member: "bearing".into(),
+            unit: "Hz".into(),
             what: format!(
                 "{} ({}) on `{}`; envelope band {:.0}–{:.0} Hz (kurtogram)",
                 race(e.kind.name()),

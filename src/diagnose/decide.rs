@@ -5,7 +5,7 @@ use serde::Serialize;
 use super::features::Features;
 use super::reference::{
     member_points_to, member_value, min_sd, stage_value, Reference, MEMBER_FEATURES,
-    MEMBER_WEAR_FEATURES, SELF_REFERENCED, STAGE_FEATURES,
+    MEMBER_FINDING_FEATURES, MEMBER_WEAR_FEATURES, SELF_REFERENCED, STAGE_FEATURES,
 };
 
 /// One piece of evidence: a feature of a member or stage against its healthy reference.
@@ -34,10 +34,15 @@ pub struct Evidence {
 pub struct Finding {
     /// `bearing` or `misalignment`.
     pub kind: String,
+    /// The member concerned: `bearing`, or the gear member whose shaft is misaligned.
+    pub member: String,
     /// What was found, e.g. `inner race (BPFI) on bearing 6205`.
     pub what: String,
-    /// Expected and found frequency, Hz (or orders in blind mode).
+    /// Expected frequency, in `unit`: a bearing's fault frequency (Hz); for a misalignment,
+    /// the member's fault rate, the spacing of its sidebands (orders of the input shaft).
     pub expected: f64,
+    /// Unit of `expected` and `found`: `Hz` or `orders`.
+    pub unit: String,
     /// Found frequency.
     pub found: Option<f64>,
     /// p-value of the evidence.
@@ -74,7 +79,9 @@ pub const ALPHA: f64 = 0.01;
 
 fn natural(feature: &str, transformed: f64) -> f64 {
     match feature {
-        "sideband" | "fault_lines" => super::reference::neg_log10_p_of_probit(transformed),
+        "sideband" | "fault_lines" | "regular_sideband" => {
+            super::reference::neg_log10_p_of_probit(transformed)
+        }
         "nonsync" => transformed.exp() - 1.0,
         _ => transformed.exp(),
     }
@@ -117,23 +124,7 @@ pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
         + n_members * MEMBER_WEAR_FEATURES.len())
     .max(1) as f64;
     let push = |ev: &mut Vec<Evidence>, owner: &str, name: &str, x: f64, m: f64, to: &str| {
-        let Some(s) = reference.get(owner, name).map(|s| s.floored(min_sd(name))) else {
-            return;
-        };
-        let p = s.p_upper(x);
-        // threshold: the transformed value whose p is α/m (normal approximation of t).
-        let z = normal_quantile_upper(ALPHA / m);
-        let thr = s.mean
-            + z * s.sd.max(super::reference::MIN_SD) * (1.0 + 1.0 / s.n.max(1) as f64).sqrt();
-        ev.push(Evidence {
-            owner: owner.to_string(),
-            feature: name.to_string(),
-            value: natural(name, x),
-            reference: natural(name, s.mean),
-            threshold: natural(name, thr),
-            p_value: p,
-            points_to: to.to_string(),
-        });
+        ev.extend(judge(reference, owner, name, x, m, to));
     };
     for f in &features.members {
         for name in MEMBER_FEATURES {
@@ -216,6 +207,7 @@ pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
             String::new(),
         )
     };
+    let findings = misalignment_findings(features, reference, &mut ev);
     Diagnosis {
         label: label.into(),
         confidence,
@@ -223,9 +215,91 @@ pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
         local_p,
         wear_p,
         evidence: ev,
-        findings: Vec::new(),
+        findings,
         notes: vec![format!("reference: {}", reference.source)],
     }
+}
+
+/// Feature `name` of `owner` at transformed value `x` against `reference` (none without
+/// statistics): its one-sided p-value, and the value that a Bonferroni level α/`m` flags
+/// (normal approximation of the prediction t).
+fn judge(
+    reference: &Reference,
+    owner: &str,
+    name: &str,
+    x: f64,
+    m: f64,
+    to: &str,
+) -> Option<Evidence> {
+    let s = reference.get(owner, name)?.floored(min_sd(name));
+    let z = normal_quantile_upper(ALPHA / m);
+    let thr =
+        s.mean + z * s.sd.max(super::reference::MIN_SD) * (1.0 + 1.0 / s.n.max(1) as f64).sqrt();
+    Some(Evidence {
+        owner: owner.to_string(),
+        feature: name.to_string(),
+        value: natural(name, x),
+        reference: natural(name, s.mean),
+        threshold: natural(name, thr),
+        p_value: s.p_upper(x),
+        points_to: to.to_string(),
+    })
+}
+
+/// Least [`super::MemberFeatures::regular_dominance`] of a misalignment finding: the regular
+/// sidebands carry ≥ 10 × the power per line of orders 3–6. Eccentricity and misalignment
+/// give a narrow group of low-order sidebands, a local fault a wide, flat one (Randall 1982,
+/// "A new method of modeling gear faults", J. Mech. Des. 104). Measured: healthy simulated
+/// xiao2020 and helicopter records 1.0–2.5, a sun crack 1.6–2.4; a sun offset of 0.1–0.3 mm
+/// or a 0.3° tilt 20–510.
+pub const DOMINANCE: f64 = 10.0;
+
+/// What a misalignment finding's evidence points to (not a label).
+pub const MISALIGNMENT: &str = "misalignment (finding)";
+
+/// Misalignment findings: a member whose regular sidebands (orders 1 and 2 of its fault
+/// rate about the mesh harmonics, [`super::MemberFeatures::regular_sideband_log10_p`]) stand
+/// above its healthy reference, Bonferroni over the members at [`ALPHA`], and dominate the
+/// higher orders ([`DOMINANCE`]). An eccentric or
+/// misaligned shaft modulates every mesh of its member once (offset) or twice (tilt) per
+/// turn, which puts its power in those orders (DIGEST §3: a shaft offset gives strong 1× and
+/// 2× components); the local-fault sideband and lattice features leave them out
+/// ([`super::REGULAR_ORDER`]), so a misalignment is not read as a crack. The evidence is
+/// added to `ev` (pointing to [`MISALIGNMENT`], outside the label's groups).
+fn misalignment_findings(
+    features: &Features,
+    reference: &Reference,
+    ev: &mut Vec<Evidence>,
+) -> Vec<Finding> {
+    let name = MEMBER_FINDING_FEATURES[0];
+    let m = features.members.len().max(1) as f64;
+    let mut out = Vec::new();
+    for f in &features.members {
+        let x = member_value(f, name);
+        let Some(e) = judge(reference, &f.member, name, x, m, MISALIGNMENT) else {
+            continue;
+        };
+        let p_adj = (e.p_value * m).min(1.0);
+        if p_adj < ALPHA && f.regular_dominance >= DOMINANCE {
+            out.push(Finding {
+                kind: "misalignment".into(),
+                member: short_member(&f.member),
+                unit: "orders".into(),
+                what: format!(
+                    "{}: 1st- and 2nd-order sidebands of its rate about the mesh harmonics, \
+                     {:.0} × the power of orders 3–6 (an eccentric or misaligned shaft; \
+                     −log₁₀ p {:.1} against the reference's {:.1})",
+                    f.member, f.regular_dominance, e.value, e.reference
+                ),
+                expected: f.fault_order,
+                found: None,
+                p_value: p_adj,
+            });
+        }
+        ev.push(e);
+    }
+    ev.sort_by(|a, b| a.p_value.total_cmp(&b.p_value));
+    out
 }
 
 /// `stage2.pinion` → `pinion`.

@@ -70,6 +70,9 @@ pub struct FaultLattice {
     /// member's fault lines, so the non-synchronous excess does not count them again
     /// ([`super::nonsync_excess`] is the power *off* every lattice that explains it).
     pub found: Vec<(f64, f64)>,
+    /// The regular sidebands' lattice points, not tested ([`Lattice::teeth`]): the member's
+    /// own lines, which the non-synchronous excess does not count either.
+    pub regular: Vec<f64>,
 }
 
 impl FaultLattice {
@@ -79,6 +82,7 @@ impl FaultLattice {
         lines: 0,
         strongest_at: f64::NAN,
         found: Vec::new(),
+        regular: Vec::new(),
     };
 }
 
@@ -92,6 +96,27 @@ pub struct Lattice {
     /// A rate whose multiples' nearest bins are kept out of the floor: the notches a
     /// synchronous residual leaves at the rate it removed (`None` on a plain spectrum).
     pub notch: Option<f64>,
+    /// The member's teeth Z, when its mesh harmonics are multiples Z·P of its rate: lines
+    /// a·P + b·fc with a within [`REGULAR_ORDER`] of a multiple of Z are the mesh's first-
+    /// and second-order sidebands, which eccentricity and misalignment raise (module docs),
+    /// so they are not tested (nor counted in the floor); `None` tests every a.
+    pub teeth: Option<u32>,
+}
+
+/// Sideband orders about each mesh harmonic, in the member's rate, that belong to its
+/// regular meshing (Stewart 1977: the regular signal is the mesh harmonics and their first
+/// sidebands) and to a misaligned shaft: an eccentric member modulates its meshes once per
+/// turn (1×), a tilted one through the face-load factor's |cos| (2×), and DIGEST §3 reports
+/// "strong 1× and 2× components" for a shaft offset. A local fault spreads its lines over
+/// every order.
+pub const REGULAR_ORDER: u32 = 2;
+
+/// Whether a·P is within [`REGULAR_ORDER`] of a multiple of `teeth`·P (a mesh harmonic).
+fn regular(a: u64, teeth: Option<u32>) -> bool {
+    teeth.filter(|&z| z > 2 * REGULAR_ORDER).is_some_and(|z| {
+        let r = a % u64::from(z);
+        r.min(u64::from(z) - r) <= u64::from(REGULAR_ORDER)
+    })
 }
 
 /// The fault-lattice test of `spectrum` for `lattice`, between `lo` and `hi`, off the bins
@@ -117,7 +142,7 @@ pub struct Lattice {
 ///         .sum()
 /// };
 /// let x: Vec<f64> = noise.iter().enumerate().map(|(i, v)| v + lines(i)).collect();
-/// let lat = Lattice { base: p, modulation: Some(fc), notch: None };
+/// let lat = Lattice { base: p, modulation: Some(fc), notch: None, teeth: None };
 /// for (sig, found) in [(&x, true), (&noise, false)] {
 ///     let s = amplitude_spectrum(sig, 1.0, Window::Hann, AmplitudeScaling::Peak).unwrap();
 ///     let r = fault_lattice(&s, &vec![false; s.len()], &lat, 0.01, 0.45);
@@ -152,32 +177,38 @@ pub fn fault_lattice(
     let fm = modulation.unwrap_or(0.0);
     // Candidate centre bins with their lattice frequencies, ascending, without overlapping
     // windows.
-    let mut centres: Vec<(usize, f64)> = Vec::new();
-    let mut a = 1.0;
-    while a * base - MAX_B as f64 * fm <= hi {
+    // (centre bin, lattice frequency, a regular sideband).
+    let mut centres: Vec<(usize, f64, bool)> = Vec::new();
+    let mut a = 1u64;
+    while a as f64 * base - MAX_B as f64 * fm <= hi {
+        let reg = regular(a, lattice.teeth);
         for &b in &bs {
-            let f = a * base + b as f64 * fm;
+            let f = a as f64 * base + b as f64 * fm;
             if f < lo || f > hi {
                 continue;
             }
             let c = ((f - f0) / res).round();
             if c >= HALF as f64 && c + (HALF as f64) < n as f64 {
-                centres.push((c as usize, f));
+                centres.push((c as usize, f, reg));
             }
         }
-        a += 1.0;
+        a += 1;
     }
     centres.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
     centres.dedup_by_key(|c| c.0);
     // Bins that are not floor: every candidate's, and the notches.
     let mut on_lattice = vec![false; n];
-    for &(c, _) in &centres {
+    for &(c, _, _) in &centres {
         for v in &mut on_lattice[c - HALF..=c + HALF] {
             *v = true;
         }
     }
+    let regular_at: Vec<f64> = centres.iter().filter(|c| c.2).map(|c| c.1).collect();
     let mut tested: Vec<(usize, f64)> = Vec::new();
-    for &(c, f) in &centres {
+    for &(c, f, reg) in &centres {
+        if reg {
+            continue;
+        }
         let clear = !masked[c - HALF..=c + HALF].iter().any(|&m| m);
         let apart = tested.last().is_none_or(|&(l, _)| c > l + 2 * HALF);
         if clear && apart {
@@ -199,7 +230,10 @@ pub fn fault_lattice(
         .filter(|&i| !masked[i] && !on_lattice[i])
         .collect();
     if floor.len() < FLOOR_BINS || tested.is_empty() {
-        return FaultLattice::NONE;
+        return FaultLattice {
+            regular: regular_at,
+            ..FaultLattice::NONE
+        };
     }
     let v = &spectrum.values;
     let mut ln_sum = 0.0;
@@ -269,6 +303,7 @@ pub fn fault_lattice(
         lines: tested.len(),
         strongest_at: strongest.1,
         found,
+        regular: regular_at,
     }
 }
 
@@ -288,6 +323,7 @@ mod tests {
         base: P,
         modulation: Some(FC),
         notch: None,
+        teeth: None,
     };
 
     #[test]
@@ -350,6 +386,51 @@ mod tests {
             .collect();
         let r = fault_lattice(&spectrum_of(&z), &mask, &LAT, 0.01, 0.45);
         assert!(r.log10_p > -2.0, "{r:?}");
+    }
+
+    /// Lines a·P ± fc at the regular orders a = 10 ± 1, 10 ± 2 of a 10-tooth member (its
+    /// mesh at 10·P): found as a fault lattice when the mesh is not known, left out (and
+    /// reported as regular) when it is; a line at a = 15 is found either way.
+    #[test]
+    fn regular_sidebands_are_left_to_the_misalignment_finding() {
+        let mut rng = Rng::new(7);
+        let n = 1 << 14;
+        let tone = |a: f64, i: usize| {
+            [1.0, -1.0]
+                .iter()
+                .map(|b| 0.25 * (std::f64::consts::TAU * (a * P + b * FC) * i as f64).cos())
+                .sum::<f64>()
+        };
+        let regular = |i: usize| {
+            [8.0, 9.0, 11.0, 12.0]
+                .iter()
+                .map(|&a| tone(a, i))
+                .sum::<f64>()
+        };
+        let noise: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
+        let x: Vec<f64> = (0..n).map(|i| noise[i] + regular(i)).collect();
+        let y: Vec<f64> = (0..n).map(|i| x[i] + tone(15.0, i)).collect();
+        let ten = Lattice {
+            teeth: Some(10),
+            ..LAT
+        };
+        let mask = vec![false; n / 2 + 1];
+        let (sx, sy) = (spectrum_of(&x), spectrum_of(&y));
+        assert!(fault_lattice(&sx, &mask, &LAT, 0.01, 0.45).log10_p < -20.0);
+        let r = fault_lattice(&sx, &mask, &ten, 0.01, 0.45);
+        assert!(r.log10_p > -2.0, "{r:?}");
+        // Each constructed regular line is reported as regular; the a = 15 line is not.
+        for a in [8.0, 9.0, 11.0, 12.0] {
+            for b in [-1.0, 1.0] {
+                let f = a * P + b * FC;
+                assert!(r.regular.iter().any(|&g| (g - f).abs() < 1e-12), "{f}");
+            }
+        }
+        assert!(!r
+            .regular
+            .iter()
+            .any(|&g| (g - (15.0 * P + FC)).abs() < 1e-12));
+        assert!(fault_lattice(&sy, &mask, &ten, 0.01, 0.45).log10_p < -20.0);
     }
 
     #[test]

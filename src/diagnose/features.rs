@@ -10,9 +10,12 @@
 
 use serde::Serialize;
 
-use super::fault_lattice::{fault_lattice, FaultLattice, Lattice};
+use super::fault_lattice::{fault_lattice, FaultLattice, Lattice, REGULAR_ORDER};
 use super::members::GearMember;
-use super::nonsync::{healthy_lines, mask_of, nonsync_of_mask, present_lines, HealthyLine};
+use super::nonsync::{
+    healthy_lines, lines_at, mask_of, nonsync_of_mask, present_lines, HealthyLine,
+};
+use crate::envelope::ln_chi2_sf_even;
 use crate::indicators::{energy_ratio, fm0, fm4, kurtosis, m6a};
 use crate::order::{order_spectrum_with, resample_to_angle_with, AngleSignal};
 use crate::order::{ResampleOptions, ShaftAngle};
@@ -30,7 +33,8 @@ use crate::{Error, Result, Signal};
 /// `fm4`, `m6a` are of the TSA difference signal, `na4` the kurtosis of the residual (NA4 of a
 /// one-record ensemble), `fm0` and `energy_ratio` of the TSA (definitions in
 /// [`crate::indicators`]). `sideband_log10_p` is log₁₀ of the Fisher-combined p-value of the
-/// sidebands l·fm ± n·f_fault, l = 1…3, n = 1…6 ([`crate::sideband::sideband_families`]);
+/// sidebands l·fm ± n·f_fault, l = 1…3, n = 3…6 ([`crate::sideband::sideband_families`]; n = 1, 2
+/// are the regular sidebands, `regular_sideband_log10_p`, see [`super::REGULAR_ORDER`]);
 /// 0 when the family could not be searched, and for a planetary ring, whose fault rate is the
 /// planet-pass rate of every healthy set (likewise `fault_lines_log10_p`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -41,6 +45,9 @@ pub struct MemberFeatures {
     pub stage: usize,
     /// Teeth of the member.
     pub teeth: u32,
+    /// Rate of a local fault's impacts in the fixed frame, the spacing of its sideband
+    /// family, orders of the input shaft ([`GearMember::fault_order`]).
+    pub fault_order: f64,
     /// Whole averaging periods in the TSA.
     pub revolutions: usize,
     /// FM4 (kurtosis of the difference signal; 3 for Gaussian).
@@ -57,6 +64,16 @@ pub struct MemberFeatures {
     pub sideband_log10_p: f64,
     /// Significant lines of that family.
     pub sideband_lines: usize,
+    /// log₁₀ of the p-value of the member's regular sidebands l·fm ± n·f_fault, l = 1…3,
+    /// n = 1, 2 (Fisher per harmonic, the minimum over l with Bonferroni; ≤ 0): an
+    /// eccentric or misaligned member raises them (DIGEST §3: 1× and 2× components), a local
+    /// fault raises the whole family. A finding, not a label ([`super::decide`]).
+    pub regular_sideband_log10_p: f64,
+    /// How the member's sideband family falls off: mean line power over the floor of its
+    /// regular orders (|n| ≤ 2) over that of the orders 3…6. ≈ 1 for a flat family (a local
+    /// fault, or noise), ≫ 1 for the narrow low-order group of eccentricity or misalignment
+    /// (Randall 1982); NaN when not measured.
+    pub regular_dominance: f64,
     /// Synchronous excess: power of the TSA difference signal over the power that noise alone
     /// leaves there, `mean(d²) / (σ²_avg · f_kept)`, σ_avg the TSA's noise RMS estimated from
     /// the revolution-to-revolution scatter ([`crate::tsa::Tsa::noise_rms`]) and f_kept the
@@ -329,6 +346,7 @@ fn features_band(
                                 base: m.period_order,
                                 modulation: Some(fc),
                                 notch: Some(fc),
+                                teeth: mesh_multiple(m),
                             };
                             fault_lattice(rs, &mask, &lattice, lo, hi)
                         }
@@ -342,6 +360,7 @@ fn features_band(
                         base: m.period_order,
                         modulation: None,
                         notch: None,
+                        teeth: mesh_multiple(m),
                     };
                     fault_lattice(&spectrum, &mask, &lattice, lo, hi)
                 }
@@ -352,6 +371,9 @@ fn features_band(
                 level_db,
                 parent: None,
             }));
+            // The regular sidebands (eccentricity, misalignment) are the member's own
+            // lines too, masked with the leakage their level on the record implies.
+            explained.extend(lines_at(&spectrum, &fl.regular, lo, hi));
         }
         out.push(f);
     }
@@ -389,6 +411,100 @@ fn features_band(
         members: out,
         stages,
     })
+}
+
+/// The member's teeth when its mesh is exactly that multiple of its averaging rate (the mesh
+/// order is Z·P for every member whose period is its rotation: sun and planet relative to
+/// the carrier, pinion and gear), for the regular-sideband exclusion of the fault lattice.
+fn mesh_multiple(m: &GearMember) -> Option<u32> {
+    let z = f64::from(m.teeth);
+    ((m.mesh_order / m.period_order - z).abs() <= 1e-6 * z).then_some(m.teeth)
+}
+
+/// A member's fault-rate sideband family split at [`REGULAR_ORDER`] ([`family_evidence`]).
+struct FamilyEvidence {
+    /// log₁₀ p of the orders beyond [`REGULAR_ORDER`] (≤ 0).
+    local_log10_p: f64,
+    /// Their significant lines.
+    local_lines: usize,
+    /// log₁₀ p of the regular orders 1…[`REGULAR_ORDER`] (≤ 0).
+    regular_log10_p: f64,
+    /// Mean line power over the floor, (A/floor)², of the regular orders over that of the
+    /// orders beyond (NaN when either is missing).
+    dominance: f64,
+}
+
+/// The fault-rate family `fam` of member `m` about its mesh harmonics with `params`
+/// (orders n = 1…`n_sidebands`), split into the regular orders |n| ≤ [`REGULAR_ORDER`]
+/// and those beyond: per part, Fisher's combination of each harmonic's lines (−2 Σ ln pᵢ ~
+/// χ²(2K)) and the minimum over harmonics with Bonferroni. Nothing (p = 1) for a ring or when
+/// the family cannot be searched.
+fn family_evidence(
+    spectrum: &Spectrum,
+    m: &GearMember,
+    fam: &Family,
+    params: &SidebandParams,
+) -> FamilyEvidence {
+    let mut out = FamilyEvidence {
+        local_log10_p: 0.0,
+        local_lines: 0,
+        regular_log10_p: 0.0,
+        dominance: f64::NAN,
+    };
+    // A ring's fault rate N·fc is the planet-pass rate: its sidebands about the mesh
+    // harmonics are lines every healthy planetary set has (McFadden & Smith 1985;
+    // oracles.md B3), no fault evidence (likewise its fault lines, see
+    // `features_of_angle_signal_with`).
+    if m.member == "ring" {
+        return out;
+    }
+    let Ok(r) = sideband_families(
+        spectrum,
+        m.mesh_order,
+        std::slice::from_ref(fam),
+        None,
+        params,
+    ) else {
+        return out;
+    };
+    let harmonics = r.harmonics.len() as f64;
+    let log10_p = |x: f64, k: usize| {
+        if k == 0 {
+            0.0
+        } else {
+            (ln_chi2_sf_even(x, k).min(0.0) + harmonics.ln()).min(0.0) / std::f64::consts::LN_10
+        }
+    };
+    // (power sum, line count) of the regular orders and of those beyond, over harmonics.
+    let (mut reg, mut rest) = ((0.0, 0usize), (0.0, 0usize));
+    for f in r.harmonics.iter().filter_map(|h| h.families.first()) {
+        // Fisher's −2 Σ ln p and line count per part, this harmonic.
+        let (mut x_reg, mut k_reg, mut x_rest, mut k_rest) = (0.0, 0, 0.0, 0);
+        for l in &f.lines {
+            let x = -2.0 * l.p_value.max(f64::MIN_POSITIVE).ln();
+            let power = if l.floor > 0.0 {
+                (l.amplitude / l.floor).powi(2)
+            } else {
+                f64::NAN
+            };
+            if l.n.unsigned_abs() <= REGULAR_ORDER {
+                (x_reg, k_reg) = (x_reg + x, k_reg + 1);
+                reg = (reg.0 + power, reg.1 + 1);
+            } else {
+                (x_rest, k_rest) = (x_rest + x, k_rest + 1);
+                rest = (rest.0 + power, rest.1 + 1);
+                out.local_lines += usize::from(l.significant);
+            }
+        }
+        out.regular_log10_p = out.regular_log10_p.min(log10_p(x_reg, k_reg));
+        out.local_log10_p = out.local_log10_p.min(log10_p(x_rest, k_rest));
+    }
+    out.regular_log10_p = out.regular_log10_p.max(-300.0);
+    out.local_log10_p = out.local_log10_p.max(-300.0);
+    if reg.1 > 0 && rest.1 > 0 {
+        out.dominance = (reg.0 / reg.1 as f64) / (rest.0 / rest.1 as f64);
+    }
+    out
 }
 
 /// TSA density of member `m` (samples per averaging period): enough to hold every order of
@@ -447,39 +563,22 @@ fn member_features(
         speed_tol_rel: 0.002,
         ..SidebandParams::default()
     };
-    // A ring's fault rate N·fc is the planet-pass rate: its sidebands about the mesh
-    // harmonics are lines every healthy planetary set has (McFadden & Smith 1985;
-    // oracles.md B3), no fault evidence (likewise its fault lines, see
-    // `features_of_angle_signal_with`).
-    let searched = (m.member != "ring")
-        .then(|| sideband_families(spectrum, m.mesh_order, &[fam], None, &params));
-    let (p, lines) = match searched {
-        Some(Ok(r)) => {
-            let mut lp = 0.0f64;
-            let mut n = 0;
-            // Fisher-combine over harmonics: the minimum p over l with Bonferroni.
-            for h in &r.harmonics {
-                if let Some(f) = h.families.first() {
-                    lp = lp.min((f.fisher_p * r.harmonics.len() as f64).min(1.0).log10());
-                    n += f.n_significant;
-                }
-            }
-            (lp.max(-300.0), n)
-        }
-        _ => (0.0, 0),
-    };
+    let fam_ev = family_evidence(spectrum, m, &fam, &params);
     Ok(MemberFeatures {
         member: m.label(stages),
         stage: m.stage,
         teeth: m.teeth,
+        fault_order: m.fault_order,
         revolutions: tsa.revolutions,
         fm4: safe(fm4(&g.difference)),
         m6a: safe(m6a(&g.difference)),
         na4: safe(kurtosis(&g.residual)),
         fm0: safe(fm0(&tsa.average, &g.mesh_amplitudes)),
         energy_ratio: safe(energy_ratio(&g.difference, &g.regular)),
-        sideband_log10_p: p,
-        sideband_lines: lines,
+        sideband_log10_p: fam_ev.local_log10_p,
+        regular_sideband_log10_p: fam_ev.regular_log10_p,
+        regular_dominance: fam_ev.dominance,
+        sideband_lines: fam_ev.local_lines,
         sync_excess,
         fault_lines_log10_p: 0.0,
     })

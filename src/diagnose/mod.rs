@@ -1,5 +1,5 @@
 //! Diagnosis: label a recording `healthy`, `cracked` or `worn`, with the evidence behind the
-//! label, plus findings beyond the labels (bearing races).
+//! label, plus findings beyond the labels (bearing races, misalignment).
 //!
 //! ## Pipeline
 //! 1. **Setup** ([`setup`]): the toothed members of the gearbox ([`gear_members`]) and the
@@ -27,7 +27,8 @@
 //! 4. **Decision** ([`decide`]): one-sided prediction-interval p-values against the
 //!    reference, Bonferroni within the local-fault and the wear groups, family-wise level
 //!    [`ALPHA`] = 0.01.
-//! 5. **Bearings** ([`bearing_findings`]): kurtogram band → envelope spectrum → fault
+//! 5. **Findings** beyond the label: misalignment (see the rules below) and bearings
+//!    ([`bearing_findings`]): kurtogram band → envelope spectrum → fault
 //!    families of the gearbox's `[[bearing]]`s; the strongest flagged family per bearing is a
 //!    finding on that race.
 //!
@@ -43,6 +44,19 @@
 //!   relative to the carrier) up to where the impacts excite the structure, which is tested
 //!   on the record with its carrier-synchronous part subtracted, so no healthy line leaks
 //!   into it ([`fault_lattice`]). The member is the owner of the strongest evidence.
+//!   The 1st- and 2nd-order sidebands of the member's rate about each mesh harmonic
+//!   ([`REGULAR_ORDER`]) are left out of both tests: they belong to the regular meshing
+//!   (Stewart 1977) and are what an eccentric or misaligned shaft raises — once per turn for
+//!   an offset, twice for a tilt (DIGEST §3) — whereas a local fault spreads its lines over
+//!   every order (Randall 1982). Measured: a helicopter sun offset of 0.3 mm was labelled
+//!   cracked (p 1.4e-13) from those sidebands; now it is healthy with a finding.
+//! * **Misalignment → a finding** (not a label): a member whose regular sidebands stand
+//!   above its healthy reference (Bonferroni over the members at [`ALPHA`]) and carry
+//!   ≥ [`DOMINANCE`] × the power per line of its orders 3–6. A shaft misaligned far beyond
+//!   the mesh deflection loses contact once per turn and impacts; those impacts put lines
+//!   on every order, so such a record can be labelled `cracked` as well as carry the
+//!   finding (measured: xiao2020 at 30 N·m with a 0.1 mm sun offset, and a 0.3° helicopter
+//!   sun tilt).
 //! * **Distributed wear → `worn`.** Wear changes every tooth's profile alike: it adds no
 //!   once-per-turn impulse (low impulsiveness) but changes the mesh waveform — synchronous
 //!   content outside the regular meshing components grows (each member's energy ratio,
@@ -120,8 +134,10 @@ pub use bearing::bearing_findings;
 pub use blind::{discover, mesh_line, BlindStructure};
 pub use calibration::{calibrate, calibration, simulate_features};
 pub use cases::{draw_case, CaseTruth, GeometryPool};
-pub use decide::{decide, Diagnosis, Evidence, Finding, ALPHA, NOT_JUDGED};
-pub use fault_lattice::{fault_lattice, FaultLattice, Lattice};
+pub use decide::{
+    decide, Diagnosis, Evidence, Finding, ALPHA, DOMINANCE, MISALIGNMENT, NOT_JUDGED,
+};
+pub use fault_lattice::{fault_lattice, FaultLattice, Lattice, REGULAR_ORDER};
 pub use features::{
     compute_features, compute_features_with, features_of_angle_signal,
     features_of_angle_signal_with, samples_per_rev, Features, MemberFeatures, StageFeatures,

@@ -215,6 +215,39 @@ pub(crate) struct HealthyLine {
     pub parent: Option<usize>,
 }
 
+/// Level of the largest of the 3 bins nearest `f` over `floor`, dB; `None` off the spectrum.
+fn line_level(spectrum: &Spectrum, floor: f64, f: f64) -> Option<f64> {
+    let (n, a) = (spectrum.len(), &spectrum.values);
+    let c = (f - spectrum.frequencies[0]) / spectrum.resolution;
+    if !(c > -3.0 && c < n as f64 + 3.0) {
+        return None;
+    }
+    let i = c.round() as isize;
+    let peak = (i - 1..=i + 1)
+        .filter(|&j| j >= 0 && (j as usize) < n)
+        .map(|j| a[j as usize])
+        .fold(0.0, f64::max);
+    Some(20.0 * (peak / floor).max(1e-300).log10())
+}
+
+/// The lines at the frequencies `at` of `spectrum`, present or not, with their levels over
+/// the median floor of the bins in [`lo`, `hi`] (for lines a lattice explains, such as a
+/// member's regular sidebands, [`super::fault_lattice`]), without parent.
+pub(crate) fn lines_at(spectrum: &Spectrum, at: &[f64], lo: f64, hi: f64) -> Vec<HealthyLine> {
+    let Some(floor) = band_floor(spectrum, lo, hi) else {
+        return Vec::new();
+    };
+    at.iter()
+        .filter_map(|&f| {
+            line_level(spectrum, floor, f).map(|level_db| HealthyLine {
+                at: f,
+                level_db,
+                parent: None,
+            })
+        })
+        .collect()
+}
+
 /// The lines of the healthy lattice in `spectrum`: every multiple m·q (q ∈ `lattice`, m = 1,
 /// 2, … up to `hi` and a little beyond; always, present or not: a real machine has them),
 /// and the bearing side lines m·q ± b·r (r ∈ `side`, b = 1, 2) and lines b·r (b = 1…3)
@@ -233,20 +266,8 @@ pub(crate) fn healthy_lines(
     let Some(floor) = band_floor(spectrum, lo, hi) else {
         return out;
     };
-    let (res, n, a) = (spectrum.resolution, spectrum.len(), &spectrum.values);
-    let f0 = spectrum.frequencies[0];
-    let level = |f: f64| -> Option<f64> {
-        let c = (f - f0) / res;
-        if !(c > -3.0 && c < n as f64 + 3.0) {
-            return None;
-        }
-        let i = c.round() as isize;
-        let peak = (i - 1..=i + 1)
-            .filter(|&j| j >= 0 && (j as usize) < n)
-            .map(|j| a[j as usize])
-            .fold(0.0, f64::max);
-        Some(20.0 * (peak / floor).max(1e-300).log10())
-    };
+    let res = spectrum.resolution;
+    let level = |f: f64| line_level(spectrum, floor, f);
     let sides = || side.iter().copied().filter(|r| r.is_finite() && *r > 0.0);
     let top = hi + 2.0 * sides().fold(0.0, f64::max) + 8.0 * res;
     for (qi, &q) in lattice.iter().enumerate() {

@@ -266,6 +266,7 @@ pub fn median_features(parts: &[Features]) -> Features {
                 member: first.members[i].member.clone(),
                 stage: first.members[i].stage,
                 teeth: first.members[i].teeth,
+                fault_order: first.members[i].fault_order,
                 revolutions: first.members[i].revolutions,
                 fm4: g(&|m| m.fm4),
                 m6a: g(&|m| m.m6a),
@@ -273,6 +274,8 @@ pub fn median_features(parts: &[Features]) -> Features {
                 fm0: g(&|m| m.fm0),
                 energy_ratio: g(&|m| m.energy_ratio),
                 sideband_log10_p: g(&|m| m.sideband_log10_p),
+                regular_sideband_log10_p: g(&|m| m.regular_sideband_log10_p),
+                regular_dominance: g(&|m| m.regular_dominance),
                 sideband_lines: first.members[i].sideband_lines,
                 sync_excess: g(&|m| m.sync_excess),
                 fault_lines_log10_p: g(&|m| m.fault_lines_log10_p),
@@ -304,8 +307,9 @@ pub fn median_features(parts: &[Features]) -> Features {
 }
 
 /// Features not judged in blind mode without a baseline (see [`diagnose_with`]).
-pub const BLIND_UNJUDGED: [&str; 7] = [
+pub const BLIND_UNJUDGED: [&str; 8] = [
     "sideband",
+    "regular_sideband",
     "fault_lines",
     "harmonic_ratio",
     "floor_ratio",
@@ -382,11 +386,13 @@ pub fn diagnose_with(
     notes.append(&mut d.notes);
     d.notes = notes;
     if let Some(k) = &setup.kinematics {
-        let findings = bearing_findings(planner, signal, k)?;
-        if !findings.is_empty() && d.label == "healthy" {
-            d.member = "bearing".into();
+        d.findings.extend(bearing_findings(planner, signal, k)?);
+    }
+    // A healthy label names the member of the first finding beyond it, if any.
+    if d.label == "healthy" {
+        if let Some(f) = d.findings.first() {
+            d.member = f.member.clone();
         }
-        d.findings = findings;
     }
     Ok(d)
 }

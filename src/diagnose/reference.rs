@@ -34,7 +34,7 @@ pub const MIN_SD_PROBIT: f64 = 1.0;
 /// for the probit-scaled p-value features, else [`MIN_SD`].
 pub fn min_sd(name: &str) -> f64 {
     match name {
-        "sideband" | "fault_lines" => MIN_SD_PROBIT,
+        "sideband" | "fault_lines" | "regular_sideband" => MIN_SD_PROBIT,
         _ => MIN_SD,
     }
 }
@@ -147,6 +147,12 @@ pub const MEMBER_FEATURES: [&str; 8] = [
     "sync_excess",
 ];
 
+/// Member features behind findings beyond the labels, not the label itself:
+/// `regular_sideband`, the first- and second-order sidebands of the member's rate
+/// ([`super::MemberFeatures::regular_sideband_log10_p`]; a misalignment or eccentricity
+/// finding in [`super::decide`]). Their statistics are kept like any member feature's.
+pub const MEMBER_FINDING_FEATURES: [&str; 1] = ["regular_sideband"];
+
 /// The member features that point to wear (the rest of [`MEMBER_FEATURES`] point to a local
 /// fault).
 pub const MEMBER_WEAR_FEATURES: [&str; 3] = ["energy_ratio", "fm0", "sync_excess"];
@@ -186,6 +192,7 @@ pub fn member_value(f: &super::MemberFeatures, name: &str) -> f64 {
         "fm0" => ln(f.fm0),
         "sideband" => probit_of_log10_p(f.sideband_log10_p),
         "fault_lines" => probit_of_log10_p(f.fault_lines_log10_p),
+        "regular_sideband" => probit_of_log10_p(f.regular_sideband_log10_p),
         _ => f64::NAN,
     }
 }
@@ -314,7 +321,7 @@ impl Reference {
         let mut stats = Vec::new();
         if let Some(first) = records.first() {
             for (i, m) in first.members.iter().enumerate() {
-                for name in MEMBER_FEATURES {
+                for name in MEMBER_FEATURES.iter().chain(&MEMBER_FINDING_FEATURES) {
                     let v: Vec<f64> = records
                         .iter()
                         .filter_map(|r| r.members.get(i))
@@ -359,7 +366,7 @@ impl Reference {
             .collect();
         roles.sort_unstable();
         roles.dedup();
-        for name in MEMBER_FEATURES {
+        for name in MEMBER_FEATURES.iter().chain(&MEMBER_FINDING_FEATURES) {
             for rl in &roles {
                 let v: Vec<f64> = records
                     .iter()
@@ -369,7 +376,7 @@ impl Reference {
                 stats.push((format!("{rl}/{name}"), Stat::of(&v)));
             }
         }
-        for name in MEMBER_FEATURES {
+        for name in MEMBER_FEATURES.iter().chain(&MEMBER_FINDING_FEATURES) {
             let v: Vec<f64> = records
                 .iter()
                 .flat_map(|r| r.members.iter().map(move |f| member_value(f, name)))

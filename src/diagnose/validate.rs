@@ -68,6 +68,9 @@ pub struct CaseResult {
     pub local_p: f64,
     /// Bonferroni-adjusted wear p-value of the decision ([`Diagnosis::wear_p`]).
     pub wear_p: f64,
+    /// Kinds of the findings beyond the label (`misalignment`; the simulated cases have no
+    /// bearings), one per finding.
+    pub findings: Vec<String>,
     /// Error text when the case could not be simulated or diagnosed.
     pub error: Option<String>,
     /// The fault's signature ([`fault_signature`]), when asked for and the case has a fault.
@@ -129,6 +132,9 @@ pub struct ValidationReport {
     pub auc_wear: f64,
     /// Cases that failed to simulate or diagnose.
     pub errors: usize,
+    /// Healthy cases with a finding beyond the label (none is true: a simulated healthy
+    /// case has no misalignment), and the healthy cases scored.
+    pub healthy_findings: (usize, usize),
     /// How detectable the faults were (with `signature`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub signature: Option<SignatureSummary>,
@@ -215,6 +221,7 @@ fn run_case(
             wear_score: score(&d, "wear"),
             local_p: d.local_p,
             wear_p: d.wear_p,
+            findings: d.findings.iter().map(|f| f.kind.clone()).collect(),
             error: None,
             signature: sig,
         },
@@ -227,6 +234,7 @@ fn run_case(
             wear_score: 0.0,
             local_p: 1.0,
             wear_p: 1.0,
+            findings: Vec::new(),
             error: Some(e.to_string()),
             signature: None,
         },
@@ -306,6 +314,11 @@ pub fn validate(
         &pick(&|r| r.truth.label == "healthy", &|r| r.wear_score),
     );
     let signature = signature.then(|| signature_summary(&ok));
+    let healthy: Vec<&&CaseResult> = ok.iter().filter(|r| r.truth.label == "healthy").collect();
+    let healthy_findings = (
+        healthy.iter().filter(|r| !r.findings.is_empty()).count(),
+        healthy.len(),
+    );
     Ok(ValidationReport {
         seed,
         reference: reference.describe(),
@@ -320,6 +333,7 @@ pub fn validate(
         auc_crack_vs_healthy,
         auc_wear,
         errors,
+        healthy_findings,
         signature,
         cases: results,
     })
