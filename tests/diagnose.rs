@@ -499,6 +499,8 @@ fn diagnose_as_xiao2020_at_1500(files: &[&std::path::Path]) -> Output {
 /// must come from the time column and its ramp must not be read as vibration (before, the
 /// time column was channel 0 and the file was "worn"). A constant record has no vibration
 /// and is an error naming it (before: "cracked", from 0/0 line ratios); the batch goes on.
+/// The record written as a DAQ export (a preamble stating its rate above the table) must be
+/// healthy too, with its rate from the preamble (before: an error at the preamble's line 2).
 #[test]
 fn a_time_column_csv_is_read_and_a_dead_channel_is_an_error() {
     use gearscope::io::{read, write_csv, write_wav, ChannelSelector, WavSampleFormat};
@@ -521,7 +523,14 @@ fn a_time_column_csv_is_read_and_a_dead_channel_is_an_error() {
     write_csv(&csv, &["time", "accel"], &[&t, x.samples()]).unwrap();
     let dead = dir.join("dead.wav");
     write_wav(&dead, &[&vec![0.0; 20_000]], fs, WavSampleFormat::Float32).unwrap();
-    let o = diagnose_as_xiao2020_at_1500(&[&dead, &csv]);
+    // The same record as a DAQ export: a preamble stating the rate, then the table.
+    let daq = dir.join("healthy_daq.csv");
+    write_csv(&daq, &["accel"], &[x.samples()]).unwrap();
+    let table = std::fs::read(&daq).unwrap();
+    let mut export = format!("# rig 2 export\nSample rate: {fs} Hz\nUnits: m/s^2\n\n").into_bytes();
+    export.extend(table);
+    std::fs::write(&daq, export).unwrap();
+    let o = diagnose_as_xiao2020_at_1500(&[&dead, &csv, &daq]);
     std::fs::remove_dir_all(&dir).unwrap();
     assert_eq!(o.status.code(), Some(2));
     let v = json(&o);
@@ -533,6 +542,14 @@ fn a_time_column_csv_is_read_and_a_dead_channel_is_an_error() {
     let notes = a[1]["notes"].to_string();
     assert!(
         notes.contains(&format!("sample rate {fs} Hz from the time column `time`")),
+        "{notes}"
+    );
+    assert_eq!(a[2]["label"], "healthy", "{}", a[2]);
+    let notes = a[2]["notes"].to_string();
+    assert!(
+        notes.contains(&format!(
+            "sample rate {fs} Hz from the preamble line `Sample rate: {fs} Hz`"
+        )) && notes.contains("3 preamble lines before the table skipped"),
         "{notes}"
     );
 }

@@ -608,6 +608,71 @@ fn csv_decimal_comma_with_semicolons_or_tabs() {
     assert!(reason.contains("`1.000,5` is not a number"), "{reason}");
 }
 
+/// Reading `content` (as `t.csv`, default options) fails with a reason that holds every
+/// one of `needles`.
+fn fails_with(content: &[u8], needles: &[&str]) {
+    let reason = format_reason(read_str("t.csv", content, &ReadOptions::default()));
+    for n in needles {
+        assert!(reason.contains(n), "{n} not in: {reason}");
+    }
+}
+
+/// DAQ exports put a preamble before the table: title, comments, `key: value` lines. The
+/// table (header and rows) is found below it; a sample rate stated there is the record's
+/// (the values here are those written); the preamble is kept; a bad cell further down is
+/// reported at its line in the file; a time column that disagrees with the stated rate is
+/// an error naming both.
+#[test]
+fn csv_preamble_of_a_daq_export() {
+    let d = ReadOptions::default();
+    let rec = read_str(
+        "daq.csv",
+        b"# Test rig 2, run 14
+Sampling Rate (Hz): 25600
+Channels: 2
+
+a1,a2
+1,2
+3,4
+5,6
+",
+        &d,
+    )
+    .unwrap();
+    assert_eq!(rec.channel_names(), ["a1", "a2"]);
+    assert_eq!(rec.channels[1].samples, [2.0, 4.0, 6.0]);
+    assert_eq!(rec.fs(), Some(25600.0));
+    assert_eq!(rec.preamble.len(), 3);
+    assert_eq!(
+        rec.fs_source().as_deref(),
+        Some("the preamble line `Sampling Rate (Hz): 25600`")
+    );
+    // German spreadsheet export: `;`, decimal comma, `Abtastrate`; no header line.
+    let rec = read_str(
+        "de.csv",
+        "Messung;Prüfstand 3\nAbtastrate [Hz];12,8 kHz\n1,5;2\n2,5;3\n3,5;4\n".as_bytes(),
+        &d,
+    )
+    .unwrap();
+    assert_eq!(rec.channels[0].samples, [1.5, 2.5, 3.5]);
+    assert_eq!(rec.fs(), Some(12_800.0));
+    fails_with(
+        b"title\nfs = 100\na,b\n1,2\n3,4\n5,6\n7,x\n",
+        &["line 7", "`x` is not a number"],
+    );
+    fails_with(
+        b"fs: 1000\ntime,a\n0,1\n0.002,2\n0.004,3\n",
+        &["500 Hz", "`fs: 1000` 1000 Hz"],
+    );
+    // A file that starts with its table has no preamble; a broken row near the top stays
+    // an error (it is not a preamble above the rows after it).
+    assert!(csv("a,b\n1,2\n").unwrap().preamble.is_empty());
+    fails_with(
+        b"a,b\n1,2\n3\n4,5\n6,7\n8,9\n",
+        &["line 3: 1 fields, expected 2"],
+    );
+}
+
 #[test]
 fn csv_bad_files() {
     for f in ["empty.csv", "header_only.csv", "ragged.csv", "nan_cell.csv"] {

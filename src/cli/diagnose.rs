@@ -126,10 +126,17 @@ impl Ctx<'_> {
             st.notes
                 .push("sample rate unknown: frequencies in cycles per sample".into());
         }
-        if let (Some(t), None) = (&rec.time_column, self.args.read.fs) {
+        if let (Some(t), None) = (rec.fs_source(), self.args.read.fs) {
             st.notes.push(format!(
-                "sample rate {} Hz from the time column `{t}`",
+                "sample rate {} Hz from {t}",
                 gearscope::text::decimal(sig.fs())
+            ));
+        }
+        if !rec.preamble.is_empty() {
+            st.notes.push(format!(
+                "{} preamble line{} before the table skipped",
+                rec.preamble.len(),
+                if rec.preamble.len() == 1 { "" } else { "s" }
             ));
         }
         // Only what was used: the command line's gearbox and speed come before the file's.

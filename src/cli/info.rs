@@ -34,6 +34,7 @@ struct Info<'a> {
     format: String,
     fs: Option<f64>,
     time_column: Option<&'a str>,
+    preamble: &'a [String],
     channels: Vec<ChannelInfo<'a>>,
     metadata: &'a [(String, f64)],
 }
@@ -75,6 +76,7 @@ pub fn run(a: InfoArgs, format: Format, out: &mut dyn Write) -> anyhow::Result<(
         format: format!("{:?}", rec.format).to_lowercase(),
         fs,
         time_column: rec.time_column.as_deref(),
+        preamble: &rec.preamble,
         channels,
         metadata: &rec.metadata,
     };
@@ -83,10 +85,10 @@ pub fn run(a: InfoArgs, format: Format, out: &mut dyn Write) -> anyhow::Result<(
         Format::Text => {
             writeln!(out, "file     {}", info.file)?;
             writeln!(out, "format   {}", info.format)?;
-            match (fs, info.time_column.filter(|_| a.read.fs.is_none())) {
+            match (fs, rec.fs_source().filter(|_| a.read.fs.is_none())) {
                 (Some(f), Some(t)) => writeln!(
                     out,
-                    "fs       {} Hz (from the time column `{t}`)",
+                    "fs       {} Hz (from {t})",
                     gearscope::text::decimal(f)
                 )?,
                 (Some(f), None) => writeln!(out, "fs       {f} Hz")?,

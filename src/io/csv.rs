@@ -59,10 +59,12 @@ fn parse_cell(cell: &[u8], decimal_comma: bool) -> Option<f64> {
 }
 
 /// Calls `f(line, n_fields, fields)` for each non-blank row, with 1-based line numbers.
+/// `skipped` lines precede `bytes` in the file (a preamble): they are added to the numbers.
 fn for_each_row(
     path: &Path,
     bytes: &[u8],
     delimiter: u8,
+    skipped: u64,
     mut f: impl FnMut(u64, usize, &mut dyn Iterator<Item = &[u8]>) -> Result<()>,
 ) -> Result<()> {
     if delimiter == WHITESPACE {
@@ -73,7 +75,7 @@ fn for_each_row(
             };
             let n = fields().count();
             if n > 0 {
-                f(i as u64 + 1, n, &mut fields())?;
+                f(skipped + i as u64 + 1, n, &mut fields())?;
             }
         }
         return Ok(());
@@ -92,16 +94,194 @@ fn for_each_row(
                     continue; // a line of blanks
                 }
                 let line = rec.position().map_or(0, |p| p.line());
-                f(line, rec.len(), &mut rec.iter())?;
+                f(skipped + line, rec.len(), &mut rec.iter())?;
             }
             Err(e) => return Err(Error::format(path, format!("invalid CSV: {e}"))),
         }
     }
 }
 
-/// Parses the bytes of a delimited-text file (see [`super::read`]).
+/// Parses the bytes of a delimited-text file (see [`super::read`]). A file whose first lines
+/// do not start a table is read again from the first place where one starts
+/// ([`find_table`]): the lines before it are its preamble ([`Recording::preamble`]), and a
+/// sample rate stated there ([`preamble_sample_rate`]) is the record's, unless a time column
+/// gives one.
 pub(crate) fn parse_csv(path: &Path, bytes: &[u8], opts: &ReadOptions) -> Result<Recording> {
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    let first = parse_table(path, bytes, opts, 0);
+    let Err(e @ Error::Format { .. }) = first else {
+        return first;
+    };
+    let Some((offset, skipped)) = find_table(bytes, opts).filter(|t| t.0 > 0) else {
+        return Err(e);
+    };
+    // A table found below the first lines: its own errors are the relevant ones.
+    let mut rec = parse_table(path, &bytes[offset..], opts, skipped)?;
+    rec.preamble = String::from_utf8_lossy(&bytes[..offset])
+        .lines()
+        .map(|l| l.trim().to_string())
+        .filter(|l| !l.is_empty())
+        .collect();
+    // (A rate given with `--fs` replaces both, see `super::read`.)
+    if let Some((stated, i)) = preamble_sample_rate(&rec.preamble).filter(|_| opts.fs.is_none()) {
+        match (rec.fs, &rec.time_column) {
+            (Some(t), Some(col)) if (t - stated).abs() > 1e-3 * stated => {
+                return Err(Error::format(
+                    path,
+                    format!(
+                        "the time column `{col}` gives {} Hz, the preamble line `{}` {} Hz: \
+                         give the rate with --fs",
+                        crate::text::decimal(t),
+                        rec.preamble[i],
+                        crate::text::decimal(stated)
+                    ),
+                ))
+            }
+            (Some(_), _) => {}
+            (None, _) => rec.fs = Some(stated),
+        }
+    }
+    Ok(rec)
+}
+
+/// Fewest rows of numbers, with one field count, that make a table (below the preamble).
+const TABLE_ROWS: usize = 3;
+
+/// Where a table starts in a file whose first lines are not one: the first line from which
+/// [`TABLE_ROWS`] non-blank lines (or all that remain, at least 2) are numbers with one field
+/// count, under the delimiter sniffed from that line (or the one given); a header is the
+/// non-blank line just before it when it has that many fields and states no sample rate.
+/// Returns the byte offset of
+/// the table's first line (header or data) and the lines before it; `None` if no table
+/// starts anywhere, or if a line above it is all numbers (broken data, not a preamble).
+fn find_table(bytes: &[u8], opts: &ReadOptions) -> Option<(usize, u64)> {
+    // (byte offset, 0-based line number, trimmed content) of the non-blank lines.
+    let mut lines: Vec<(usize, u64, &[u8])> = Vec::new();
+    let mut at = 0usize;
+    for (i, l) in bytes.split(|&b| b == b'\n').enumerate() {
+        if !l.trim_ascii().is_empty() {
+            lines.push((at, i as u64, l.trim_ascii()));
+        }
+        at += l.len() + 1;
+    }
+    let cells = |l: &[u8], d: u8| -> Vec<Vec<u8>> {
+        if d == WHITESPACE {
+            l.split(|b| b.is_ascii_whitespace())
+                .filter(|c| !c.is_empty())
+                .map(<[u8]>::to_vec)
+                .collect()
+        } else {
+            l.split(|&b| b == d).map(<[u8]>::to_vec).collect()
+        }
+    };
+    for i in 0..lines.len() {
+        let d = opts
+            .delimiter
+            .unwrap_or_else(|| sniff_delimiter(lines[i].2));
+        let numbers = |l: &[u8]| -> Option<usize> {
+            let c = cells(l, d);
+            c.iter()
+                .all(|c| parse_cell(c, d != b',').is_some())
+                .then_some(c.len())
+        };
+        let Some(k) = numbers(lines[i].2) else {
+            continue;
+        };
+        let run = TABLE_ROWS.min(lines.len() - i);
+        if run < 2 || !lines[i..i + run].iter().all(|l| numbers(l.2) == Some(k)) {
+            continue;
+        }
+        // The line before is the header when it has as many fields and does not state a
+        // sample rate (`Abtastrate;25600` has two fields too).
+        let states_rate =
+            |l: &[u8]| preamble_sample_rate(&[String::from_utf8_lossy(l).into_owned()]).is_some();
+        let start = match i.checked_sub(1) {
+            Some(h) if cells(lines[h].2, d).len() == k && !states_rate(lines[h].2) => h,
+            _ => i,
+        };
+        // A row of numbers above the table is broken data, not a preamble (a ragged or
+        // garbled row must stay an error, not silently drop the rows before it).
+        let numeric = |l: &[u8]| {
+            let d = opts.delimiter.unwrap_or_else(|| sniff_delimiter(l));
+            cells(l, d)
+                .iter()
+                .all(|c| parse_cell(c, d != b',').is_some())
+        };
+        if lines[..start].iter().any(|l| numeric(l.2)) {
+            return None;
+        }
+        return Some((lines[start].0, lines[start].1));
+    }
+    None
+}
+
+/// A sample rate stated in a preamble line `key: value` (or `key = value`, `key,value`, …;
+/// a leading `#`, `%` or `//` is ignored): the key, case-insensitive and without a `(Hz)`
+/// or `[Hz]` suffix, is `fs`, `sample rate`, `sampling rate`, `sampling frequency`,
+/// `sample frequency` (blanks, `_` or `-` between the words, or none), or German
+/// `Abtastrate`, `Abtastfrequenz`; the value a number (a decimal comma is read too)
+/// with an optional unit `Hz`, `kHz`, `S/s` or `Sa/s`. Returns the rate in Hz and the index
+/// of its line, the first that states one.
+///
+/// ```
+/// use gearscope::io::preamble_sample_rate;
+/// let p = ["# DAQ export".to_string(), "Sampling Rate (Hz): 25600".into()];
+/// assert_eq!(preamble_sample_rate(&p), Some((25600.0, 1)));
+/// assert_eq!(preamble_sample_rate(&["fs = 51.2 kHz".into()]), Some((51200.0, 0)));
+/// assert_eq!(preamble_sample_rate(&["Samples: 4096".into()]), None);
+/// ```
+pub fn preamble_sample_rate(lines: &[String]) -> Option<(f64, usize)> {
+    lines.iter().enumerate().find_map(|(i, l)| {
+        let l = l
+            .trim_start_matches(['#', '%', '/', ' ', '\t'])
+            .to_lowercase();
+        let cut = l.find([':', '=', ',', ';', '\t'])?;
+        let key: String = l[..cut]
+            .trim()
+            .trim_end_matches("(hz)")
+            .trim_end_matches("[hz]")
+            .chars()
+            .filter(|c| c.is_ascii_alphanumeric())
+            .collect();
+        let keys = [
+            "fs",
+            "samplerate",
+            "samplingrate",
+            "samplingfrequency",
+            "samplefrequency",
+            "abtastrate",
+            "abtastfrequenz",
+        ];
+        if !keys.contains(&key.as_str()) {
+            return None;
+        }
+        let value = l[cut + 1..].trim();
+        // A decimal comma, unless it may be a thousands separator (`25,600`: not guessed).
+        let value = match value.split_once(',') {
+            Some((_, frac))
+                if frac.trim().len() == 3 && frac.trim().bytes().all(|b| b.is_ascii_digit()) =>
+            {
+                return None
+            }
+            _ => value.replacen(',', ".", 1),
+        };
+        let value = value.as_str();
+        let end = value
+            .find(|c: char| !(c.is_ascii_digit() || ".eE+-".contains(c)))
+            .unwrap_or(value.len());
+        let x: f64 = value[..end].parse().ok()?;
+        let scale = match value[end..].trim() {
+            "" | "hz" | "s/s" | "sa/s" => 1.0,
+            "khz" => 1e3,
+            _ => return None,
+        };
+        let fs = x * scale;
+        (fs.is_finite() && fs > 0.0).then_some((fs, i))
+    })
+}
+
+/// Parses a table (header optional, then rows) of `bytes`, after `skipped` preamble lines.
+fn parse_table(path: &Path, bytes: &[u8], opts: &ReadOptions, skipped: u64) -> Result<Recording> {
     let Some(first_line) = bytes
         .split(|&b| b == b'\n')
         .find(|l| !l.trim_ascii().is_empty())
@@ -123,7 +303,7 @@ pub(crate) fn parse_csv(path: &Path, bytes: &[u8], opts: &ReadOptions) -> Result
     let mut rows = 0usize;
     let capacity = bytes.len() / first_line.len().max(1) + 1;
 
-    for_each_row(path, bytes, delimiter, |line, n, fields| {
+    for_each_row(path, bytes, delimiter, skipped, |line, n, fields| {
         if names.is_empty() {
             // First row: header or data?
             let cells: Vec<&[u8]> = fields.collect();
@@ -263,12 +443,13 @@ pub(crate) fn parse_csv(path: &Path, bytes: &[u8], opts: &ReadOptions) -> Result
         fs,
         metadata: Vec::new(),
         time_column,
+        preamble: Vec::new(),
     })
 }
 
 /// Seconds per unit of a column whose header names time, `None` for any other name.
 ///
-/// Case-insensitive: `t` or `time`, alone or followed by a unit after a blank, `_`, `/`,
+/// Case-insensitive: `t`, `time` or `zeit` (German), alone or followed by a unit after a blank, `_`, `/`,
 /// `-` or in brackets: none, `s`, `sec`, `secs`, `second`, `seconds` → 1; `ms`, `msec` →
 /// 10⁻³; `us`, `µs`, `usec` → 10⁻⁶. So `time`, `Time (s)`, `t[s]`, `time_ms` and `T/us`
 /// are time; `temp`, `tach`, `t1` and `time_of_day` are not.
@@ -278,7 +459,7 @@ pub(crate) fn time_scale(name: &str) -> Option<f64> {
         .find([' ', '_', '/', '-', '(', '['])
         .unwrap_or(lower.len());
     let (base, rest) = lower.split_at(split);
-    if base != "t" && base != "time" {
+    if !matches!(base, "t" | "time" | "zeit") {
         return None;
     }
     let unit = rest.trim_matches(|c: char| {

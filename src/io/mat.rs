@@ -126,6 +126,7 @@ pub(crate) fn parse_mat(path: &Path, bytes: &[u8]) -> Result<Recording> {
         fs: None,
         metadata,
         time_column: None,
+        preamble: Vec::new(),
     })
 }
 

@@ -211,9 +211,25 @@ pub struct Recording {
     /// The CSV column the sample rate came from (given or detected by name), removed from
     /// [`Recording::channels`]; `None` otherwise.
     pub time_column: Option<String>,
+    /// The non-blank lines before a CSV's table (a DAQ export's preamble: title, channel
+    /// notes, `Sample rate: 25600`), trimmed; empty when the table starts the file.
+    pub preamble: Vec<String>,
 }
 
 impl Recording {
+    /// Where a CSV's sample rate came from, for notes: ``the time column `t` `` or ``the
+    /// preamble line `Sample rate: 25600` `` ([`super::preamble_sample_rate`]); `None` when
+    /// the file states none this way (a WAV header's rate, or none). A rate given in
+    /// [`ReadOptions::fs`] replaces it; the caller knows whether it gave one.
+    pub fn fs_source(&self) -> Option<String> {
+        if let Some(t) = &self.time_column {
+            return Some(format!("the time column `{t}`"));
+        }
+        self.fs?;
+        super::preamble_sample_rate(&self.preamble)
+            .map(|(_, i)| format!("the preamble line `{}`", self.preamble[i]))
+    }
+
     /// The channel `sel` picks.
     ///
     /// # Errors
@@ -227,7 +243,7 @@ impl Recording {
     /// let rec = Recording {
     ///     path: "x.csv".into(), format: FileFormat::Csv,
     ///     channels: vec![ch("a1"), ch("a2")], fs: Some(10.0), metadata: vec![],
-    ///     time_column: None,
+    ///     time_column: None, preamble: vec![],
     /// };
     /// assert_eq!(rec.channel(&"a2".parse().unwrap()).unwrap().name, "a2");
     /// let e = rec.channel(&ChannelSelector::Index(5)).unwrap_err().to_string();

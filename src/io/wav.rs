@@ -216,6 +216,7 @@ pub(crate) fn parse_wav(path: &Path, bytes: &[u8]) -> Result<Recording> {
         fs: Some(f64::from(rate)),
         metadata: Vec::new(),
         time_column: None,
+        preamble: Vec::new(),
     })
 }
 
