@@ -68,6 +68,14 @@
 //!
 //! So ≈ +7–10 % (the steady criterion pair: +8 %); the noisy pair, taken while the VM's
 //! speed swung by ±30 %, says more. The 0.5 s target holds only in a quiet sitting.
+//!
+//! **Eleventh session** (mesh-band check, baseline rate check, regular sidebands split off
+//! the crack features and the misalignment finding; old = ffec158, runs alternated, quiet
+//! sitting 08:26 UTC 2026-12-14): criterion 433 [427, 440], 424 [404, 444] ms old against
+//! 423 [405, 434], 444 [422, 462] ms new — no difference beyond the sitting's scatter. CLI
+//! on the 60 s record (`simulate -g xiao2020 --rpm 1500 --duration 60 --fs 51200 --snr 30
+//! --seed 1`, then `diagnose --tach-channel 1`): 0.50 / 0.49 s user, 333.6 / 333.7 MB peak
+//! RSS, old / new.
 
 use std::hint::black_box;
 
