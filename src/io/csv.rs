@@ -215,69 +215,103 @@ fn find_table(bytes: &[u8], opts: &ReadOptions) -> Option<(usize, u64)> {
     None
 }
 
-/// A sample rate stated in a preamble line `key: value` (or `key = value`, `key,value`, …;
-/// a leading `#`, `%` or `//` is ignored): the key, case-insensitive and without a `(Hz)`
-/// or `[Hz]` suffix, is `fs`, `sample rate`, `sampling rate`, `sampling frequency`,
-/// `sample frequency` (blanks, `_` or `-` between the words, or none), or German
-/// `Abtastrate`, `Abtastfrequenz`; the value a number (a decimal comma is read too)
-/// with an optional unit `Hz`, `kHz`, `S/s` or `Sa/s`. Returns the rate in Hz and the index
-/// of its line, the first that states one.
+/// A sample rate stated in a preamble line `key: value` (or `key = value`, `key,value`,
+/// `key<TAB>value`, …; a leading `#`, `%` or `//` is ignored), case-insensitive:
+/// * a **rate**: `fs`, `sample rate`, `sampling rate`, `sampling frequency`, `sample
+///   frequency`, German `Abtastrate`, `Abtastfrequenz` (blanks, `_` or `-` between the words,
+///   or none), in `Hz` (default), `kHz`, `S/s` or `Sa/s`;
+/// * an **interval**: `dt`, `delta t`, `Delta_X` (LabVIEW), `sample interval`, `sampling
+///   interval`, `time step`, in `s` (default), `ms` or `us`; the rate is its inverse.
+///
+/// The unit follows the number or the key, in brackets (`Sampling Rate (Hz): 25600`). The
+/// number may have a decimal comma, unless it reads as a thousands separator (`25,600` is no
+/// rate: not guessed). More numbers after it (one per channel, as LabVIEW writes) must all be
+/// the same. Returns the rate in Hz and the index of its line, the first that states one.
 ///
 /// ```
 /// use gearscope::io::preamble_sample_rate;
 /// let p = ["# DAQ export".to_string(), "Sampling Rate (Hz): 25600".into()];
 /// assert_eq!(preamble_sample_rate(&p), Some((25600.0, 1)));
 /// assert_eq!(preamble_sample_rate(&["fs = 51.2 kHz".into()]), Some((51200.0, 0)));
+/// assert_eq!(preamble_sample_rate(&["Delta_X\t2.5E-5\t2.5E-5".into()]), Some((40000.0, 0)));
+/// assert_eq!(preamble_sample_rate(&["dt [ms]: 0,05".into()]), Some((20000.0, 0)));
+/// assert_eq!(preamble_sample_rate(&["Sample rate: 25,600".into()]), None);
 /// assert_eq!(preamble_sample_rate(&["Samples: 4096".into()]), None);
 /// ```
 pub fn preamble_sample_rate(lines: &[String]) -> Option<(f64, usize)> {
-    lines.iter().enumerate().find_map(|(i, l)| {
-        let l = l
-            .trim_start_matches(['#', '%', '/', ' ', '\t'])
-            .to_lowercase();
-        let cut = l.find([':', '=', ',', ';', '\t'])?;
-        let key: String = l[..cut]
-            .trim()
-            .trim_end_matches("(hz)")
-            .trim_end_matches("[hz]")
-            .chars()
-            .filter(|c| c.is_ascii_alphanumeric())
-            .collect();
-        let keys = [
-            "fs",
-            "samplerate",
-            "samplingrate",
-            "samplingfrequency",
-            "samplefrequency",
-            "abtastrate",
-            "abtastfrequenz",
-        ];
-        if !keys.contains(&key.as_str()) {
-            return None;
+    lines
+        .iter()
+        .enumerate()
+        .find_map(|(i, l)| stated_rate(l).map(|fs| (fs, i)))
+}
+
+/// The rate one preamble line states ([`preamble_sample_rate`]).
+fn stated_rate(line: &str) -> Option<f64> {
+    let l = line
+        .trim_start_matches(['#', '%', '/', ' ', '\t'])
+        .to_lowercase();
+    let cut = l.find([':', '=', ',', ';', '\t'])?;
+    // The key, and a unit in brackets after it.
+    let raw = l[..cut].trim();
+    let (key, bracket) = match raw.find(['(', '[']) {
+        Some(o) => (
+            &raw[..o],
+            Some(raw[o + 1..].trim_end_matches([')', ']']).trim()),
+        ),
+        None => (raw, None),
+    };
+    let key: String = key.chars().filter(|c| c.is_ascii_alphanumeric()).collect();
+    const RATE: [&str; 7] = [
+        "fs",
+        "samplerate",
+        "samplingrate",
+        "samplingfrequency",
+        "samplefrequency",
+        "abtastrate",
+        "abtastfrequenz",
+    ];
+    const INTERVAL: [&str; 7] = [
+        "dt",
+        "deltat",
+        "deltax",
+        "sampleinterval",
+        "samplinginterval",
+        "timestep",
+        "abtastintervall",
+    ];
+    let rate = RATE.contains(&key.as_str());
+    if !rate && !INTERVAL.contains(&key.as_str()) {
+        return None;
+    }
+    let number = |t: &str| -> Option<f64> {
+        // A decimal comma, unless it may be a thousands separator.
+        match t.split_once(',') {
+            Some((_, frac)) if frac.len() == 3 && frac.bytes().all(|b| b.is_ascii_digit()) => None,
+            _ => t.replacen(',', ".", 1).parse().ok(),
         }
-        let value = l[cut + 1..].trim();
-        // A decimal comma, unless it may be a thousands separator (`25,600`: not guessed).
-        let value = match value.split_once(',') {
-            Some((_, frac))
-                if frac.trim().len() == 3 && frac.trim().bytes().all(|b| b.is_ascii_digit()) =>
-            {
-                return None
-            }
-            _ => value.replacen(',', ".", 1),
-        };
-        let value = value.as_str();
-        let end = value
-            .find(|c: char| !(c.is_ascii_digit() || ".eE+-".contains(c)))
-            .unwrap_or(value.len());
-        let x: f64 = value[..end].parse().ok()?;
-        let scale = match value[end..].trim() {
-            "" | "hz" | "s/s" | "sa/s" => 1.0,
-            "khz" => 1e3,
-            _ => return None,
-        };
-        let fs = x * scale;
-        (fs.is_finite() && fs > 0.0).then_some((fs, i))
-    })
+    };
+    let mut tokens = l[cut + 1..]
+        .split(|c: char| c.is_whitespace() || c == ';')
+        .filter(|t| !t.is_empty());
+    let x = number(tokens.next()?)?;
+    let mut unit = bracket.unwrap_or("");
+    for t in tokens {
+        match number(t) {
+            Some(y) if y == x => {}
+            Some(_) => return None,
+            None if t.bytes().any(|b| b.is_ascii_digit()) => return None,
+            None => unit = t,
+        }
+    }
+    let fs = match (rate, unit) {
+        (true, "" | "hz" | "s/s" | "sa/s") => x,
+        (true, "khz") => x * 1e3,
+        (false, "" | "s" | "sec") => 1.0 / x,
+        (false, "ms") => 1e3 / x,
+        (false, "us" | "µs") => 1e6 / x,
+        _ => return None,
+    };
+    (fs.is_finite() && fs > 0.0).then_some(fs)
 }
 
 /// Parses a table (header optional, then rows) of `bytes`, after `skipped` preamble lines.
