@@ -617,7 +617,8 @@ fn fails_with(content: &[u8], needles: &[&str]) {
     }
 }
 
-/// DAQ exports put a preamble before the table: title, comments, `key: value` lines. The
+/// DAQ exports put a preamble before the table: title, comments, `key: value` lines (and
+/// LabVIEW's `.lvm` two header blocks). The
 /// table (header and rows) is found below it; a sample rate stated there is the record's
 /// (the values here are those written); the preamble is kept; a bad cell further down is
 /// reported at its line in the file; a time column that disagrees with the stated rate is
@@ -663,6 +664,23 @@ a1,a2
     fails_with(
         b"fs: 1000\ntime,a\n0,1\n0.002,2\n0.004,3\n",
         &["500 Hz", "`fs: 1000` 1000 Hz"],
+    );
+    // LabVIEW `.lvm` (abridged): two header blocks, `Delta_X` per channel, an `X_Value`
+    // time column and a `Comment` column the rows leave out.
+    let lvm =
+        "LabVIEW Measurement\t\nWriter_Version\t2\nSeparator\tTab\n***End_of_Header***\t\n\t\n\
+               Channels\t2\t\nSamples\t3\t3\t\nX0\t0.0E+0\t0.0E+0\t\n\
+               Delta_X\t2.500000E-5\t2.500000E-5\t\n***End_of_Header***\t\t\t\n\
+               X_Value\tUntitled\tUntitled 1\tComment\n0.000000\t0.123\t0.456\n\
+               2.500000E-5\t0.124\t0.457\n5.000000E-5\t0.125\t0.458\n";
+    let rec = read_str("t.lvm", lvm.as_bytes(), &d).unwrap();
+    assert_eq!(rec.channel_names(), ["Untitled", "Untitled 1"]);
+    assert_eq!(rec.channels[1].samples, [0.456, 0.457, 0.458]);
+    assert_eq!(rec.time_column.as_deref(), Some("X_Value"));
+    assert!(
+        (rec.fs().unwrap() - 40_000.0).abs() < 1e-6,
+        "{:?}",
+        rec.fs()
     );
     // A file that starts with its table has no preamble; a broken row near the top stays
     // an error (it is not a preamble above the rows after it).

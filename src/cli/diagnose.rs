@@ -10,7 +10,7 @@ use gearscope::diagnose::{
     Diagnosis, Reference, Setup, Speed,
 };
 use gearscope::gearbox::{load, Gearbox};
-use gearscope::io::ChannelSelector;
+use gearscope::io::{ChannelSelector, FileFormat};
 use gearscope::spectral::Planner;
 use gearscope::{Error, Signal};
 use serde::Serialize;
@@ -68,12 +68,7 @@ fn expand(files: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
             let mut v: Vec<PathBuf> = std::fs::read_dir(f)
                 .with_context(|| format!("reading directory {}", f.display()))?
                 .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| {
-                    matches!(
-                        p.extension().and_then(|e| e.to_str()),
-                        Some("wav" | "csv" | "tsv" | "txt" | "mat")
-                    )
-                })
+                .filter(|p| FileFormat::from_path(p).is_some())
                 .collect();
             v.sort();
             out.extend(v);

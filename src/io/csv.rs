@@ -144,6 +144,11 @@ pub(crate) fn parse_csv(path: &Path, bytes: &[u8], opts: &ReadOptions) -> Result
     Ok(rec)
 }
 
+/// Whether a header cell is LabVIEW's trailing `Comment` column, which data rows leave out.
+fn is_comment(name: &str) -> bool {
+    name.trim().eq_ignore_ascii_case("comment")
+}
+
 /// Fewest rows of numbers, with one field count, that make a table (below the preamble).
 const TABLE_ROWS: usize = 3;
 
@@ -195,8 +200,14 @@ fn find_table(bytes: &[u8], opts: &ReadOptions) -> Option<(usize, u64)> {
         // sample rate (`Abtastrate;25600` has two fields too).
         let states_rate =
             |l: &[u8]| preamble_sample_rate(&[String::from_utf8_lossy(l).into_owned()]).is_some();
+        let header = |h: usize| {
+            let c = cells(lines[h].2, d);
+            let names_k =
+                c.len() == k || (c.len() == k + 1 && is_comment(&String::from_utf8_lossy(&c[k])));
+            names_k && !states_rate(lines[h].2)
+        };
         let start = match i.checked_sub(1) {
-            Some(h) if cells(lines[h].2, d).len() == k && !states_rate(lines[h].2) => h,
+            Some(h) if header(h) => h,
             _ => i,
         };
         // A row of numbers above the table is broken data, not a preamble (a ragged or
@@ -375,6 +386,11 @@ fn parse_table(path: &Path, bytes: &[u8], opts: &ReadOptions, skipped: u64) -> R
                 rows += 1;
             });
         }
+        // LabVIEW's `.lvm` names a last `Comment` column that its data rows leave out.
+        if rows == 0 && header_line.is_some() && n + 1 == names.len() && is_comment(&names[n]) {
+            names.pop();
+            columns.pop();
+        }
         if n != names.len() {
             let first = header_line.unwrap_or(first_data_line);
             return Err(Error::format(
@@ -483,16 +499,20 @@ fn parse_table(path: &Path, bytes: &[u8], opts: &ReadOptions, skipped: u64) -> R
 
 /// Seconds per unit of a column whose header names time, `None` for any other name.
 ///
-/// Case-insensitive: `t`, `time` or `zeit` (German), alone or followed by a unit after a blank, `_`, `/`,
-/// `-` or in brackets: none, `s`, `sec`, `secs`, `second`, `seconds` → 1; `ms`, `msec` →
-/// 10⁻³; `us`, `µs`, `usec` → 10⁻⁶. So `time`, `Time (s)`, `t[s]`, `time_ms` and `T/us`
-/// are time; `temp`, `tach`, `t1` and `time_of_day` are not.
+/// Case-insensitive: `t`, `time` or `zeit` (German), alone or followed by a unit after a
+/// blank, `_`, `/`, `-` or in brackets: none, `s`, `sec`, `secs`, `second`, `seconds` → 1;
+/// `ms`, `msec` → 10⁻³; `us`, `µs`, `usec` → 10⁻⁶; and LabVIEW's `X_Value` (seconds). So
+/// `time`, `Time (s)`, `t[s]`, `time_ms` and `T/us` are time; `temp`, `tach`, `t1` and
+/// `time_of_day` are not.
 pub(crate) fn time_scale(name: &str) -> Option<f64> {
     let lower = name.trim().to_lowercase();
     let split = lower
         .find([' ', '_', '/', '-', '(', '['])
         .unwrap_or(lower.len());
     let (base, rest) = lower.split_at(split);
+    if lower == "x_value" {
+        return Some(1.0); // LabVIEW `.lvm`: the X column, time in seconds by default
+    }
     if !matches!(base, "t" | "time" | "zeit") {
         return None;
     }

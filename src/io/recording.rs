@@ -28,7 +28,8 @@ pub struct Channel {
 pub enum FileFormat {
     /// RIFF/WAVE: integer PCM 8/16/24/32-bit, IEEE float 32/64-bit, incl. `WAVE_FORMAT_EXTENSIBLE`.
     Wav,
-    /// Delimited text: comma-, tab-, semicolon- or whitespace-separated numbers.
+    /// Delimited text: comma-, tab-, semicolon- or whitespace-separated numbers (`.csv`,
+    /// `.tsv`, `.txt`, and LabVIEW `.lvm`, whose header is a preamble above the table).
     Csv,
     /// MATLAB level-5 MAT-file (v5/v6/v7, not the HDF5-based v7.3).
     Mat,
@@ -48,7 +49,7 @@ impl FileFormat {
         let ext = path.extension()?.to_str()?.to_ascii_lowercase();
         match ext.as_str() {
             "wav" | "wave" => Some(FileFormat::Wav),
-            "csv" | "tsv" | "txt" => Some(FileFormat::Csv),
+            "csv" | "tsv" | "txt" | "lvm" => Some(FileFormat::Csv),
             "mat" => Some(FileFormat::Mat),
             _ => None,
         }
@@ -68,11 +69,11 @@ impl fmt::Display for FileFormat {
 impl FromStr for FileFormat {
     type Err = Error;
 
-    /// Parses `wav`, `csv` (also `tsv`, `txt`) or `mat`, case-insensitive.
+    /// Parses `wav`, `csv` (also `tsv`, `txt`, `lvm`) or `mat`, case-insensitive.
     fn from_str(s: &str) -> Result<Self> {
         match s.to_ascii_lowercase().as_str() {
             "wav" | "wave" => Ok(FileFormat::Wav),
-            "csv" | "tsv" | "txt" => Ok(FileFormat::Csv),
+            "csv" | "tsv" | "txt" | "lvm" => Ok(FileFormat::Csv),
             "mat" => Ok(FileFormat::Mat),
             _ => Err(Error::Unknown {
                 kind: "file format".into(),
@@ -347,14 +348,13 @@ pub fn read(path: &Path, opts: &ReadOptions) -> Result<Recording> {
     if let Some(fs) = opts.fs {
         check_fs(fs)?;
     }
-    let format =
-        match opts.format.or_else(|| FileFormat::from_path(path)) {
-            Some(f) => f,
-            None => return Err(Error::format(
-                path,
-                "unknown file type; expected .wav, .csv, .tsv, .txt or .mat (or give the format)",
-            )),
-        };
+    let format = match opts.format.or_else(|| FileFormat::from_path(path)) {
+        Some(f) => f,
+        None => return Err(Error::format(
+            path,
+            "unknown file type; expected .wav, .csv, .tsv, .txt, .lvm or .mat (or give the format)",
+        )),
+    };
     if opts.time_column.is_some() && format != FileFormat::Csv {
         return Err(Error::invalid(
             "time column",
