@@ -412,18 +412,19 @@ fn stage_mesh_orders(members: &[GearMember]) -> Vec<f64> {
 
 /// `reference` without the [`MESH_NORMALISED`] features of the members of each stage whose
 /// mesh has fewer than [`MIN_MESH_HARMONICS`] harmonics below fs/2 at the record's fastest
-/// speed, with a note per such stage. For the simulator calibration only: its records all
-/// hold more; a machine baseline recorded at the same rate holds as many as the record.
+/// speed (`None` when no stage is short), with a note per such stage. For the simulator
+/// calibration only: its records all hold more; a machine baseline recorded at the same
+/// rate holds as many as the record.
 fn calibration_for_band(
     signal: &Signal,
     setup: &Setup,
-    reference: Reference,
-) -> (Reference, Vec<String>) {
+    reference: &Reference,
+) -> (Option<Reference>, Vec<String>) {
     let max_hz = fastest_input_hz(signal, &setup.angle);
     let stages = stage_mesh_orders(&setup.members);
     // Blind mode without a sample rate works at fs = 1 (cycles per sample).
     let fs_known = !(setup.blind_teeth.is_some() && signal.fs() == 1.0);
-    let mut r = reference;
+    let mut r: Option<Reference> = None;
     let mut notes = Vec::new();
     for (k, h) in mesh_harmonics(signal.fs(), max_hz, &stages)
         .into_iter()
@@ -433,7 +434,8 @@ fn calibration_for_band(
             continue;
         }
         for m in setup.members.iter().filter(|m| m.stage == k) {
-            r = r.without_for(&m.label(stages.len()), &MESH_NORMALISED);
+            let base = r.as_ref().unwrap_or(reference);
+            r = Some(base.without_for(&m.label(stages.len()), &MESH_NORMALISED));
         }
         notes.push(mesh_band_note(k, h, stages[k] * max_hz, fs_known));
     }
@@ -462,11 +464,11 @@ pub(super) fn gear_diagnosis(
     // Against the calibration (no segments: no machine baseline), a stage with fewer mesh
     // harmonics in the band than the calibration's records has its mesh-normalised features
     // left unjudged (quality::MIN_MESH_HARMONICS).
-    let (reference, band_notes) = match segment_samples {
-        None => calibration_for_band(signal, setup, reference.clone()),
-        Some(_) => (reference.clone(), Vec::new()),
+    let (narrowed, band_notes) = match segment_samples {
+        None => calibration_for_band(signal, setup, reference),
+        Some(_) => (None, Vec::new()),
     };
-    let reference = &reference;
+    let reference = narrowed.as_ref().unwrap_or(reference);
     let mut d = if setup.blind_teeth.is_some() && segment_samples.is_none() {
         // Blind mode against the simulator calibration: the line families of a found
         // shaft (its harmonics, its sidebands) exist on every real machine and the mesh
