@@ -478,6 +478,38 @@ fn a_bad_file_is_reported_and_the_rest_go_on() {
     assert!(err.contains("1 of 2"), "{err}");
 }
 
+/// A directory of recordings often holds notes too. A `README.txt` of prose beside the
+/// healthy fixture (and its sidecar) is skipped when the directory is expanded, with a line
+/// on stderr: the batch is the one recording, healthy, exit 0. Named as a file, the same
+/// README is an error (exit 2), as any file that is not a recording.
+#[test]
+fn a_readme_in_a_directory_is_skipped_not_failed() {
+    let dir = std::env::temp_dir().join(format!("gearscope-readme-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for f in ["xiao2020_healthy.wav", "xiao2020_healthy.json"] {
+        std::fs::copy(util::fixture(&format!("diagnose/{f}")), dir.join(f)).unwrap();
+    }
+    let readme = dir.join("README.txt");
+    std::fs::write(
+        &readme,
+        "Rig 2, healthy run at 1500 r/min.\nLoads are in the log.\n",
+    )
+    .unwrap();
+    let o = diagnose_json(&[&dir], &[]);
+    let named = diagnose_json(&[&readme], &[]);
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = json(&o);
+    assert_eq!(v.as_array().unwrap().len(), 1, "{v}");
+    assert_eq!(v[0]["label"], "healthy", "{v}");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("skipped") && err.contains("README.txt"),
+        "{err}"
+    );
+    assert_eq!(named.status.code(), Some(2));
+}
+
 /// `gearscope diagnose FILES EXTRA… --format json`.
 fn diagnose_json(files: &[&std::path::Path], extra: &[&str]) -> Output {
     let mut args: Vec<&str> = vec!["diagnose"];

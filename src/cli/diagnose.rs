@@ -10,7 +10,7 @@ use gearscope::diagnose::{
     Diagnosis, Reference, Setup, Speed,
 };
 use gearscope::gearbox::{load, Gearbox};
-use gearscope::io::{ChannelSelector, FileFormat};
+use gearscope::io::{has_number_rows, ChannelSelector, FileFormat};
 use gearscope::spectral::Planner;
 use gearscope::{Error, Signal};
 use serde::Serialize;
@@ -61,6 +61,9 @@ struct FileReport {
     error: Option<String>,
 }
 
+/// The recordings among `files`: each file as given, and a directory's files of a known
+/// format, except `.txt` files without rows of numbers (notes such as a `README.txt`; each
+/// skip is said on stderr).
 fn expand(files: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
     let mut out = Vec::new();
     for f in files {
@@ -68,7 +71,7 @@ fn expand(files: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
             let mut v: Vec<PathBuf> = std::fs::read_dir(f)
                 .with_context(|| format!("reading directory {}", f.display()))?
                 .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| FileFormat::from_path(p).is_some())
+                .filter(|p| FileFormat::from_path(p).is_some() && !is_note(p))
                 .collect();
             v.sort();
             out.extend(v);
@@ -77,6 +80,29 @@ fn expand(files: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
         }
     }
     Ok(out)
+}
+
+/// A `.txt` file whose first MiB holds no rows of numbers ([`has_number_rows`]), said on
+/// stderr; an unreadable one is not a note (reading it reports the error).
+fn is_note(p: &Path) -> bool {
+    use std::io::Read;
+    let txt = p
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("txt"));
+    if !txt {
+        return false;
+    }
+    let mut head = Vec::new();
+    let read = std::fs::File::open(p).and_then(|f| f.take(1 << 20).read_to_end(&mut head));
+    let note = read.is_ok() && !head.is_empty() && !has_number_rows(&head);
+    if note {
+        eprintln!(
+            "gearscope: skipped {}: no rows of numbers (not a recording)",
+            p.display()
+        );
+    }
+    note
 }
 
 struct Ctx<'a> {

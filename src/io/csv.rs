@@ -149,6 +149,35 @@ fn is_comment(name: &str) -> bool {
     name.trim().eq_ignore_ascii_case("comment")
 }
 
+/// Whether `text` holds at least [`TABLE_ROWS`] lines that are all numbers (each under the
+/// delimiter sniffed from it): every delimited-text recording does, prose (a `README.txt`
+/// beside the recordings) does not. For skipping such files when a directory is expanded.
+///
+/// ```
+/// use gearscope::io::has_number_rows;
+/// assert!(has_number_rows(b"a,b\n1,2\n3,4\n5,6\n"));
+/// assert!(!has_number_rows(b"Recordings of rig 2, 2026.\nSee the log for loads.\n"));
+/// ```
+pub fn has_number_rows(text: &[u8]) -> bool {
+    text.split(|&b| b == b'\n')
+        .map(<[u8]>::trim_ascii)
+        .filter(|l| !l.is_empty())
+        .filter(|l| {
+            let d = sniff_delimiter(l);
+            let mut cells: Box<dyn Iterator<Item = &[u8]>> = if d == WHITESPACE {
+                Box::new(
+                    l.split(|b| b.is_ascii_whitespace())
+                        .filter(|c| !c.is_empty()),
+                )
+            } else {
+                Box::new(l.split(move |&b| b == d))
+            };
+            cells.all(|c| parse_cell(c, d != b',').is_some())
+        })
+        .nth(TABLE_ROWS - 1)
+        .is_some()
+}
+
 /// Fewest rows of numbers, with one field count, that make a table (below the preamble).
 const TABLE_ROWS: usize = 3;
 

@@ -32,7 +32,7 @@ mod recording;
 mod wav;
 
 pub use atomic::write_atomic;
-pub use csv::{preamble_sample_rate, write_csv};
+pub use csv::{has_number_rows, preamble_sample_rate, write_csv};
 pub use recording::{
     read, Channel, ChannelSelector, FileFormat, HeaderMode, ReadOptions, Recording,
 };
