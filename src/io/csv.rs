@@ -38,6 +38,31 @@ fn sniff_delimiter(line: &[u8]) -> u8 {
     }
 }
 
+/// The cells of one line under delimiter `d` (runs of blanks for [`WHITESPACE`]).
+fn split_cells(line: &[u8], d: u8) -> impl Iterator<Item = &[u8]> {
+    let blank = d == WHITESPACE;
+    line.split(move |&b| {
+        if blank {
+            b.is_ascii_whitespace()
+        } else {
+            b == d
+        }
+    })
+    .filter(move |c| !(blank && c.is_empty()))
+}
+
+/// The field count of `line` when every cell is a number under delimiter `d` (sniffed from
+/// the line when `None`); `None` otherwise.
+fn number_row(line: &[u8], d: Option<u8>) -> Option<usize> {
+    let d = d.unwrap_or_else(|| sniff_delimiter(line));
+    let mut k = 0;
+    for c in split_cells(line, d) {
+        parse_cell(c, d != b',')?;
+        k += 1;
+    }
+    Some(k)
+}
+
 /// Parses a trimmed cell as `f64`; `None` if it is not a number.
 /// With `decimal_comma` (the delimiter is not a comma), a cell with one comma and no point
 /// reads the comma as the decimal separator (`1,25` = 1.25, as spreadsheets and DAQ exports
@@ -69,10 +94,7 @@ fn for_each_row(
 ) -> Result<()> {
     if delimiter == WHITESPACE {
         for (i, line) in bytes.split(|&b| b == b'\n').enumerate() {
-            let fields = || {
-                line.split(|b| b.is_ascii_whitespace())
-                    .filter(|c| !c.is_empty())
-            };
+            let fields = || split_cells(line, WHITESPACE);
             let n = fields().count();
             if n > 0 {
                 f(skipped + i as u64 + 1, n, &mut fields())?;
@@ -161,19 +183,7 @@ fn is_comment(name: &str) -> bool {
 pub fn has_number_rows(text: &[u8]) -> bool {
     text.split(|&b| b == b'\n')
         .map(<[u8]>::trim_ascii)
-        .filter(|l| !l.is_empty())
-        .filter(|l| {
-            let d = sniff_delimiter(l);
-            let mut cells: Box<dyn Iterator<Item = &[u8]>> = if d == WHITESPACE {
-                Box::new(
-                    l.split(|b| b.is_ascii_whitespace())
-                        .filter(|c| !c.is_empty()),
-                )
-            } else {
-                Box::new(l.split(move |&b| b == d))
-            };
-            cells.all(|c| parse_cell(c, d != b',').is_some())
-        })
+        .filter(|l| !l.is_empty() && number_row(l, None).is_some())
         .nth(TABLE_ROWS - 1)
         .is_some()
 }
@@ -198,26 +208,11 @@ fn find_table(bytes: &[u8], opts: &ReadOptions) -> Option<(usize, u64)> {
         }
         at += l.len() + 1;
     }
-    let cells = |l: &[u8], d: u8| -> Vec<Vec<u8>> {
-        if d == WHITESPACE {
-            l.split(|b| b.is_ascii_whitespace())
-                .filter(|c| !c.is_empty())
-                .map(<[u8]>::to_vec)
-                .collect()
-        } else {
-            l.split(|&b| b == d).map(<[u8]>::to_vec).collect()
-        }
-    };
     for i in 0..lines.len() {
         let d = opts
             .delimiter
             .unwrap_or_else(|| sniff_delimiter(lines[i].2));
-        let numbers = |l: &[u8]| -> Option<usize> {
-            let c = cells(l, d);
-            c.iter()
-                .all(|c| parse_cell(c, d != b',').is_some())
-                .then_some(c.len())
-        };
+        let numbers = |l: &[u8]| number_row(l, Some(d));
         let Some(k) = numbers(lines[i].2) else {
             continue;
         };
@@ -227,13 +222,15 @@ fn find_table(bytes: &[u8], opts: &ReadOptions) -> Option<(usize, u64)> {
         }
         // The line before is the header when it has as many fields and does not state a
         // sample rate (`Abtastrate;25600` has two fields too).
-        let states_rate =
-            |l: &[u8]| preamble_sample_rate(&[String::from_utf8_lossy(l).into_owned()]).is_some();
         let header = |h: usize| {
-            let c = cells(lines[h].2, d);
-            let names_k =
-                c.len() == k || (c.len() == k + 1 && is_comment(&String::from_utf8_lossy(&c[k])));
-            names_k && !states_rate(lines[h].2)
+            let l = lines[h].2;
+            let n = split_cells(l, d).count();
+            let names_k = n == k
+                || (n == k + 1
+                    && split_cells(l, d)
+                        .nth(k)
+                        .is_some_and(|c| is_comment(&String::from_utf8_lossy(c))));
+            names_k && stated_rate(&String::from_utf8_lossy(l)).is_none()
         };
         let start = match i.checked_sub(1) {
             Some(h) if header(h) => h,
@@ -241,13 +238,10 @@ fn find_table(bytes: &[u8], opts: &ReadOptions) -> Option<(usize, u64)> {
         };
         // A row of numbers above the table is broken data, not a preamble (a ragged or
         // garbled row must stay an error, not silently drop the rows before it).
-        let numeric = |l: &[u8]| {
-            let d = opts.delimiter.unwrap_or_else(|| sniff_delimiter(l));
-            cells(l, d)
-                .iter()
-                .all(|c| parse_cell(c, d != b',').is_some())
-        };
-        if lines[..start].iter().any(|l| numeric(l.2)) {
+        if lines[..start]
+            .iter()
+            .any(|l| number_row(l.2, opts.delimiter).is_some())
+        {
             return None;
         }
         return Some((lines[start].0, lines[start].1));
