@@ -810,6 +810,80 @@ fn a_misaligned_sun_is_a_finding_not_a_crack() {
     assert!(t["findings"].as_array().unwrap().is_empty(), "{t}");
 }
 
+/// Noise-free simulations (`simulate` without `--snr`, as a CI pipeline may run it) are
+/// cleaner than every calibration record: the healthy ones must be healthy, the cracked one
+/// cracked. Before the dither rule (`diagnose::dither_to`) the healthy xiao2020 and dds
+/// records were cracked (sun sideband lines 80–94 dB above a float32 floor); the library
+/// call without the calibration's `snr_db_max` shows the rule is what labels them.
+#[test]
+fn noise_free_simulations_are_judged_at_the_calibrations_top_snr() {
+    use gearscope::diagnose::{calibration, diagnose_with, setup, Speed};
+    let dir = std::env::temp_dir().join(format!("gearscope-noisefree-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cases = [
+        ("xiao2020", "1500", "10", None, "healthy"),
+        ("dds", "2000", "6", None, "healthy"),
+        (
+            "xiao2020",
+            "1500",
+            "30",
+            Some("crack:member=sun,depth=2.0mm,angle=60deg"),
+            "cracked",
+        ),
+    ];
+    let mut files = Vec::new();
+    for (i, (g, rpm, torque, fault, _)) in cases.iter().enumerate() {
+        let out = dir.join(format!("case{i}.wav"));
+        let mut args = vec![
+            "simulate",
+            "-g",
+            g,
+            "--rpm",
+            rpm,
+            "--torque",
+            torque,
+            "--duration",
+            "3",
+            "--fs",
+            "20480",
+            "--seed",
+            "22",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend(fault.iter().flat_map(|f| ["--fault", f]));
+        let o = gearscope(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        files.push(out);
+    }
+    let refs: Vec<&std::path::Path> = files.iter().map(|f| f.as_path()).collect();
+    let o = diagnose_json(&refs, &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = json(&o);
+    for (d, c) in v.as_array().unwrap().iter().zip(&cases) {
+        assert_eq!(d["label"], c.4, "{d}");
+        let notes = d["notes"].to_string();
+        assert!(
+            notes.contains("SNR: the record's is") && notes.contains("40 dB"),
+            "{d}"
+        );
+    }
+    // The healthy xiao2020 record without the rule.
+    let rec = gearscope::io::read(&files[0], &Default::default()).unwrap();
+    let sig = rec
+        .signal(&gearscope::io::ChannelSelector::Index(0))
+        .unwrap();
+    let g = gearscope::gearbox::preset("xiao2020").unwrap();
+    let mut p = Planner::new();
+    let st = setup(&mut p, &sig, Some(&g), Some(&Speed::Rpm(1500.0)), None).unwrap();
+    let mut cal = calibration().unwrap();
+    assert_eq!(cal.snr_db_max, Some(40.0));
+    cal.snr_db_max = None;
+    let raw = diagnose_with(&mut p, &sig, &st, &cal, None).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_ne!(raw.label, "healthy", "{raw:?}");
+}
+
 /// [`MIN_MESH_HARMONICS`] stands for the calibration's coverage: every one of its cases
 /// (`calibrate --cases 60 --seed 2026 --snr=-5:40`, as `tools/gen_calibration.sh`; case i is
 /// draw 3i) holds more mesh harmonics of each stage below fs/2 than the bound, computed from

@@ -74,7 +74,7 @@ pub fn calibrate(cases: usize, seed: u64, snr_db: (f64, f64)) -> Result<Referenc
         debug_assert_eq!(truth.label, "healthy");
         feats.push(simulate_features(&mut planner, &cfg)?.1);
     }
-    Ok(Reference::pooled(
+    let mut r = Reference::pooled(
         format!(
             "calibration v1: {cases} simulated healthy cases, seed {seed}, SNR {}…{} dB, gearscope {}",
             snr_db.0,
@@ -82,5 +82,7 @@ pub fn calibrate(cases: usize, seed: u64, snr_db: (f64, f64)) -> Result<Referenc
             env!("CARGO_PKG_VERSION")
         ),
         &feats,
-    ))
+    );
+    r.snr_db_max = Some(snr_db.1);
+    Ok(r)
 }

@@ -24,6 +24,10 @@
 //!    and the feature-wise median compared. Without a baseline, the simulator
 //!    [`calibration`] (healthy cases across geometries, speeds, loads and SNR), with statistics
 //!    per member role (sun, planet, ring, pinion, gear; see [`Reference::pooled`]).
+//!    Against the calibration, a record whose estimated SNR exceeds the calibration's
+//!    highest ([`Reference::snr_db_max`], 40 dB) is judged with white noise added down to
+//!    it ([`dither_to`]): a healthy machine's small deterministic lines are evidence only at
+//!    an SNR the calibration has seen.
 //! 4. **Decision** ([`decide`]): one-sided prediction-interval p-values against the
 //!    reference, Bonferroni within the local-fault and the wear groups, family-wise level
 //!    [`ALPHA`] = 0.01.
@@ -98,6 +102,7 @@
 //! | `decide.rs` | [`decide`], [`Diagnosis`], [`Evidence`], [`Finding`] |
 //! | `bearing.rs` | [`bearing_findings`] |
 //! | `pipeline.rs` | [`setup`], [`diagnose_with`], [`baseline_reference`], segments |
+//! | `dither.rs` | [`estimate_snr`], [`dither_to`]: a record cleaner than the calibration's records is judged at their highest SNR |
 //! | `quality.rs` | [`require_vibration`], [`clipping`], [`band_note`], [`MIN_MESH_HARMONICS`]: checks of the record itself |
 //! | `sidecar.rs` | [`self_description`]: gearbox and speed from a file's own metadata |
 //! | `calibration.rs` | [`calibration`], [`calibrate`] (`calibration_v1.json`) |
@@ -113,6 +118,7 @@ mod blind;
 mod calibration;
 mod cases;
 mod decide;
+mod dither;
 mod fault_lattice;
 mod features;
 mod members;
@@ -137,6 +143,7 @@ pub use cases::{draw_case, CaseTruth, GeometryPool};
 pub use decide::{
     decide, Diagnosis, Evidence, Finding, ALPHA, DOMINANCE, MISALIGNMENT, NOT_JUDGED,
 };
+pub use dither::{dither_to, estimate_snr, SnrEstimate, DITHER_SEED};
 pub use fault_lattice::{fault_lattice, FaultLattice, Lattice, REGULAR_ORDER};
 pub use features::{
     compute_features, compute_features_with, features_of_angle_signal,

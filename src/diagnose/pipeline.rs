@@ -5,6 +5,7 @@
 use super::bearing::bearing_findings;
 use super::blind::{discover, mesh_line};
 use super::decide::{decide, Diagnosis};
+use super::dither::dither_to;
 use super::features::{
     compute_features_with, fastest_input_hz, Features, MemberFeatures, StageFeatures,
 };
@@ -359,6 +360,14 @@ pub fn diagnose_with(
             ),
         ));
     }
+    // Against the calibration, a record cleaner than its cleanest records is brought down to
+    // their SNR (`dither`); a machine baseline shares the record's noise.
+    let dithered = match reference.snr_db_max {
+        Some(top) => dither_to(planner, signal, top)?,
+        None => None,
+    };
+    let dither_note = dithered.as_ref().map(|(_, n)| n.clone());
+    let (original, signal) = (signal, dithered.as_ref().map_or(signal, |(s, _)| s));
     let mut d = if setup.members.is_empty() {
         Diagnosis {
             label: "healthy".into(),
@@ -374,7 +383,8 @@ pub fn diagnose_with(
         gear_diagnosis(planner, signal, setup, reference, segment_samples)?
     };
     let mut notes = setup.notes.clone();
-    notes.extend(clipping(signal.samples()).map(|c| clipping_note(&c)));
+    notes.extend(dither_note);
+    notes.extend(clipping(original.samples()).map(|c| clipping_note(&c)));
     if setup.blind_teeth.is_none() && !setup.members.is_empty() {
         let max_hz = fastest_input_hz(signal, &setup.angle);
         notes.extend(band_note(

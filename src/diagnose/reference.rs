@@ -248,6 +248,10 @@ pub struct Reference {
     /// against a baseline only at the same rate ([`super::diagnose_with`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sample_rate: Option<f64>,
+    /// Highest SNR of the simulated records behind the calibration, dB (`None` for a machine
+    /// baseline): a cleaner record is judged with dither down to it ([`super::dither_to`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub snr_db_max: Option<f64>,
 }
 
 impl Reference {
@@ -286,6 +290,7 @@ impl Reference {
                 .chain(features.iter().map(|f| f.to_string()))
                 .collect(),
             sample_rate: self.sample_rate,
+            snr_db_max: self.snr_db_max,
         }
     }
 
