@@ -4,7 +4,7 @@ use serde::Serialize;
 
 use super::features::Features;
 use super::reference::{
-    member_points_to, member_value, min_sd, stage_value, Reference, MEMBER_FEATURES,
+    member_points_to, member_value, stage_value, Reference, MEMBER_FEATURES,
     MEMBER_FINDING_FEATURES, MEMBER_WEAR_FEATURES, SELF_REFERENCED, STAGE_FEATURES,
 };
 
@@ -231,7 +231,7 @@ fn judge(
     m: f64,
     to: &str,
 ) -> Option<Evidence> {
-    let s = reference.get(owner, name)?.floored(min_sd(name));
+    let s = reference.get(owner, name)?.floored_for(name);
     let z = normal_quantile_upper(ALPHA / m);
     let thr =
         s.mean + z * s.sd.max(super::reference::MIN_SD) * (1.0 + 1.0 / s.n.max(1) as f64).sqrt();

@@ -58,9 +58,9 @@ impl SnrEstimate {
 
 /// Longest excerpt the estimate uses, samples (2¹⁸, ≈ 5 s at 51.2 kHz: the noise of a record
 /// is stationary, and 2¹⁸ samples hold 127 segments of 4096).
-pub const MAX_SAMPLES: usize = 1 << 18;
+pub const SNR_MAX_SAMPLES: usize = 1 << 18;
 
-/// Estimates the SNR of `x` (sampled at `fs`, Hz; its first [`MAX_SAMPLES`]) from the median
+/// Estimates the SNR of `x` (sampled at `fs`, Hz; its first [`SNR_MAX_SAMPLES`]) from the median
 /// of its Welch PSD (module docs).
 ///
 /// # Errors
@@ -95,7 +95,7 @@ pub fn estimate_snr(planner: &mut Planner, x: &[f64], fs: f64) -> Result<SnrEsti
             ),
         ));
     }
-    let x = &x[..x.len().min(MAX_SAMPLES)];
+    let x = &x[..x.len().min(SNR_MAX_SAMPLES)];
     let nperseg = prev_power_of_two((x.len() / 8).min(4096));
     let psd = welch_with(planner, x, fs, &WelchParams::new(nperseg))?;
     let mut inner: Vec<f64> = psd.values[1..psd.values.len() - 1].to_vec();

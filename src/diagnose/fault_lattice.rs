@@ -37,11 +37,25 @@
 //!    the mesh line, steady after a 1.5 s warm-up) whose offset from the lattice is
 //!    arbitrary; on a lattice 3–5 bins apart, one in two such lines falls inside some
 //!    candidate's 3 bins, but rarely within its refined precision.
-//! 4. Two combinations over the K candidates, Bonferroni over both (p = 2·min): Fisher's,
-//!    −2 Σ ln pᵢ ~ χ²(2K) (R. A. Fisher, Statistical Methods for Research Workers, 1925,
-//!    §21.1), for many weak lines; and the strongest line alone, 1 − (1 − p_min)^K (Šidák),
-//!    for a few strong ones among hundreds of candidates, which Fisher's sum dilutes. Both
-//!    tails are computed in logarithms.
+//! 4. Two combinations over the K candidates, Bonferroni over both (p = 2·min):
+//!    * Fisher's, −2 Σ ln pᵢ ~ χ²(2K) (R. A. Fisher, Statistical Methods for Research
+//!      Workers, 1925, §21.1), for many weak lines, each line's −ln pᵢ capped at that of
+//!      X = [`STRONG_X`];
+//!    * for the strong lines (a local maximum with X ≥ [`STRONG_X`] in a candidate's
+//!      window), the **precision count**: a line of another origin falls anywhere in the
+//!      3-bin window, so it lands within ±tol of the lattice point with probability
+//!      q = 2·tol/3 bins; with k of the n strong lines on their points,
+//!      p = P(S ≥ k), S the Poisson-binomial count of the n trials with those q.
+//!
+//!    Why not the strongest line alone (Šidák over the K candidates, the earlier form): a
+//!    record with many strong lines of other origin — a healthy planetary set that loses
+//!    contact and responds quasi-periodically, another machine's shafts — puts a few of them
+//!    on lattice points to their precision by chance, and one such line, 30 dB over the
+//!    floor, has p ≈ 10⁻¹⁰⁰⁰ by the noise model. Measured: 150 random strong lines in white
+//!    noise were a lattice "finding" (p 10⁻⁴⁵…10⁻⁹²) in 11 of 20 draws; a healthy helicopter
+//!    record at 35 dB had its sun lattice at p 10⁻⁴⁹. A fault's comb puts its strong lines
+//!    on the points: ten of them give p = 10⁻¹⁰ by the count. Both tails are computed in
+//!    logarithms.
 //!
 //! The null distribution is fixed by the noise model: with white noise alone the test is at
 //! or under its level (tested below), with no calibration needed.
@@ -55,6 +69,10 @@ const HALF: usize = 1;
 const FLOOR_BINS: usize = 64;
 /// Largest |b| of the carrier modulation.
 const MAX_B: i64 = 2;
+/// Line strength X = A²/mean floor power from which a line is judged by its precision on
+/// the lattice rather than by its height (module docs, step 4): with ≤ 10⁴ candidates, white
+/// noise puts such a peak in some window with probability ≤ 10⁴ · 3e^−12 ≈ 0.2.
+pub const STRONG_X: f64 = 12.0;
 
 /// Result of [`fault_lattice`].
 #[derive(Debug, Clone, PartialEq)]
@@ -130,8 +148,9 @@ fn regular(a: u64, teeth: Option<u32>) -> bool {
 /// use gearscope::random::Rng;
 /// use gearscope::spectral::{amplitude_spectrum, AmplitudeScaling, Window};
 /// // White noise (σ = 1) and six lines a·P ± fc (a = 10, 11, 12) of amplitude 0.25: each
-/// // ≈ 30 dB over one bin of the noise for 16 384 samples, so the lattice is found with
-/// // p < 1e-20; the noise alone is not (p > 0.01 for this seed).
+/// // ≈ 30 dB over one bin of the noise for 16 384 samples and on its lattice point to its
+/// // precision (chance 0.1 each), so the lattice is found with p ≤ 2·0.1⁶ (count test); the
+/// // noise alone is not (p > 0.01 for this seed).
 /// let (p, fc, n) = (0.0213, 0.0061, 1 << 14);
 /// let mut rng = Rng::new(5);
 /// let noise: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
@@ -146,7 +165,7 @@ fn regular(a: u64, teeth: Option<u32>) -> bool {
 /// for (sig, found) in [(&x, true), (&noise, false)] {
 ///     let s = amplitude_spectrum(sig, 1.0, Window::Hann, AmplitudeScaling::Peak).unwrap();
 ///     let r = fault_lattice(&s, &vec![false; s.len()], &lat, 0.01, 0.45);
-///     assert_eq!(r.log10_p < -20.0, found, "{r:?}");
+///     assert_eq!(r.log10_p < -5.5, found, "{r:?}");
 ///     assert!(found || r.log10_p > -2.0, "{r:?}");
 /// }
 /// ```
@@ -236,8 +255,13 @@ pub fn fault_lattice(
         };
     }
     let v = &spectrum.values;
+    let bins = (2 * HALF + 1) as f64;
+    let ln_strong = (-(bins * (-(-STRONG_X).exp()).ln_1p()).exp_m1()).ln();
     let mut ln_sum = 0.0;
-    let mut ln_min = 0.0f64;
+    // Strong lines in candidate windows: their chance of landing on the lattice point to
+    // its precision (q = 2·tol / 3 bins), and how many did.
+    let mut chance: Vec<f64> = Vec::new();
+    let mut precise = 0usize;
     let mut found: Vec<(f64, f64)> = Vec::new();
     let mut strongest = (f64::NEG_INFINITY, f64::NAN);
     let mut pool: Vec<f64> = Vec::with_capacity(FLOOR_BINS);
@@ -266,38 +290,36 @@ pub fn fault_lattice(
         // δ ∈ [−½, ½]): a bin farther than tol + ½ bin from the lattice point cannot refine
         // onto it, and its (costly) fit is skipped — the same answer, sooner.
         let reachable = (spectrum.frequencies[k] - f).abs() <= tol + 0.5 * res * (1.0 + 1e-9);
-        let on = reachable
-            && is_local_max(spectrum, k)
-            && (peak_at(spectrum, k).frequency - f).abs() <= tol;
+        let peak = is_local_max(spectrum, k);
+        let on = reachable && peak && (peak_at(spectrum, k).frequency - f).abs() <= tol;
+        if peak && x >= STRONG_X {
+            chance.push((2.0 * tol / (3.0 * res)).min(1.0));
+            precise += usize::from(on);
+        }
         if !on {
             continue;
         }
         if x > strongest.0 {
             strongest = (x, spectrum.frequencies[c]);
         }
-        let bins = (2 * HALF + 1) as f64;
         // ln(1 − (1 − e^−x)^bins), ≈ ln(bins) − x once e^−x underflows the sum.
         let p = -(bins * (-(-x).exp()).ln_1p()).exp_m1();
         let ln_pi = if p > 1e-280 { p.ln() } else { bins.ln() - x };
         if ln_pi < 1e-3f64.ln() {
             found.push((f, 10.0 * (x / std::f64::consts::LN_2).log10()));
         }
-        ln_sum += ln_pi;
-        ln_min = ln_min.min(ln_pi);
+        // A strong line's part of Fisher's sum is capped at the strong level: beyond it the
+        // line is judged by the precision count below, not by its height.
+        ln_sum += ln_pi.max(ln_strong);
     }
     let k = tested.len() as f64;
     // −2 Σ ln p ~ χ²(2K), i.e. −Σ ln p ~ Gamma(K, 1) = Gamma(K, rate K) scaled by K.
     let gamma = Gamma::new(k, k).expect("shape and rate > 0");
     let ln_fisher = super::nonsync::ln_gamma_sf(&gamma, k, -ln_sum / k);
-    // The strongest line alone, Šidák over the K lines: 1 − (1 − p_min)^K.
-    let ln_max = if ln_min > -600.0 {
-        let p = -(k * (-ln_min.exp()).ln_1p()).exp_m1();
-        p.max(f64::MIN_POSITIVE).ln()
-    } else {
-        k.ln() + ln_min
-    };
+    // The strong lines: more of them on the lattice points than chance placement allows.
+    let ln_count = ln_at_least(&chance, precise);
     // Bonferroni over the two tests.
-    let ln_p = (std::f64::consts::LN_2 + ln_fisher.min(ln_max)).min(0.0);
+    let ln_p = (std::f64::consts::LN_2 + ln_fisher.min(ln_count)).min(0.0);
     FaultLattice {
         log10_p: ln_p / std::f64::consts::LN_10,
         lines: tested.len(),
@@ -305,6 +327,26 @@ pub fn fault_lattice(
         found,
         regular: regular_at,
     }
+}
+
+/// ln P(S ≥ k) for S the number of successes of independent trials with probabilities `q`
+/// (Poisson-binomial, by dynamic programming over the trials; 0 for k = 0).
+fn ln_at_least(q: &[f64], k: usize) -> f64 {
+    if k == 0 {
+        return 0.0;
+    }
+    // dist[j] = P(j successes so far), j < k; the mass reaching k is collected in `tail`.
+    let mut dist = vec![0.0; k];
+    dist[0] = 1.0;
+    let mut tail = 0.0;
+    for &p in q {
+        tail += dist[k - 1] * p;
+        for j in (1..k).rev() {
+            dist[j] = dist[j] * (1.0 - p) + dist[j - 1] * p;
+        }
+        dist[0] *= 1.0 - p;
+    }
+    tail.max(f64::MIN_POSITIVE).ln()
 }
 
 #[cfg(test)]
@@ -363,7 +405,10 @@ mod tests {
         let s = spectrum_of(&x);
         let mask = vec![false; s.len()];
         let r = fault_lattice(&s, &mask, &LAT, 0.01, 0.45);
-        assert!(r.log10_p < -20.0, "{r:?}");
+        // Ten strong lines, each on its lattice point to its precision (chance q = 2·0.15/3
+        // = 0.1 per line): the count test alone gives 2·0.1¹⁰ with the Bonferroni factor.
+        assert!(r.log10_p <= (2.0f64 * 1e-10).log10() + 1e-9, "{r:?}");
+        assert_eq!(r.found.len(), 10, "{r:?}");
         // The same lines half a carrier step off the lattice (a·P ± fc/2, ≈ 50 bins from the
         // nearest lattice line; P ≈ 3.5·fc, so a·P ± 2.5·fc would be back on it) are not
         // evidence.
@@ -416,7 +461,8 @@ mod tests {
         };
         let mask = vec![false; n / 2 + 1];
         let (sx, sy) = (spectrum_of(&x), spectrum_of(&y));
-        assert!(fault_lattice(&sx, &mask, &LAT, 0.01, 0.45).log10_p < -20.0);
+        // Eight strong precise lines: at most 2·0.1⁸ (count test, as above).
+        assert!(fault_lattice(&sx, &mask, &LAT, 0.01, 0.45).log10_p <= (2e-8f64).log10() + 1e-9);
         let r = fault_lattice(&sx, &mask, &ten, 0.01, 0.45);
         assert!(r.log10_p > -2.0, "{r:?}");
         // Each constructed regular line is reported as regular; the a = 15 line is not.
@@ -430,7 +476,73 @@ mod tests {
             .regular
             .iter()
             .any(|&g| (g - (15.0 * P + FC)).abs() < 1e-12));
-        assert!(fault_lattice(&sy, &mask, &ten, 0.01, 0.45).log10_p < -20.0);
+        // The a = 15 pair is tested and found (two strong lines alone: p ≈ 2·0.1² by the
+        // count test, a finding only with more of the comb).
+        let r = fault_lattice(&sy, &mask, &ten, 0.01, 0.45);
+        for f in [15.0 * P - FC, 15.0 * P + FC] {
+            assert!(
+                r.found.iter().any(|&(g, _)| (g - f).abs() < 1e-12),
+                "{f}: {r:?}"
+            );
+        }
+        assert!(r.log10_p < -1.0, "{r:?}");
+    }
+
+    /// Strong lines of another origin (a quasi-periodic or chaotic response, another
+    /// machine's shafts) at arbitrary frequencies: some fall in candidate windows and a few
+    /// on a lattice point to its precision, about as often as chance placement allows — not
+    /// evidence. Each line alone is ≈ 30 dB over the floor, p ≈ 10⁻¹⁰⁰⁰ by the noise model,
+    /// which the strongest-line test of the earlier statistic turned into a finding.
+    #[test]
+    fn strong_lines_off_the_lattice_are_not_evidence() {
+        let n = 1 << 14;
+        let mut flagged = 0;
+        for seed in 0..20 {
+            let mut rng = Rng::new(100 + seed);
+            let freqs: Vec<f64> = (0..150).map(|_| 0.01 + 0.44 * rng.uniform()).collect();
+            let x: Vec<f64> = (0..n)
+                .map(|i| {
+                    rng.normal()
+                        + freqs
+                            .iter()
+                            .map(|&f| 0.25 * (std::f64::consts::TAU * f * i as f64).cos())
+                            .sum::<f64>()
+                })
+                .collect();
+            let s = spectrum_of(&x);
+            let r = fault_lattice(&s, &vec![false; s.len()], &LAT, 0.01, 0.45);
+            flagged += usize::from(r.log10_p < -2.0);
+        }
+        // At the 1 % level, 20 draws: more than 2 would be 0.1 % likely under the null.
+        assert!(flagged <= 2, "{flagged} of 20");
+    }
+
+    /// The Poisson-binomial tail against the binomial's closed form (equal q) and a
+    /// brute-force sum over the 2⁵ outcomes (unequal q).
+    #[test]
+    fn at_least_k_of_independent_trials() {
+        let q = [0.1; 10];
+        for k in 0..=10usize {
+            let exact: f64 = (k..=10)
+                .map(|j| {
+                    let c = (0..j).fold(1.0, |c, i| c * (10 - i) as f64 / (i + 1) as f64);
+                    c * 0.1f64.powi(j as i32) * 0.9f64.powi(10 - j as i32)
+                })
+                .sum();
+            assert!((ln_at_least(&q, k) - exact.ln()).abs() < 1e-9, "{k}");
+        }
+        let q = [0.3, 0.05, 0.7, 0.2, 0.5];
+        for k in 0..=5usize {
+            let brute: f64 = (0u32..32)
+                .filter(|m| m.count_ones() as usize >= k)
+                .map(|m| {
+                    (0..5)
+                        .map(|i| if m >> i & 1 == 1 { q[i] } else { 1.0 - q[i] })
+                        .product::<f64>()
+                })
+                .sum();
+            assert!((ln_at_least(&q, k) - brute.ln()).abs() < 1e-9, "{k}");
+        }
     }
 
     #[test]

@@ -19,7 +19,7 @@ use crate::envelope::ln_chi2_sf_even;
 use crate::indicators::{energy_ratio, fm0, fm4, kurtosis, m6a};
 use crate::order::{order_spectrum_with, resample_to_angle_with, AngleSignal};
 use crate::order::{ResampleOptions, ShaftAngle};
-use crate::sideband::{sideband_families, Family, SidebandParams};
+use crate::sideband::{sideband_families_refined_on, Family, SidebandParams};
 use crate::spectral::{AmplitudeScaling, Planner, Spectrum, Window};
 use crate::tsa::{
     gear_signals_with, synchronous_residual_cached, time_synchronous_average_cached,
@@ -348,6 +348,15 @@ fn features_band(
                                 notch: Some(fc),
                                 teeth: mesh_multiple(m),
                             };
+                            // The sideband family is measured where the healthy
+                            // planet-pass lattice is removed, about the centres the record
+                            // has: where the planets' phasing cancels l·fm, its strongest
+                            // line is a planet-pass sideband l·fm + k·fc, and the modulation
+                            // sidebands sit about that (a 0.3 mm sun offset: 3·fm + fc ± fs).
+                            // On the record itself the family met healthy carrier lines
+                            // (measured: a healthy helicopter at 35 dB, sun n = 6 about
+                            // 3·fm + fc within a bin of 3·fm + 29·fc, p 3e-243).
+                            set_family(&mut f, member_family(rs, &spectrum, m));
                             fault_lattice(rs, &mask, &lattice, lo, hi)
                         }
                         _ => FaultLattice::NONE,
@@ -437,10 +446,12 @@ struct FamilyEvidence {
 /// The fault-rate family `fam` of member `m` about its mesh harmonics with `params`
 /// (orders n = 1…`n_sidebands`), split into the regular orders |n| ≤ [`REGULAR_ORDER`]
 /// and those beyond: per part, Fisher's combination of each harmonic's lines (−2 Σ ln pᵢ ~
-/// χ²(2K)) and the minimum over harmonics with Bonferroni. Nothing (p = 1) for a ring or when
-/// the family cannot be searched.
+/// χ²(2K)) and the minimum over harmonics with Bonferroni. The mesh lines are found in
+/// `centres`, the sidebands measured in `spectrum` ([`sideband_families_refined_on`]).
+/// Nothing (p = 1) for a ring or when the family cannot be searched.
 fn family_evidence(
     spectrum: &Spectrum,
+    centres: &Spectrum,
     m: &GearMember,
     fam: &Family,
     params: &SidebandParams,
@@ -458,8 +469,9 @@ fn family_evidence(
     if m.member == "ring" {
         return out;
     }
-    let Ok(r) = sideband_families(
+    let Ok(r) = sideband_families_refined_on(
         spectrum,
+        centres,
         m.mesh_order,
         std::slice::from_ref(fam),
         None,
@@ -555,15 +567,7 @@ fn member_features(
         _ => f64::NAN,
     };
     let safe = |r: Result<f64>| r.unwrap_or(f64::NAN);
-    let fam = Family {
-        name: format!("{}-fault", m.member),
-        spacing_hz: m.fault_order,
-    };
-    let params = SidebandParams {
-        speed_tol_rel: 0.002,
-        ..SidebandParams::default()
-    };
-    let fam_ev = family_evidence(spectrum, m, &fam, &params);
+    let fam_ev = member_family(spectrum, spectrum, m);
     Ok(MemberFeatures {
         member: m.label(stages),
         stage: m.stage,
@@ -582,6 +586,30 @@ fn member_features(
         sync_excess,
         fault_lines_log10_p: 0.0,
     })
+}
+
+/// The fault-rate sideband family of member `m` in `spectrum` about the mesh lines of
+/// `centres` ([`family_evidence`]): the family `l·fm' ± n·f_fault` (f_fault = `m.fault_order`,
+/// fm' the strongest line within 0.2 % of l·fm), each sideband searched within 0.2 % of its
+/// order (at least a bin).
+fn member_family(spectrum: &Spectrum, centres: &Spectrum, m: &GearMember) -> FamilyEvidence {
+    let fam = Family {
+        name: format!("{}-fault", m.member),
+        spacing_hz: m.fault_order,
+    };
+    let params = SidebandParams {
+        speed_tol_rel: 0.002,
+        ..SidebandParams::default()
+    };
+    family_evidence(spectrum, centres, m, &fam, &params)
+}
+
+/// Sets the sideband fields of `f` from `ev`.
+fn set_family(f: &mut MemberFeatures, ev: FamilyEvidence) {
+    f.sideband_log10_p = ev.local_log10_p;
+    f.regular_sideband_log10_p = ev.regular_log10_p;
+    f.regular_dominance = ev.dominance;
+    f.sideband_lines = ev.local_lines;
 }
 
 /// Hann amplitude spectrum, in orders of the input shaft, of `r`, the record with its

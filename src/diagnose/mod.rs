@@ -143,7 +143,7 @@ pub use cases::{draw_case, CaseTruth, GeometryPool};
 pub use decide::{
     decide, Diagnosis, Evidence, Finding, ALPHA, DOMINANCE, MISALIGNMENT, NOT_JUDGED,
 };
-pub use dither::{dither_to, estimate_snr, SnrEstimate, DITHER_SEED};
+pub use dither::{dither_to, estimate_snr, SnrEstimate, DITHER_SEED, SNR_MAX_SAMPLES};
 pub use fault_lattice::{fault_lattice, FaultLattice, Lattice, REGULAR_ORDER};
 pub use features::{
     compute_features, compute_features_with, features_of_angle_signal,
@@ -162,7 +162,7 @@ pub use quality::{
 };
 pub use reference::{
     member_points_to, member_value, min_sd, role, stage_value, Reference, Stat, MEMBER_FEATURES,
-    MEMBER_WEAR_FEATURES, MIN_SD, MIN_SD_PROBIT, SELF_REFERENCED, STAGE_FEATURES,
+    MEMBER_WEAR_FEATURES, MIN_MEAN_PROBIT, MIN_SD, MIN_SD_PROBIT, SELF_REFERENCED, STAGE_FEATURES,
 };
 pub use sidecar::{self_description, SelfDescription};
 pub use signature::{fault_signature, Signature, LOAD_STEP};

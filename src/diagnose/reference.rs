@@ -12,8 +12,11 @@
 //!
 //! (the one-sided prediction-interval test; e.g. Hahn & Meeker, *Statistical Intervals*, 1991,
 //! §4.6). `s_min` = 0.05 on the transformed scale (5 % in a log feature) keeps a handful of
-//! nearly identical baseline segments from declaring every small change significant. For
-//! n < 2 no p-value is possible and 1 is returned.
+//! nearly identical baseline segments from declaring every small change significant; the
+//! p-value features use s_min = [`MIN_SD_PROBIT`] = 1 and μ_eff = max(μ, [`MIN_MEAN_PROBIT`])
+//! = max(μ, 0), their null's spread and median, so a reference never makes a line test more
+//! significant than its own noise model ([`Stat::floored_for`]). For n < 2 no p-value is
+//! possible and 1 is returned.
 
 use serde::{Deserialize, Serialize};
 use statrs::distribution::{ContinuousCDF, StudentsT};
@@ -30,12 +33,28 @@ pub const MIN_SD: f64 = 0.05;
 /// this floor a healthy record's p = 0.03 would stand 90 floored sds above such a baseline.
 pub const MIN_SD_PROBIT: f64 = 1.0;
 
+/// Least mean of the p-value features on their probit scale: 0, the median of z = −Φ⁻¹(p)
+/// under the feature's own noise model (p = ½). The line combinations are conservative, so
+/// a healthy record gives p = 1 far more often than a uniform p would (z clamped at −3.09):
+/// a reference at that mean would make a healthy record's p = 0.02 (z = 2.05) five floored
+/// sds out, a finding at 10⁻⁵ (measured: a healthy dds record at 37.7 dB, planet fault lines
+/// p 0.04 by the noise model, judged cracked at 1.2e-4). With the mean at least 0 and the sd
+/// at least 1, a record's p against the reference is never below its own noise-model p for
+/// z ≥ 0: a healthy reference can only weaken the evidence of a line test, not strengthen it.
+pub const MIN_MEAN_PROBIT: f64 = 0.0;
+
+/// Whether feature `name` is a p-value on its probit scale.
+fn is_probit(name: &str) -> bool {
+    matches!(name, "sideband" | "fault_lines" | "regular_sideband")
+}
+
 /// The minimum standard deviation of feature `name` on its transformed scale: [`MIN_SD_PROBIT`]
 /// for the probit-scaled p-value features, else [`MIN_SD`].
 pub fn min_sd(name: &str) -> f64 {
-    match name {
-        "sideband" | "fault_lines" | "regular_sideband" => MIN_SD_PROBIT,
-        _ => MIN_SD,
+    if is_probit(name) {
+        MIN_SD_PROBIT
+    } else {
+        MIN_SD
     }
 }
 
@@ -85,6 +104,28 @@ impl Stat {
         Stat {
             sd: self.sd.max(min),
             ..*self
+        }
+    }
+
+    /// This statistic with the floors of feature `name`: the standard deviation at least
+    /// [`min_sd`], and for the p-value features on their probit scale the mean at least
+    /// [`MIN_MEAN_PROBIT`].
+    ///
+    /// ```
+    /// use gearscope::diagnose::Stat;
+    /// let s = Stat { n: 60, mean: -3.09, sd: 0.2 };
+    /// assert_eq!(s.floored_for("fault_lines"), Stat { n: 60, mean: 0.0, sd: 1.0 });
+    /// assert_eq!(s.floored_for("fm4"), Stat { n: 60, mean: -3.09, sd: 0.2 });
+    /// ```
+    pub fn floored_for(&self, name: &str) -> Stat {
+        let s = self.floored(min_sd(name));
+        if is_probit(name) {
+            Stat {
+                mean: s.mean.max(MIN_MEAN_PROBIT),
+                ..s
+            }
+        } else {
+            s
         }
     }
 

@@ -171,7 +171,7 @@ fn is_comment(name: &str) -> bool {
     name.trim().eq_ignore_ascii_case("comment")
 }
 
-/// Whether `text` holds at least [`TABLE_ROWS`] lines that are all numbers (each under the
+/// Whether `text` holds at least 3 lines that are all numbers (each under the
 /// delimiter sniffed from it): every delimited-text recording does, prose (a `README.txt`
 /// beside the recordings) does not. For skipping such files when a directory is expanded.
 ///

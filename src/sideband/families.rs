@@ -254,6 +254,25 @@ pub fn sideband_families(
     model: Option<&PlanetaryLineModel>,
     params: &SidebandParams,
 ) -> Result<SidebandReport> {
+    sideband_families_refined_on(spectrum, spectrum, mesh_hz, families, model, params)
+}
+
+/// [`sideband_families`] with each mesh line found in `centres` and the sidebands measured in
+/// `spectrum` (the same axis, Hz or orders; the search widths follow `spectrum`'s bins): for a spectrum from which the lines the centres
+/// sit on were removed, e.g. a planetary record's carrier-synchronous residual, whose mesh
+/// harmonics and their planet-pass sidebands are gone while the modulation sidebands about
+/// them remain. The reported mesh amplitude and p are those in `centres`.
+///
+/// # Errors
+/// As [`sideband_families`].
+pub fn sideband_families_refined_on(
+    spectrum: &Spectrum,
+    centres: &Spectrum,
+    mesh_hz: f64,
+    families: &[Family],
+    model: Option<&PlanetaryLineModel>,
+    params: &SidebandParams,
+) -> Result<SidebandReport> {
     params.validate()?;
     if !(mesh_hz.is_finite() && mesh_hz > 0.0) {
         return Err(Error::invalid(
@@ -284,7 +303,7 @@ pub fn sideband_families(
             break;
         }
         let tol = (nominal * params.speed_tol_rel).max(min_tol);
-        let mesh = measure_line(spectrum, nominal, tol, params.floor_bins);
+        let mesh = measure_line(centres, nominal, tol, params.floor_bins);
         let (refined, amplitude, ln_p0) = match mesh {
             Some(m) if m.ln_p < ln_alpha => (m.found_hz, m.amplitude, m.ln_p),
             Some(m) => (nominal, m.amplitude, m.ln_p),

@@ -17,8 +17,8 @@ mod planetary_lines;
 mod ser;
 
 pub use families::{
-    families_for_stage, sideband_families, Family, FamilyResult, HarmonicResult, SidebandLine,
-    SidebandParams, SidebandReport,
+    families_for_stage, sideband_families, sideband_families_refined_on, Family, FamilyResult,
+    HarmonicResult, SidebandLine, SidebandParams, SidebandReport,
 };
 pub use planetary_lines::{dominant_sidebands, expected_lines, ExpectedLine, PlanetaryLineModel};
 pub use ser::{sideband_energy_ratio, Ser};
