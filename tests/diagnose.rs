@@ -131,6 +131,7 @@ fn features(fm4_planet: f64, harmonic_ratio: f64) -> Features {
             nonsync_order: 100.0,
             floor_colour: 0.03,
         }],
+        snr_db: f64::NAN,
     }
 }
 
@@ -148,6 +149,7 @@ fn reference() -> Reference {
                 n,
                 mean: mu,
                 sd: 0.1,
+                trend: None,
             },
         ));
     }
@@ -159,6 +161,7 @@ fn reference() -> Reference {
                 n,
                 mean: mu,
                 sd: 0.1,
+                trend: None,
             },
         ));
     }

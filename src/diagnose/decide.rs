@@ -124,7 +124,7 @@ pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
         + n_members * MEMBER_WEAR_FEATURES.len())
     .max(1) as f64;
     let push = |ev: &mut Vec<Evidence>, owner: &str, name: &str, x: f64, m: f64, to: &str| {
-        ev.extend(judge(reference, owner, name, x, m, to));
+        ev.extend(judge(reference, features.snr_db, owner, name, x, m, to));
     };
     for f in &features.members {
         for name in MEMBER_FEATURES {
@@ -225,13 +225,14 @@ pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
 /// (normal approximation of the prediction t).
 fn judge(
     reference: &Reference,
+    snr_db: f64,
     owner: &str,
     name: &str,
     x: f64,
     m: f64,
     to: &str,
 ) -> Option<Evidence> {
-    let s = reference.get(owner, name)?.floored_for(name);
+    let s = reference.get(owner, name)?.at(snr_db).floored_for(name);
     let z = normal_quantile_upper(ALPHA / m);
     let thr =
         s.mean + z * s.sd.max(super::reference::MIN_SD) * (1.0 + 1.0 / s.n.max(1) as f64).sqrt();
@@ -276,7 +277,15 @@ fn misalignment_findings(
     let mut out = Vec::new();
     for f in &features.members {
         let x = member_value(f, name);
-        let Some(e) = judge(reference, &f.member, name, x, m, MISALIGNMENT) else {
+        let Some(e) = judge(
+            reference,
+            features.snr_db,
+            &f.member,
+            name,
+            x,
+            m,
+            MISALIGNMENT,
+        ) else {
             continue;
         };
         let p_adj = (e.p_value * m).min(1.0);

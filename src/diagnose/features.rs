@@ -130,6 +130,10 @@ pub struct Features {
     pub members: Vec<MemberFeatures>,
     /// Per stage.
     pub stages: Vec<StageFeatures>,
+    /// The record's SNR estimated from its spectral floor, dB ([`super::estimate_snr`]; NaN
+    /// when not computed, e.g. from an angle-domain signal): the simulator calibration's
+    /// healthy statistics depend on it ([`super::Stat::at`]).
+    pub snr_db: f64,
 }
 
 /// Samples per input revolution used for order tracking: the power of two at or above
@@ -174,13 +178,16 @@ pub fn compute_features_with(
     let max_hz = fastest_input_hz(signal, angle);
     let spr = samples_per_rev(signal.fs(), max_hz);
     let x = resample_to_angle_with(planner, signal, angle, spr, &ResampleOptions::default())?;
-    features_band(
+    let mut f = features_band(
         planner,
         &x,
         members,
         side_orders,
         Some(signal.fs() / max_hz),
-    )
+    )?;
+    f.snr_db = super::estimate_snr(planner, signal.samples(), signal.fs())
+        .map_or(f64::NAN, |e| e.snr_db());
+    Ok(f)
 }
 
 /// The input shaft's fastest rate (Hz) over the part of `angle` that `signal` covers.
@@ -419,6 +426,7 @@ fn features_band(
         revolutions: x.revolutions(),
         members: out,
         stages,
+        snr_db: f64::NAN,
     })
 }
 

@@ -161,8 +161,9 @@ pub use quality::{
     MESH_NORMALISED, MIN_MESH_HARMONICS, MIN_RAIL_SAMPLES, PILE_UP,
 };
 pub use reference::{
-    member_points_to, member_value, min_sd, role, stage_value, Reference, Stat, MEMBER_FEATURES,
-    MEMBER_WEAR_FEATURES, MIN_MEAN_PROBIT, MIN_SD, MIN_SD_PROBIT, SELF_REFERENCED, STAGE_FEATURES,
+    member_points_to, member_value, min_sd, role, stage_value, Reference, SnrTrend, Stat,
+    MEMBER_FEATURES, MEMBER_WEAR_FEATURES, MIN_MEAN_PROBIT, MIN_SD, MIN_SD_PROBIT,
+    MIN_TREND_RECORDS, SELF_REFERENCED, STAGE_FEATURES,
 };
 pub use sidecar::{self_description, SelfDescription};
 pub use signature::{fault_signature, Signature, LOAD_STEP};

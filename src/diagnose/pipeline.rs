@@ -304,6 +304,7 @@ pub fn median_features(parts: &[Features]) -> Features {
         revolutions: med(&|p: &Features| p.revolutions),
         members,
         stages,
+        snr_db: med(&|p: &Features| p.snr_db),
     }
 }
 

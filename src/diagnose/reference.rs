@@ -59,7 +59,7 @@ pub fn min_sd(name: &str) -> f64 {
 }
 
 /// Healthy statistics of one feature on its transformed scale.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Stat {
     /// Reference values.
     pub n: usize,
@@ -67,9 +67,127 @@ pub struct Stat {
     pub mean: f64,
     /// Standard deviation (n − 1 denominator).
     pub sd: f64,
+    /// The feature's linear dependence on the record's SNR, when the reference records span
+    /// a range of SNR (the simulator calibration; [`Stat::of_trend`], [`Stat::at`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trend: Option<SnrTrend>,
 }
 
+/// Least-squares line of a healthy feature against the estimated SNR of its records
+/// (ordinary least squares: slope b = Σ(sᵢ − s̄)(yᵢ − ȳ) / S_ss, residual sd with n − 2
+/// degrees of freedom). Measured on the calibration's 60 records: the sun's and planets'
+/// synchronous excess falls with SNR at r = −0.93 (its spread about the line is 0.36 of its
+/// spread overall), their energy ratio at r = −0.79, their FM4 rises at r = +0.76 (noise
+/// makes a TSA difference signal Gaussian, the healthy mesh's own residue is not): most of
+/// the calibration's healthy spread of those features is the SNR's.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SnrTrend {
+    /// Slope, transformed units per dB.
+    pub slope: f64,
+    /// Mean SNR of the records, dB.
+    pub snr_mean: f64,
+    /// Σ (sᵢ − s̄)², dB².
+    pub snr_sxx: f64,
+    /// Lowest and highest SNR of the records, dB: the line is not extrapolated beyond them.
+    pub snr_range: (f64, f64),
+    /// Standard deviation about the line (n − 2 denominator).
+    pub residual_sd: f64,
+}
+
+/// Fewest records for an SNR trend (below it, [`Stat::of_trend`] is [`Stat::of`]).
+pub const MIN_TREND_RECORDS: usize = 10;
+
 impl Stat {
+    /// [`Stat::of`] with the values' line against `snr_db` (each value's record SNR, dB),
+    /// from the pairs where both are finite, when there are at least [`MIN_TREND_RECORDS`]
+    /// of them with distinct SNRs.
+    ///
+    /// ```
+    /// use gearscope::diagnose::Stat;
+    /// // y = 1 + 0.1·s ± 0.5 exactly: slope 0.1, residual sd √(Σ0.25·12/10) = 0.548.
+    /// let snr: Vec<f64> = (0..12).map(|i| i as f64 * 3.0).collect();
+    /// let y: Vec<f64> = snr.iter().enumerate()
+    ///     .map(|(i, s)| 1.0 + 0.1 * s + if i % 2 == 0 { 0.5 } else { -0.5 }).collect();
+    /// let t = Stat::of_trend(&y, &snr).trend.unwrap();
+    /// assert!((t.slope - 0.1).abs() < 0.02, "{t:?}");
+    /// assert!((t.residual_sd - 0.548).abs() < 0.01, "{t:?}");
+    /// ```
+    pub fn of_trend(values: &[f64], snr_db: &[f64]) -> Stat {
+        let mut st = Stat::of(values);
+        let pairs: Vec<(f64, f64)> = values
+            .iter()
+            .zip(snr_db)
+            .filter(|(y, s)| y.is_finite() && s.is_finite())
+            .map(|(&y, &s)| (s, y))
+            .collect();
+        let n = pairs.len();
+        if n < MIN_TREND_RECORDS {
+            return st;
+        }
+        let sm = pairs.iter().map(|p| p.0).sum::<f64>() / n as f64;
+        let ym = pairs.iter().map(|p| p.1).sum::<f64>() / n as f64;
+        let sxx: f64 = pairs.iter().map(|p| (p.0 - sm).powi(2)).sum();
+        if sxx <= 0.0 {
+            return st;
+        }
+        let slope = pairs.iter().map(|p| (p.0 - sm) * (p.1 - ym)).sum::<f64>() / sxx;
+        let rss: f64 = pairs
+            .iter()
+            .map(|p| (p.1 - ym - slope * (p.0 - sm)).powi(2))
+            .sum();
+        let lo = pairs.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+        let hi = pairs.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
+        st.trend = Some(SnrTrend {
+            slope,
+            snr_mean: sm,
+            snr_sxx: sxx,
+            snr_range: (lo, hi),
+            residual_sd: (rss / (n - 2) as f64).sqrt(),
+        });
+        st
+    }
+
+    /// The statistic for a record at `snr_db` (dB): with a trend, the line's mean at the
+    /// SNR (clamped to the records' range) and the regression prediction spread,
+    /// s·√(1 + 1/n + (s₀ − s̄)²/S_ss), with n − 2 degrees of freedom (Hahn & Meeker 1991,
+    /// §4.6, for a prediction at s₀); without a trend or a finite SNR, this statistic as it is
+    /// (without its trend).
+    ///
+    /// ```
+    /// use gearscope::diagnose::{SnrTrend, Stat};
+    /// let trend = SnrTrend { slope: 0.1, snr_mean: 20.0, snr_sxx: 4000.0,
+    ///     snr_range: (0.0, 40.0), residual_sd: 0.5 };
+    /// let s = Stat { n: 40, mean: 3.0, sd: 1.2, trend: Some(trend) };
+    /// let at = s.at(30.0);
+    /// assert!((at.mean - 4.0).abs() < 1e-12);
+    /// // s·√(1 + 1/40 + 100/4000) / √(1 + 1/39): the t of module docs, n − 1 = 39.
+    /// let want = 0.5 * ((1.0f64 + 1.0 / 40.0 + 0.025) / (1.0 + 1.0 / 39.0)).sqrt();
+    /// assert!((at.sd - want).abs() < 1e-12 && at.n == 39);
+    /// assert_eq!(s.at(90.0).mean, 5.0); // clamped at 40 dB
+    /// assert_eq!(s.at(f64::NAN), Stat { trend: None, ..s });
+    /// ```
+    pub fn at(&self, snr_db: f64) -> Stat {
+        match self.trend {
+            Some(t) if snr_db.is_finite() && self.n > 2 => {
+                let s0 = snr_db.clamp(t.snr_range.0, t.snr_range.1);
+                let n = self.n as f64;
+                let lever = (s0 - t.snr_mean).powi(2) / t.snr_sxx;
+                // `t` scales sd by √(1 + 1/n'), n' = n − 1: so sd' carries the rest.
+                let sd = t.residual_sd * ((1.0 + 1.0 / n + lever) / (1.0 + 1.0 / (n - 1.0))).sqrt();
+                Stat {
+                    n: self.n - 1,
+                    mean: self.mean + t.slope * (s0 - t.snr_mean),
+                    sd,
+                    trend: None,
+                }
+            }
+            _ => Stat {
+                trend: None,
+                ..*self
+            },
+        }
+    }
+
     /// Mean and standard deviation of `values` (non-finite values skipped).
     pub fn of(values: &[f64]) -> Stat {
         let v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
@@ -79,6 +197,7 @@ impl Stat {
                 n: 0,
                 mean: f64::NAN,
                 sd: f64::NAN,
+                trend: None,
             };
         }
         let mean = v.iter().sum::<f64>() / n as f64;
@@ -87,7 +206,12 @@ impl Stat {
         } else {
             0.0
         };
-        Stat { n, mean, sd }
+        Stat {
+            n,
+            mean,
+            sd,
+            trend: None,
+        }
     }
 
     /// Standardised distance t of `x` (transformed) from the reference (see module docs).
@@ -113,9 +237,9 @@ impl Stat {
     ///
     /// ```
     /// use gearscope::diagnose::Stat;
-    /// let s = Stat { n: 60, mean: -3.09, sd: 0.2 };
-    /// assert_eq!(s.floored_for("fault_lines"), Stat { n: 60, mean: 0.0, sd: 1.0 });
-    /// assert_eq!(s.floored_for("fm4"), Stat { n: 60, mean: -3.09, sd: 0.2 });
+    /// let s = Stat { n: 60, mean: -3.09, sd: 0.2, trend: None };
+    /// assert_eq!(s.floored_for("fault_lines"), Stat { n: 60, mean: 0.0, sd: 1.0, trend: None });
+    /// assert_eq!(s.floored_for("fm4"), s);
     /// ```
     pub fn floored_for(&self, name: &str) -> Stat {
         let s = self.floored(min_sd(name));
@@ -342,7 +466,7 @@ impl Reference {
     ///
     /// ```
     /// use gearscope::diagnose::{Reference, Stat};
-    /// let s = Stat { n: 10, mean: 1.0, sd: 0.1 };
+    /// let s = Stat { n: 10, mean: 1.0, sd: 0.1, trend: None };
     /// let r = Reference { stats: vec![("sun/fm0".into(), s.clone())], ..Default::default() };
     /// assert!(r.get("sun", "fm0").is_some());
     /// assert!(r.without_for("sun", &["fm0"]).get("sun", "fm0").is_none());
@@ -414,27 +538,39 @@ impl Reference {
         roles.dedup();
         for name in MEMBER_FEATURES.iter().chain(&MEMBER_FINDING_FEATURES) {
             for rl in &roles {
-                let v: Vec<f64> = records
+                let (v, snr): (Vec<f64>, Vec<f64>) = records
                     .iter()
-                    .flat_map(|r| r.members.iter().filter(move |m| role(&m.member) == *rl))
-                    .map(|f| member_value(f, name))
-                    .collect();
-                stats.push((format!("{rl}/{name}"), Stat::of(&v)));
+                    .flat_map(|r| {
+                        r.members
+                            .iter()
+                            .filter(move |m| role(&m.member) == *rl)
+                            .map(move |f| (member_value(f, name), r.snr_db))
+                    })
+                    .unzip();
+                stats.push((format!("{rl}/{name}"), Stat::of_trend(&v, &snr)));
             }
         }
         for name in MEMBER_FEATURES.iter().chain(&MEMBER_FINDING_FEATURES) {
-            let v: Vec<f64> = records
+            let (v, snr): (Vec<f64>, Vec<f64>) = records
                 .iter()
-                .flat_map(|r| r.members.iter().map(move |f| member_value(f, name)))
-                .collect();
-            stats.push((format!("*/{name}"), Stat::of(&v)));
+                .flat_map(|r| {
+                    r.members
+                        .iter()
+                        .map(move |f| (member_value(f, name), r.snr_db))
+                })
+                .unzip();
+            stats.push((format!("*/{name}"), Stat::of_trend(&v, &snr)));
         }
         for name in STAGE_FEATURES {
-            let v: Vec<f64> = records
+            let (v, snr): (Vec<f64>, Vec<f64>) = records
                 .iter()
-                .flat_map(|r| r.stages.iter().map(move |f| stage_value(f, name)))
-                .collect();
-            stats.push((format!("*/{name}"), Stat::of(&v)));
+                .flat_map(|r| {
+                    r.stages
+                        .iter()
+                        .map(move |f| (stage_value(f, name), r.snr_db))
+                })
+                .unzip();
+            stats.push((format!("*/{name}"), Stat::of_trend(&v, &snr)));
         }
         Reference {
             source: source.into(),
