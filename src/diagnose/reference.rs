@@ -99,8 +99,8 @@ pub const MIN_TREND_RECORDS: usize = 10;
 
 impl Stat {
     /// [`Stat::of`] with the values' line against `snr_db` (each value's record SNR, dB),
-    /// from the pairs where both are finite, when there are at least [`MIN_TREND_RECORDS`]
-    /// of them with distinct SNRs.
+    /// when every finite value has a finite SNR, there are at least [`MIN_TREND_RECORDS`]
+    /// of them, and their SNRs differ.
     ///
     /// ```
     /// use gearscope::diagnose::Stat;
@@ -121,7 +121,8 @@ impl Stat {
             .map(|(&y, &s)| (s, y))
             .collect();
         let n = pairs.len();
-        if n < MIN_TREND_RECORDS {
+        // Every value needs its SNR: the line then passes through (s̄, the values' mean).
+        if n < MIN_TREND_RECORDS || n != st.n {
             return st;
         }
         let sm = pairs.iter().map(|p| p.0).sum::<f64>() / n as f64;
