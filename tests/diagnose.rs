@@ -887,6 +887,40 @@ fn noise_free_simulations_are_judged_at_the_calibrations_top_snr() {
     assert_ne!(raw.label, "healthy", "{raw:?}");
 }
 
+/// A healthy dds record at 35.6 dB (`validate --seed 4 --snr=25:40`, case 0): its stage-1
+/// pinion's 3rd-order sideband about 2·fm lies 0.0014 orders from the planetary stage's healthy
+/// line 24·fm₃ + 4·fc (kinematics of the draw). Read as the pinion's, that line made the record
+/// cracked, member pinion (sideband −log₁₀ p 294); a sideband on another member's healthy line
+/// is left out, as the fault lattice leaves such bins out, and the record is healthy, as drawn.
+#[test]
+fn a_sideband_on_another_stages_healthy_line_is_not_a_crack() {
+    use gearscope::diagnose::{calibration, diagnose_with, draw_case, setup, GeometryPool, Speed};
+    let (cfg, truth) = draw_case(4, 0, (25.0, 40.0), &GeometryPool::Mixed).unwrap();
+    assert_eq!(
+        (truth.gearbox.as_str(), truth.label.as_str()),
+        ("dds", "healthy")
+    );
+    let sim = gearscope::sim::simulate(&cfg, &mut |_| {}).unwrap();
+    let sig = Signal::named(
+        "housing_accel",
+        sim.channels[0].clone(),
+        cfg.fs,
+        Unit::MetrePerSecondSquared,
+    )
+    .unwrap();
+    let mut p = Planner::new();
+    let st = setup(
+        &mut p,
+        &sig,
+        Some(&cfg.gearbox),
+        Some(&Speed::Rpm(cfg.rpm)),
+        None,
+    )
+    .unwrap();
+    let d = diagnose_with(&mut p, &sig, &st, &calibration().unwrap(), None).unwrap();
+    assert_eq!(d.label, "healthy", "{d:?}");
+}
+
 /// [`MIN_MESH_HARMONICS`] stands for the calibration's coverage: every one of its cases
 /// (`calibrate --cases 60 --seed 2026 --snr=-5:40`, as `tools/gen_calibration.sh`; case i is
 /// draw 3i) holds more mesh harmonics of each stage below fs/2 than the bound, computed from

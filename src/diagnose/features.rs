@@ -363,7 +363,7 @@ fn features_band(
                             // On the record itself the family met healthy carrier lines
                             // (measured: a healthy helicopter at 35 dB, sun n = 6 about
                             // 3·fm + fc within a bin of 3·fm + 29·fc, p 3e-243).
-                            set_family(&mut f, member_family(rs, &spectrum, m));
+                            set_family(&mut f, member_family(rs, &spectrum, m, Some(&mask)));
                             fault_lattice(rs, &mask, &lattice, lo, hi)
                         }
                         _ => FaultLattice::NONE,
@@ -372,6 +372,10 @@ fn features_band(
                 None => {
                     let lines = healthy_lines(&spectrum, &others, side_orders, lo, hi);
                     let mask = mask_of(&spectrum, &lines);
+                    // Off the other members' healthy lines, as the lattice (measured: a
+                    // healthy dds at 35.6 dB, stage-1 pinion n = 3 about 2·fm on the
+                    // planetary stage's 24·fm₃ + 4·fc, 0.0014 orders away, −log₁₀ p 294).
+                    set_family(&mut f, member_family(&spectrum, &spectrum, m, Some(&mask)));
                     let lattice = Lattice {
                         base: m.period_order,
                         modulation: None,
@@ -455,7 +459,9 @@ struct FamilyEvidence {
 /// (orders n = 1…`n_sidebands`), split into the regular orders |n| ≤ [`REGULAR_ORDER`]
 /// and those beyond: per part, Fisher's combination of each harmonic's lines (−2 Σ ln pᵢ ~
 /// χ²(2K)) and the minimum over harmonics with Bonferroni. The mesh lines are found in
-/// `centres`, the sidebands measured in `spectrum` ([`sideband_families_refined_on`]).
+/// `centres`, the sidebands measured in `spectrum` ([`sideband_families_refined_on`]);
+/// a local-order sideband found in a `masked` bin (the other members' healthy lines) is left
+/// out.
 /// Nothing (p = 1) for a ring or when the family cannot be searched.
 fn family_evidence(
     spectrum: &Spectrum,
@@ -463,6 +469,7 @@ fn family_evidence(
     m: &GearMember,
     fam: &Family,
     params: &SidebandParams,
+    masked: Option<&[bool]>,
 ) -> FamilyEvidence {
     let mut out = FamilyEvidence {
         local_log10_p: 0.0,
@@ -507,10 +514,18 @@ fn family_evidence(
             } else {
                 f64::NAN
             };
+            // A local-order line found on another member's healthy line (`masked`, bins of
+            // `spectrum`) is that line, not this member's. The regular orders stay: a
+            // misaligned shaft's lines sit about the dominant line, inside its leakage.
+            let on_healthy = masked.is_some_and(|mk| {
+                spectrum
+                    .nearest_bin(l.found_hz)
+                    .is_some_and(|k| mk.get(k).copied().unwrap_or(false))
+            });
             if l.n.unsigned_abs() <= REGULAR_ORDER {
                 (x_reg, k_reg) = (x_reg + x, k_reg + 1);
                 reg = (reg.0 + power, reg.1 + 1);
-            } else {
+            } else if !on_healthy {
                 (x_rest, k_rest) = (x_rest + x, k_rest + 1);
                 rest = (rest.0 + power, rest.1 + 1);
                 out.local_lines += usize::from(l.significant);
@@ -575,7 +590,7 @@ fn member_features(
         _ => f64::NAN,
     };
     let safe = |r: Result<f64>| r.unwrap_or(f64::NAN);
-    let fam_ev = member_family(spectrum, spectrum, m);
+    let fam_ev = member_family(spectrum, spectrum, m, None);
     Ok(MemberFeatures {
         member: m.label(stages),
         stage: m.stage,
@@ -600,7 +615,12 @@ fn member_features(
 /// `centres` ([`family_evidence`]): the family `l·fm' ± n·f_fault` (f_fault = `m.fault_order`,
 /// fm' the strongest line within 0.2 % of l·fm), each sideband searched within 0.2 % of its
 /// order (at least a bin).
-fn member_family(spectrum: &Spectrum, centres: &Spectrum, m: &GearMember) -> FamilyEvidence {
+fn member_family(
+    spectrum: &Spectrum,
+    centres: &Spectrum,
+    m: &GearMember,
+    masked: Option<&[bool]>,
+) -> FamilyEvidence {
     let fam = Family {
         name: format!("{}-fault", m.member),
         spacing_hz: m.fault_order,
@@ -609,7 +629,7 @@ fn member_family(spectrum: &Spectrum, centres: &Spectrum, m: &GearMember) -> Fam
         speed_tol_rel: 0.002,
         ..SidebandParams::default()
     };
-    family_evidence(spectrum, centres, m, &fam, &params)
+    family_evidence(spectrum, centres, m, &fam, &params, masked)
 }
 
 /// Sets the sideband fields of `f` from `ev`.
