@@ -280,7 +280,7 @@ fn features_band(
             .iter()
             .position(|(j, _)| *j == i)
             .map(|k| made.swap_remove(k).1);
-        let mut f = member_features(planner, &mut cache, x, &spectrum, m, stages_n, pre)?;
+        let mut f = member_features(planner, &mut cache, x, m, stages_n, pre)?;
         // A ring's fault lattice (ring fixed: its period is the carrier's) is the planet-pass
         // lattice every healthy planetary set has (McFadden & Smith 1985; oracles.md B3): no
         // evidence there.
@@ -366,7 +366,12 @@ fn features_band(
                             set_family(&mut f, member_family(rs, &spectrum, m, Some(&mask)));
                             fault_lattice(rs, &mask, &lattice, lo, hi)
                         }
-                        _ => FaultLattice::NONE,
+                        _ => {
+                            // No carrier residual (too short a record): the family on the
+                            // record itself.
+                            set_family(&mut f, member_family(&spectrum, &spectrum, m, None));
+                            FaultLattice::NONE
+                        }
                     }
                 }
                 None => {
@@ -455,6 +460,16 @@ struct FamilyEvidence {
     dominance: f64,
 }
 
+impl FamilyEvidence {
+    /// Nothing searched (p = 1): a ring's family, or none could be measured.
+    const NONE: FamilyEvidence = FamilyEvidence {
+        local_log10_p: 0.0,
+        local_lines: 0,
+        regular_log10_p: 0.0,
+        dominance: f64::NAN,
+    };
+}
+
 /// The fault-rate family `fam` of member `m` about its mesh harmonics with `params`
 /// (orders n = 1…`n_sidebands`), split into the regular orders |n| ≤ [`REGULAR_ORDER`]
 /// and those beyond: per part, Fisher's combination of each harmonic's lines (−2 Σ ln pᵢ ~
@@ -471,12 +486,7 @@ fn family_evidence(
     params: &SidebandParams,
     masked: Option<&[bool]>,
 ) -> FamilyEvidence {
-    let mut out = FamilyEvidence {
-        local_log10_p: 0.0,
-        local_lines: 0,
-        regular_log10_p: 0.0,
-        dominance: f64::NAN,
-    };
+    let mut out = FamilyEvidence::NONE;
     // A ring's fault rate N·fc is the planet-pass rate: its sidebands about the mesh
     // harmonics are lines every healthy planetary set has (McFadden & Smith 1985;
     // oracles.md B3), no fault evidence (likewise its fault lines, see
@@ -551,13 +561,13 @@ fn tsa_density(x: &AngleSignal, m: &GearMember) -> usize {
         .min(1 << 16)
 }
 
-/// Features of member `m`; `pre` is its TSA when already made (a ring's, with the carrier
+/// Features of member `m` but its sideband family, which `features_band` sets on the
+/// spectrum it belongs to; `pre` is its TSA when already made (a ring's, with the carrier
 /// residual).
 fn member_features(
     planner: &mut Planner,
     cache: &mut SplineCache<'_>,
     x: &AngleSignal,
-    spectrum: &Spectrum,
     m: &GearMember,
     stages: usize,
     pre: Option<Tsa>,
@@ -590,7 +600,8 @@ fn member_features(
         _ => f64::NAN,
     };
     let safe = |r: Result<f64>| r.unwrap_or(f64::NAN);
-    let fam_ev = member_family(spectrum, spectrum, m, None);
+    // The sideband family is set by `features_band`, on the spectrum it belongs to.
+    let fam_ev = FamilyEvidence::NONE;
     Ok(MemberFeatures {
         member: m.label(stages),
         stage: m.stage,
