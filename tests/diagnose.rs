@@ -887,20 +887,11 @@ fn noise_free_simulations_are_judged_at_the_calibrations_top_snr() {
     assert_ne!(raw.label, "healthy", "{raw:?}");
 }
 
-/// A healthy dds record at 35.6 dB (`validate --seed 4 --snr=25:40`, case 0): its stage-1
-/// pinion's 3rd-order sideband about 2·fm lies 0.0014 orders from the planetary stage's healthy
-/// line 24·fm₃ + 4·fc (kinematics of the draw). Read as the pinion's, that line made the record
-/// cracked, member pinion (sideband −log₁₀ p 294); a sideband on another member's healthy line
-/// is left out, as the fault lattice leaves such bins out, and the record is healthy, as drawn.
-#[test]
-fn a_sideband_on_another_stages_healthy_line_is_not_a_crack() {
-    use gearscope::diagnose::{calibration, diagnose_with, draw_case, setup, GeometryPool, Speed};
-    let (cfg, truth) = draw_case(4, 0, (25.0, 40.0), &GeometryPool::Mixed).unwrap();
-    assert_eq!(
-        (truth.gearbox.as_str(), truth.label.as_str()),
-        ("dds", "healthy")
-    );
-    let sim = gearscope::sim::simulate(&cfg, &mut |_| {}).unwrap();
+/// The diagnosis of simulation `cfg`'s housing channel against the simulator calibration,
+/// at the speed it was simulated at.
+fn diagnose_simulated(cfg: &gearscope::sim::SimulationConfig) -> gearscope::diagnose::Diagnosis {
+    use gearscope::diagnose::{calibration, diagnose_with, setup, Speed};
+    let sim = gearscope::sim::simulate(cfg, &mut |_| {}).unwrap();
     let sig = Signal::named(
         "housing_accel",
         sim.channels[0].clone(),
@@ -909,16 +900,55 @@ fn a_sideband_on_another_stages_healthy_line_is_not_a_crack() {
     )
     .unwrap();
     let mut p = Planner::new();
-    let st = setup(
-        &mut p,
-        &sig,
-        Some(&cfg.gearbox),
-        Some(&Speed::Rpm(cfg.rpm)),
-        None,
-    )
-    .unwrap();
-    let d = diagnose_with(&mut p, &sig, &st, &calibration().unwrap(), None).unwrap();
+    let speed = Speed::Rpm(cfg.rpm);
+    let st = setup(&mut p, &sig, Some(&cfg.gearbox), Some(&speed), None).unwrap();
+    diagnose_with(&mut p, &sig, &st, &calibration().unwrap(), None).unwrap()
+}
+
+/// A healthy dds record at 35.6 dB (`validate --seed 4 --snr=25:40`, case 0): its stage-1
+/// pinion's 3rd-order sideband about 2·fm lies 0.0014 orders from the planetary stage's healthy
+/// line 24·fm₃ + 4·fc (kinematics of the draw). Read as the pinion's, that line made the record
+/// cracked, member pinion (sideband −log₁₀ p 294); a sideband on another member's healthy line
+/// is left out, as the fault lattice leaves such bins out, and the record is healthy, as drawn.
+#[test]
+fn a_sideband_on_another_stages_healthy_line_is_not_a_crack() {
+    use gearscope::diagnose::{draw_case, GeometryPool};
+    let (cfg, truth) = draw_case(4, 0, (25.0, 40.0), &GeometryPool::Mixed).unwrap();
+    assert_eq!(
+        (truth.gearbox.as_str(), truth.label.as_str()),
+        ("dds", "healthy")
+    );
+    let d = diagnose_simulated(&cfg);
     assert_eq!(d.label, "healthy", "{d:?}");
+}
+
+/// A ring crack shows as the planet-pass comb m·N·fc between the mesh harmonics
+/// (`gearscope::diagnose::RING_WINDOW_REACH`): the drawn case `validate --seed 3
+/// --snr=25:40` #127 (xiao2020, ring crack 1.75 mm, 31.3 dB) is a ring crack by the
+/// generator's truth, and its healthy twin (same seed, no fault) is healthy. Before the comb
+/// was tested the crack was labelled healthy (local p 1).
+#[test]
+fn a_ring_crack_is_found_on_its_comb_and_its_healthy_twin_is_not() {
+    use gearscope::diagnose::{draw_case, GeometryPool};
+    let (cfg, truth) = draw_case(3, 127, (25.0, 40.0), &GeometryPool::Mixed).unwrap();
+    assert_eq!(
+        (
+            truth.gearbox.as_str(),
+            truth.label.as_str(),
+            truth.member.as_str()
+        ),
+        ("xiao2020", "cracked", "ring")
+    );
+    let mut twin = cfg.clone();
+    twin.faults.clear();
+    for (c, label, member) in [(&cfg, "cracked", "ring"), (&twin, "healthy", "")] {
+        let d = diagnose_simulated(c);
+        assert_eq!(
+            (d.label.as_str(), d.member.as_str()),
+            (label, member),
+            "{d:?}"
+        );
+    }
 }
 
 /// [`MIN_MESH_HARMONICS`] stands for the calibration's coverage: every one of its cases

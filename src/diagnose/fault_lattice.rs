@@ -12,8 +12,9 @@
 //! within ±1.5 bins of a·P ± fc, 94–100 % within |b| ≤ 2, 0.1–3 % at b = 0 — the lumped
 //! model's ring translates, so its acceleration along a fixed axis carries each mesh force
 //! through cos(θc + φ), which is b = ±1 (the rest comes from the window of planets turning
-//! past the sensor direction). A ring fixed in the housing has P = fc: its fault lattice is
-//! the healthy lattice, and it is not tested here.
+//! past the sensor direction). A ring fixed in the housing has P = fc: its fault lines are
+//! multiples of fc like every healthy line, and are tested apart, away from the healthy
+//! sidebands ([`super::ring_lattice`]).
 //!
 //! The earlier form of this feature tested k·f_fault ± j·fc for k ≤ 8 only, i.e. the lowest
 //! few hundred hertz, where the measured crack signatures carry ≤ 1 % of their power.

@@ -15,6 +15,7 @@ use super::members::GearMember;
 use super::nonsync::{
     healthy_lines, lines_at, mask_of, nonsync_of_mask, present_lines, HealthyLine,
 };
+use super::ring_lattice::ring_fault_lattice;
 use crate::envelope::ln_chi2_sf_even;
 use crate::indicators::{energy_ratio, fm0, fm4, kurtosis, m6a};
 use crate::order::{order_spectrum_with, resample_to_angle_with, AngleSignal};
@@ -36,7 +37,8 @@ use crate::{Error, Result, Signal};
 /// sidebands l·fm ± n·f_fault, l = 1…3, n = 3…6 ([`crate::sideband::sideband_families`]; n = 1, 2
 /// are the regular sidebands, `regular_sideband_log10_p`, see [`super::REGULAR_ORDER`]);
 /// 0 when the family could not be searched, and for a planetary ring, whose fault rate is the
-/// planet-pass rate of every healthy set (likewise `fault_lines_log10_p`).
+/// planet-pass rate of every healthy set. A ring's `fault_lines_log10_p` is its comb m·N·fc
+/// between the mesh harmonics ([`super::RING_WINDOW_REACH`]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MemberFeatures {
     /// Display name of the member (`sun`, `stage2.pinion`, …).
@@ -281,9 +283,9 @@ fn features_band(
             .position(|(j, _)| *j == i)
             .map(|k| made.swap_remove(k).1);
         let mut f = member_features(planner, &mut cache, x, m, stages_n, pre)?;
-        // A ring's fault lattice (ring fixed: its period is the carrier's) is the planet-pass
-        // lattice every healthy planetary set has (McFadden & Smith 1985; oracles.md B3): no
-        // evidence there.
+        // A ring's fault rate (ring fixed: its period is the carrier's) is the planet-pass
+        // rate every healthy planetary set has (McFadden & Smith 1985; oracles.md B3): its
+        // lattice is tested apart, away from the healthy sidebands (the `else` branch).
         if m.member != "ring" {
             // The healthy lattice without this member's own rates, whose lines are the test.
             let others: Vec<f64> = known
@@ -399,6 +401,17 @@ fn features_band(
             // The regular sidebands (eccentricity, misalignment) are the member's own
             // lines too, masked with the leakage their level on the record implies.
             explained.extend(lines_at(&spectrum, &fl.regular, lo, hi));
+        } else {
+            // A fixed ring's fault comb m·N·fc far from the mesh harmonics, where a healthy
+            // set has no planet-pass sidebands (`super::ring_lattice`). Its lines are
+            // multiples of fc, which the non-synchronous excess counts as healthy already.
+            let others: Vec<f64> = known
+                .iter()
+                .copied()
+                .filter(|&k| (k - m.period_order).abs() > 1e-9 * k)
+                .collect();
+            let fl = ring_fault_lattice(&spectrum, m, &others, side_orders, lo, hi);
+            f.fault_lines_log10_p = fl.log10_p.max(-300.0);
         }
         out.push(f);
     }

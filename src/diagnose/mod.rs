@@ -47,7 +47,10 @@
 //!   by the planet-pass window: they form the lattice a·P ± b·fc (P the member's rate
 //!   relative to the carrier) up to where the impacts excite the structure, which is tested
 //!   on the record with its carrier-synchronous part subtracted, so no healthy line leaks
-//!   into it ([`fault_lattice`]). The member is the owner of the strongest evidence.
+//!   into it ([`fault_lattice`]). A fixed ring's cracked tooth is met by each of the N
+//!   planets at the same place: its lines are the comb m·N·fc, tested on the record between
+//!   the mesh harmonics, where a healthy set has no planet-pass sidebands
+//!   ([`RING_WINDOW_REACH`]). The member is the owner of the strongest evidence.
 //!   The 1st- and 2nd-order sidebands of the member's rate about each mesh harmonic
 //!   ([`REGULAR_ORDER`]) are left out of both tests: they belong to the regular meshing
 //!   (Stewart 1977) and are what an eccentric or misaligned shaft raises — once per turn for
@@ -127,6 +130,7 @@ mod parallel;
 mod pipeline;
 mod quality;
 mod reference;
+mod ring_lattice;
 mod sidecar;
 mod signature;
 mod speed;
@@ -165,6 +169,7 @@ pub use reference::{
     MEMBER_FEATURES, MEMBER_WEAR_FEATURES, MIN_MEAN_PROBIT, MIN_SD, MIN_SD_PROBIT,
     MIN_TREND_RECORDS, SELF_REFERENCED, STAGE_FEATURES,
 };
+pub use ring_lattice::RING_WINDOW_REACH;
 pub use sidecar::{self_description, SelfDescription};
 pub use signature::{fault_signature, Signature, LOAD_STEP};
 pub use speed::{
