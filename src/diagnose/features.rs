@@ -15,7 +15,7 @@ use super::members::GearMember;
 use super::nonsync::{
     healthy_lines, lines_at, mask_of, nonsync_of_mask, present_lines, HealthyLine,
 };
-use super::ring_lattice::ring_fault_lattice;
+use super::ring_lattice::ring_comb;
 use crate::envelope::ln_chi2_sf_even;
 use crate::indicators::{energy_ratio, fm0, fm4, kurtosis, m6a};
 use crate::order::{order_spectrum_with, resample_to_angle_with, AngleSignal};
@@ -37,8 +37,9 @@ use crate::{Error, Result, Signal};
 /// sidebands l·fm ± n·f_fault, l = 1…3, n = 3…6 ([`crate::sideband::sideband_families`]; n = 1, 2
 /// are the regular sidebands, `regular_sideband_log10_p`, see [`super::REGULAR_ORDER`]);
 /// 0 when the family could not be searched, and for a planetary ring, whose fault rate is the
-/// planet-pass rate of every healthy set. A ring's `fault_lines_log10_p` is its comb m·N·fc
-/// between the mesh harmonics ([`super::RING_WINDOW_REACH`]).
+/// planet-pass rate of every healthy set: a fixed ring's `sideband_log10_p` is the rank test
+/// of its comb m·N·fc between the mesh harmonics, its `fault_lines_log10_p` the comb's
+/// lattice test ([`super::RING_WINDOW_REACH`]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MemberFeatures {
     /// Display name of the member (`sun`, `stage2.pinion`, …).
@@ -405,13 +406,17 @@ fn features_band(
             // A fixed ring's fault comb m·N·fc far from the mesh harmonics, where a healthy
             // set has no planet-pass sidebands (`super::ring_lattice`). Its lines are
             // multiples of fc, which the non-synchronous excess counts as healthy already.
-            let others: Vec<f64> = known
+            // Masked: the other stages' and the shafts' lines, not the multiples of this
+            // stage's rates relative to its carrier (no healthy line sits there).
+            let others: Vec<f64> = members
                 .iter()
-                .copied()
-                .filter(|&k| (k - m.period_order).abs() > 1e-9 * k)
+                .filter(|o| o.stage != m.stage)
+                .map(|o| o.period_order)
+                .chain([1.0])
                 .collect();
-            let fl = ring_fault_lattice(&spectrum, m, &others, side_orders, lo, hi);
-            f.fault_lines_log10_p = fl.log10_p.max(-300.0);
+            let comb = ring_comb(&spectrum, m, &others, side_orders, lo, hi);
+            f.fault_lines_log10_p = comb.lattice.log10_p.max(-300.0);
+            f.sideband_log10_p = comb.rank_log10_p.max(-300.0);
         }
         out.push(f);
     }

@@ -274,8 +274,8 @@ impl Stat {
 /// | `fm4` | member TSA difference signal | ln | local fault (impulsiveness) |
 /// | `na4` | member TSA residual kurtosis | ln | local fault |
 /// | `m6a` | member TSA difference signal | ln | local fault |
-/// | `sideband` | fault-rate sidebands l·fm ± n·f_fault | probit −Φ⁻¹(p) | local fault |
-/// | `fault_lines` | fault lattice a·P + b·fc over the band ([`super::fault_lattice`]); a fixed ring's comb m·N·fc between the mesh harmonics ([`super::RING_WINDOW_REACH`]) | probit −Φ⁻¹(p) | local fault |
+/// | `sideband` | fault-rate sidebands l·fm ± n·f_fault; a fixed ring's comb m·N·fc ranked against the other multiples of fc ([`super::RING_WINDOW_REACH`]) | probit −Φ⁻¹(p) | local fault |
+/// | `fault_lines` | fault lattice a·P + b·fc over the band ([`super::fault_lattice`]); a fixed ring's comb m·N·fc between the mesh harmonics, line by line | probit −Φ⁻¹(p) | local fault |
 /// | `energy_ratio` | member TSA RMS(difference)/RMS(regular meshing) | ln | wear (profile change) |
 /// | `fm0` | member TSA peak-to-peak / Σ mesh-harmonic amplitudes | ln | wear (profile change) |
 /// | `sync_excess` | member TSA difference-signal power / noise power left by averaging | ln | wear (profile change) |

@@ -27,6 +27,29 @@
 //! members' healthy lines, and it is tested like any member's ([`super::fault_lattice`]):
 //! each line against the floor beside it, the strong ones by their precision on the comb.
 //!
+//! The lattice test judges each line against the floor beside it, so a comb of many lines
+//! each under the noise escapes it. A second test compares the comb with its own interleaved
+//! reference: the multiples m·fc with m ≢ 0 (mod N), in the same bands, where neither a
+//! healthy set nor an equally spaced planets' ring crack puts a line. Per multiple,
+//! Y = the largest A² of its 3 nearest bins; under noise alone the comb's and the reference's
+//! Y are exchangeable (the same estimator, interleaved over the same band), so the one-sided
+//! Mann–Whitney rank-sum test (Mann & Whitney 1947; normal approximation with continuity
+//! correction and tie-corrected variance, as `scipy.stats.mannwhitneyu(…, method=
+//! "asymptotic")`) has its nominal level whatever the colour of the noise. Measured on 25 ring
+//! cracks of `validate --seed 1 --snr=-5:20` (numpy/scipy prototype): p < 10⁻⁴ for 6 of them
+//! (3 found by the lattice test), healthy records ≥ 0.017 (40), worn ≥ 0.14 (40). It is the
+//! ring's `sideband` feature (its fault-rate sidebands, the comb about the mesh harmonics,
+//! are what it ranks; the l·fm ± n·N·fc family search is not made for a ring, whose low
+//! orders are the healthy planet-pass sidebands), the lattice test its `fault_lines`: kept
+//! apart, each has its own null — uniform for the rank test, a point mass at p = 1 with a
+//! thin tail for the conservative lattice test — and so its own calibration.
+//!
+//! The masked healthy lines are those of the other stages and of the shafts (the input,
+//! which turns the sun): not the multiples of the same stage's sun and planet rates relative
+//! to the carrier, where a healthy set has no line in the fixed frame (their lines, like their
+//! faults', are modulated: a·P ± b·fc). Masking those too took 60 % of the comb's points
+//! (numpy, ring cracks of `validate --seed 1`) and, in one short record, every one.
+//!
 //! Equal spacing of the planets is assumed (every preset and every random set here has it);
 //! with unequal spacing the comb would hold every multiple of fc, and the test as written
 //! would see only its m ≡ 0 (mod N) part.
@@ -40,24 +63,37 @@ use crate::spectral::Spectrum;
 /// sidebands (module docs: measured to N + 2).
 pub const RING_WINDOW_REACH: i64 = 3;
 
-/// The fault-lattice test of a fixed planetary ring `m` on the record's order `spectrum`
-/// (input orders), between `lo` and `hi`; `others` are the healthy rates of the other
-/// members (their multiples are masked, with their bearing side lines `side`). Returns
-/// [`FaultLattice::NONE`] for a member whose fault rate is not a whole multiple of its
-/// period (not a fixed ring of equally spaced planets).
-pub(crate) fn ring_fault_lattice(
+/// The two tests of a fixed ring's comb (module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct RingComb {
+    /// The fault-lattice test of the comb ([`super::fault_lattice`]).
+    pub lattice: FaultLattice,
+    /// log₁₀ p of the rank-sum test of the comb against the other multiples of fc (0 when it
+    /// cannot be made).
+    pub rank_log10_p: f64,
+}
+
+/// The comb tests of a fixed planetary ring `m` on the record's order `spectrum` (input
+/// orders), between `lo` and `hi`; `others` are the healthy rates whose multiples are masked
+/// (with their bearing side lines `side`). Nothing is tested (p = 1) for a member whose
+/// fault rate is not a whole multiple of its period (not a fixed ring of equally spaced
+/// planets).
+pub(crate) fn ring_comb(
     spectrum: &Spectrum,
     m: &GearMember,
     others: &[f64],
     side: &[f64],
     lo: f64,
     hi: f64,
-) -> FaultLattice {
+) -> RingComb {
     let fc = m.period_order;
     let fm = m.mesh_order;
     let n = (m.fault_order / fc).round();
     if !(fc > 0.0 && fm > fc && n >= 1.0 && (m.fault_order - n * fc).abs() <= 1e-9 * fc) {
-        return FaultLattice::NONE;
+        return RingComb {
+            lattice: FaultLattice::NONE,
+            rank_log10_p: 0.0,
+        };
     }
     let reach = n as i64 + RING_WINDOW_REACH;
     let mut lines = healthy_lines(spectrum, others, side, lo, hi);
@@ -85,7 +121,95 @@ pub(crate) fn ring_fault_lattice(
         notch: None,
         teeth: None,
     };
-    fault_lattice(spectrum, &mask, &lattice, lo, hi)
+    RingComb {
+        lattice: fault_lattice(spectrum, &mask, &lattice, lo, hi),
+        rank_log10_p: comb_rank_test(spectrum, &mask, fc, n as u64, lo, hi)
+            .map_or(0.0, |ln_p| ln_p / std::f64::consts::LN_10),
+    }
+}
+
+/// Fewest multiples on each side of the rank test.
+const MIN_RANKED: usize = 8;
+
+/// ln p of the one-sided rank-sum test (module docs) of the comb m·fc, m ≡ 0 (mod `n`),
+/// against the other multiples of `fc`, each off the `masked` bins, between `lo` and `hi`.
+/// `None` when fc is under 3 bins (neighbouring multiples would share bins), for one
+/// planet, or with fewer than [`MIN_RANKED`] multiples on either side.
+fn comb_rank_test(
+    spectrum: &Spectrum,
+    masked: &[bool],
+    fc: f64,
+    n: u64,
+    lo: f64,
+    hi: f64,
+) -> Option<f64> {
+    let (res, len) = (spectrum.resolution, spectrum.len());
+    if n < 2 || fc.is_nan() || fc < 3.0 * res || masked.len() != len {
+        return None;
+    }
+    let f0 = spectrum.frequencies[0];
+    let v = &spectrum.values;
+    let (mut comb, mut other) = (Vec::new(), Vec::new());
+    let mut m = (lo / fc).ceil().max(1.0) as u64;
+    while m as f64 * fc <= hi {
+        let c = ((m as f64 * fc - f0) / res).round();
+        if c >= 1.0 && c + 1.0 < len as f64 {
+            let c = c as usize;
+            if !masked[c - 1..=c + 1].iter().any(|&b| b) {
+                let y = v[c - 1..=c + 1].iter().map(|a| a * a).fold(0.0, f64::max);
+                if m.is_multiple_of(n) {
+                    comb.push(y);
+                } else {
+                    other.push(y);
+                }
+            }
+        }
+        m += 1;
+    }
+    if comb.len() < MIN_RANKED || other.len() < MIN_RANKED {
+        return None;
+    }
+    Some(ln_rank_sum_greater(&comb, &other))
+}
+
+/// ln p of the one-sided Mann–Whitney test that `x` tends to exceed `y`: U = Σ ranks of x
+/// − n₁(n₁ + 1)/2 (average ranks for ties), z = (U − n₁n₂/2 − ½)/σ with
+/// σ² = n₁n₂/12 · (n₁ + n₂ + 1 − Σ(t³ − t)/((n₁ + n₂)(n₁ + n₂ − 1))), p = Φ(−z); past
+/// statrs' range, the Mills-ratio tail ln Φ(−z) ≈ −z²/2 − ln(z√(2π)) (Abramowitz & Stegun
+/// 26.2.12).
+fn ln_rank_sum_greater(x: &[f64], y: &[f64]) -> f64 {
+    use statrs::distribution::{ContinuousCDF, Normal};
+    let (n1, n2) = (x.len() as f64, y.len() as f64);
+    let mut all: Vec<(f64, bool)> = x.iter().map(|&v| (v, true)).collect();
+    all.extend(y.iter().map(|&v| (v, false)));
+    all.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let (mut rank_sum, mut ties) = (0.0, 0.0);
+    let mut i = 0;
+    while i < all.len() {
+        let mut j = i;
+        while j + 1 < all.len() && all[j + 1].0 == all[i].0 {
+            j += 1;
+        }
+        // Ranks i + 1 … j + 1 share their mean.
+        let r = (i + j) as f64 / 2.0 + 1.0;
+        rank_sum += r * all[i..=j].iter().filter(|e| e.1).count() as f64;
+        let t = (j - i + 1) as f64;
+        ties += t * t * t - t;
+        i = j + 1;
+    }
+    let u = rank_sum - n1 * (n1 + 1.0) / 2.0;
+    let nn = n1 + n2;
+    let var = n1 * n2 / 12.0 * (nn + 1.0 - ties / (nn * (nn - 1.0)));
+    if var.is_nan() || var <= 0.0 {
+        return 0.0;
+    }
+    let z = (u - n1 * n2 / 2.0 - 0.5) / var.sqrt();
+    let p = Normal::new(0.0, 1.0).map_or(f64::NAN, |d| d.sf(z));
+    if p > 1e-280 {
+        p.ln()
+    } else {
+        -0.5 * z * z - (z * (2.0 * std::f64::consts::PI).sqrt()).ln()
+    }
 }
 
 #[cfg(test)]
@@ -130,6 +254,12 @@ mod tests {
             }
         }
         assert!(lines.iter().any(|&(f, _)| (f - 2.0 * fm).abs() < 1e-12));
+        noisy(&lines, seed)
+    }
+
+    /// Hann amplitude spectrum of white noise (σ = 1, `seed`) plus cosines (frequency,
+    /// amplitude).
+    fn noisy(lines: &[(f64, f64)], seed: u64) -> Spectrum {
         let mut rng = Rng::new(seed);
         let x: Vec<f64> = (0..LEN)
             .map(|i| {
@@ -148,9 +278,9 @@ mod tests {
     fn the_comb_between_the_mesh_harmonics_is_found_and_the_healthy_sidebands_are_not() {
         let (lo, hi) = (2.0 * FC, 0.2);
         for seed in [1, 2, 3] {
-            let healthy = ring_fault_lattice(&record(false, seed), &ring(), &[], &[], lo, hi);
+            let healthy = ring_comb(&record(false, seed), &ring(), &[], &[], lo, hi).lattice;
             assert!(healthy.log10_p > -2.0, "healthy, seed {seed}: {healthy:?}");
-            let cracked = ring_fault_lattice(&record(true, seed), &ring(), &[], &[], lo, hi);
+            let cracked = ring_comb(&record(true, seed), &ring(), &[], &[], lo, hi).lattice;
             // ≈ 70 comb lines tested (95 multiples of N·fc below hi, less the masked bands):
             // most are strong and on their points (chance 0.1 each), p ≤ 2·0.1²⁰ at least.
             assert!(cracked.lines > 50, "{cracked:?}");
@@ -170,10 +300,77 @@ mod tests {
     }
 
     #[test]
+    fn the_rank_sum_test_matches_scipy_and_a_pair_count() {
+        // scipy 1.17.1: mannwhitneyu(x, y, alternative="greater", method="asymptotic",
+        // use_continuity=True) → U = 131, p = 0.024066198109790972.
+        let x = [3.1, 0.4, 2.2, 5.0, 1.7, 0.9, 4.4, 2.8, 3.3, 0.2, 6.1, 1.1];
+        let y = [
+            0.5, 1.2, 0.3, 2.0, 0.8, 1.9, 0.1, 0.7, 2.5, 1.4, 0.6, 3.0, 0.05, 1.0, 2.3,
+        ];
+        // U by brute force: the pairs with x above y.
+        let pairs = x
+            .iter()
+            .map(|a| y.iter().filter(|&b| a > b).count())
+            .sum::<usize>();
+        assert_eq!(pairs, 131);
+        let p = ln_rank_sum_greater(&x, &y).exp();
+        // statrs' normal tail and scipy's agree to ~1e-10 relative here.
+        assert!((p / 0.024066198109790972 - 1.0).abs() < 1e-9, "{p}");
+        // Ties share their mean rank (scipy, same call: [1, 2, 2, 3] against [2, 2, 0, 1]
+        // → p = 0.17644835073844467).
+        let p = ln_rank_sum_greater(&[1.0, 2.0, 2.0, 3.0], &[2.0, 2.0, 0.0, 1.0]).exp();
+        assert!((p / 0.17644835073844467 - 1.0).abs() < 1e-9, "{p}");
+    }
+
+    #[test]
+    fn a_comb_under_the_noise_is_found_by_rank_and_noise_alone_keeps_the_level() {
+        let ring = ring();
+        let fm = ZR * FC;
+        // The healthy sidebands' bands masked, as `ring_fault_lattice` does.
+        let mask_for = |s: &Spectrum| {
+            let near: Vec<f64> = (1..10)
+                .flat_map(|a| (-6..=6).map(move |b| a as f64 * fm + b as f64 * FC))
+                .collect();
+            mask_of(s, &lines_at(s, &near, 0.0, 0.5))
+        };
+        let (lo, hi) = (2.0 * FC, 0.45);
+        // White noise only: 100 seeds, P(p < 0.05) ≤ 0.05 up to 3 sd of the binomial.
+        let mut hits = 0;
+        for seed in 0..100 {
+            let s = noisy(&[], 100 + seed);
+            let ln_p = comb_rank_test(&s, &mask_for(&s), FC, 3, lo, hi).unwrap();
+            hits += usize::from(ln_p < 0.05f64.ln());
+        }
+        assert!(hits <= 5 + 7, "{hits} of 100 below 0.05");
+        // A comb of amplitude 0.009, each line under the power of one bin of the noise
+        // ((0.009 / 0.0096)² = 0.88): ≈ 200 such lines below 0.45 raise the comb's ranks.
+        let comb: Vec<(f64, f64)> = (1..(0.45 / (N * FC)) as i64)
+            .map(|k| (k as f64 * N * FC, 0.009))
+            .collect();
+        let s = noisy(&comb, 8);
+        let mask = mask_for(&s);
+        let ln_p = comb_rank_test(&s, &mask, FC, 3, lo, hi).unwrap();
+        assert!(ln_p < 1e-5f64.ln(), "rank p {}", ln_p.exp());
+        // The lattice test alone, on the same spectrum and mask, does not see it.
+        let plain = Lattice {
+            base: N * FC,
+            modulation: None,
+            notch: None,
+            teeth: None,
+        };
+        let r = fault_lattice(&s, &mask, &plain, lo, hi);
+        assert!(r.log10_p > -2.0, "{r:?}");
+        assert!(ring_comb(&s, &ring, &[], &[], lo, hi).rank_log10_p < -5.0);
+    }
+
+    #[test]
     fn a_member_that_is_not_a_fixed_ring_is_not_tested() {
         let mut m = ring();
         m.fault_order = 2.5 * FC;
-        let r = ring_fault_lattice(&record(false, 1), &m, &[], &[], 2.0 * FC, 0.2);
-        assert_eq!((r.log10_p, r.lines), (0.0, 0), "{r:?}");
+        let r = ring_comb(&record(false, 1), &m, &[], &[], 2.0 * FC, 0.2);
+        assert_eq!(
+            (r.lattice.log10_p, r.lattice.lines, r.rank_log10_p),
+            (0.0, 0, 0.0)
+        );
     }
 }
