@@ -24,7 +24,8 @@
 //! So the ring's lattice is the comb m·N·fc with the bands |b| ≤ N + [`RING_WINDOW_REACH`]
 //! about every mesh harmonic masked (and about every multiple of fm/2 and fm/3 that the
 //! record shows: period-2 and period-3 motion in the backlash, DIGEST §2), as are the other
-//! members' healthy lines, and it is tested like any member's ([`super::fault_lattice`]):
+//! stages' and the shafts' healthy lines (below), and it is tested like any member's
+//! ([`super::fault_lattice`]):
 //! each line against the floor beside it, the strong ones by their precision on the comb.
 //!
 //! The lattice test judges each line against the floor beside it, so a comb of many lines
