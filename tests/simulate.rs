@@ -477,3 +477,35 @@ fn dense_output_against_a_fine_step_reference() {
     let order = (e_new / e_old).log2();
     assert!((3.0..5.0).contains(&order), "observed order {order}");
 }
+
+/// Without `--torque`, `simulate` runs a preset at its paper's operating point (DIGEST §3 for
+/// the helicopter: 87 643.66 N·m on the carrier at 258.155 r/min, i.e. 18 737 N·m on a
+/// 1207.5 r/min sun; DIGEST §1 for xiao2020: 30 N·m), and says so in the sidecar; a given
+/// torque is used as given.
+#[test]
+fn cli_simulate_defaults_to_the_presets_nominal_torque() {
+    let dir = std::env::temp_dir().join(format!("gearscope-torque-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bin = env!("CARGO_BIN_EXE_gearscope");
+    for (g, torque, expected) in [
+        ("helicopter", None, 87_643.66 * 258.155 / 1207.5),
+        ("xiao2020", None, 30.0),
+        ("helicopter", Some("500"), 500.0),
+    ] {
+        let f = dir.join(format!("{g}.wav"));
+        let mut args = vec!["simulate", "--gearbox", g, "--rpm", "1200"];
+        args.extend(["--duration", "0.05", "--fs", "8192", "--out"]);
+        let mut cmd = std::process::Command::new(bin);
+        cmd.args(&args).arg(&f);
+        if let Some(t) = torque {
+            cmd.args(["--torque", t]);
+        }
+        let o = cmd.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let side: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(f.with_extension("json")).unwrap()).unwrap();
+        let t = side["torque_nm"].as_f64().unwrap();
+        assert!((t - expected).abs() < 1e-9 * expected, "{g}: {t}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -19,9 +19,11 @@ pub struct SimulateArgs {
     /// Input-shaft speed, r/min.
     #[arg(long)]
     pub rpm: f64,
-    /// Input-shaft torque, N·m.
-    #[arg(long, default_value_t = 30.0)]
-    pub torque: f64,
+    /// Input-shaft torque, N·m [default: the gearbox's nominal input torque — xiao2020 30,
+    /// dds 7.61, helicopter 18 737 N·m (the papers' operating points), else 30 N·m scaled
+    /// with the module² from 2.25 mm].
+    #[arg(long)]
+    pub torque: Option<f64>,
     /// Recorded duration, s.
     #[arg(long, default_value_t = 1.0)]
     pub duration: f64,
@@ -73,7 +75,9 @@ pub fn run(a: SimulateArgs, format: Format, out: &mut dyn Write) -> anyhow::Resu
     };
     let mut cfg = SimulationConfig::new(load(&a.gearbox)?);
     cfg.rpm = a.rpm;
-    cfg.torque_nm = a.torque;
+    cfg.torque_nm = a
+        .torque
+        .unwrap_or_else(|| gearscope::sim::nominal_torque_nm(&cfg.gearbox));
     cfg.duration_s = a.duration;
     cfg.fs = a.fs;
     cfg.faults = a

@@ -59,23 +59,6 @@ fn rpm_range(name: &str) -> (f64, f64) {
     }
 }
 
-/// Nominal input-shaft torque, N·m: the papers' operating points for the presets, converted to
-/// the input shaft by lossless power flow (T_in = T_out·f_out/f_in) — xiao2020 30 N·m on the sun
-/// (DIGEST §1); dds 300 N·m on the carrier at 1.015 Hz for a 40 Hz input (DIGEST §2):
-/// 7.61 N·m; helicopter 87 643.66 N·m main-rotor torque on the carrier at 258.155 r/min for a
-/// 1207.5 r/min sun (DIGEST §3): 18 737 N·m — and, for random sets, 30 N·m scaled with the
-/// module² (tooth bending capacity) from xiao2020's 2.25 mm. A preset far below its design
-/// load only rattles in its backlash (measured: the helicopter at 117 N·m loses contact on
-/// every mesh, healthy).
-fn nominal_torque_nm(name: &str, module_m: f64) -> f64 {
-    match name {
-        "xiao2020" => 30.0,
-        "dds" => 300.0 * 1.015 / 40.0,
-        "helicopter" => 87_643.66 * 258.155 / 1207.5,
-        _ => 30.0 * (module_m / 2.25e-3).powi(2),
-    }
-}
-
 fn random_planetary(rng: &mut Rng) -> Gearbox {
     loop {
         let n = 3 + (rng.next_u64() % 3) as u32; // 3..5
@@ -116,13 +99,7 @@ fn random_planetary(rng: &mut Rng) -> Gearbox {
 }
 
 fn module_mm(g: &Gearbox) -> f64 {
-    g.stages
-        .iter()
-        .find_map(|s| match s {
-            Stage::Planetary(p) => p.module_mm,
-            _ => None,
-        })
-        .unwrap_or(2.0)
+    crate::sim::operating_point::planetary_module_mm(g).unwrap_or(2.0)
 }
 
 /// The carrier-relative rate of the slowest averaging period, per input Hz.
@@ -187,8 +164,8 @@ pub fn draw_case(
     let snr = snr_db.0 + (snr_db.1 - snr_db.0) * rng.uniform();
     let mut cfg = SimulationConfig::new(g.clone());
     cfg.rpm = rpm;
-    // Load: 0.3–1.5 of the nominal input torque (`nominal_torque_nm`).
-    cfg.torque_nm = nominal_torque_nm(&g.name, module) * (0.3 + 1.2 * rng.uniform());
+    // Load: 0.3–1.5 of the nominal input torque.
+    cfg.torque_nm = crate::sim::nominal_torque_nm(&g) * (0.3 + 1.2 * rng.uniform());
     let slow_hz = slowest_order(&g)? * rpm / 60.0;
     cfg.duration_s = (10.0 / slow_hz).clamp(1.0, 6.0);
     cfg.fs = 25_600.0;
