@@ -256,7 +256,9 @@ impl SimulationConfig {
     /// Defaults: 1000 r/min, 30 N·m, 1 s at 51 200 Hz, no faults, no noise, seed 0, 0.1 s
     /// warm-up, sensor at 0 rad with window exponent 8 (harmonics up to 8 of the carrier, so
     /// planet-pass sidebands ±N·fc exist for N ≤ 8; oracles.md B3), a 3 kHz structural resonance
-    /// (ζ = 0.05) and the ring mass as housing mass.
+    /// (ζ = 0.05) and the ring mass as housing mass. The 30 N·m is xiao2020's operating
+    /// point; `gearscope simulate` without `--torque` uses each preset's own
+    /// ([`super::nominal_torque_nm`]: dds 7.61, helicopter 18 737 N·m).
     pub fn new(gearbox: Gearbox) -> SimulationConfig {
         SimulationConfig {
             gearbox,
