@@ -15,7 +15,13 @@
 //! cases; `b` the distance in carrier orders to the nearest mesh harmonic):
 //! * healthy xiao2020, helicopter and random sets: their strongest lines at
 //!   |b| > N + 3 on the N·fc comb stand ≤ 8 dB over a 40 dB noise floor (30 records); the
-//!   lines at |b| = N + 1, N + 2 reach −25 dB under the mesh line;
+//!   lines at |b| = N + 1, N + 2 reach −25 dB under the mesh line. The phased planets keep
+//!   only the sidebands with l·Zr + b ≡ 0 (mod N), which all lie on the comb, and the
+//!   simulator's window ((1 + cos φ)/2)⁸ has harmonics to 8: its 7th, 2·C(16, 1)/C(16, 8)
+//!   = −52 dB under the carried line, is the worst healthy comb line of xiao2020 (b = 7,
+//!   N = 3: 5 dB over the 40 dB floor). Records cleaner than the calibration are judged at
+//!   its top SNR ([`super::dither_to`]), so it stays under the floor there; a machine
+//!   baseline judges it as it is;
 //! * ring cracks of 0.3–1 module: 90–98 % of the fault's power (cracked − healthy twin) lies
 //!   on the comb at |b| > 3; at 40 dB, 39–203 of those lines stand ≥ 12× over the floor beside
 //!   them (xiao2020, helicopter, a random 16/32/80 set), against at most 4 in the healthy
