@@ -539,39 +539,30 @@ impl Reference {
         roles.dedup();
         for name in MEMBER_FEATURES.iter().chain(&MEMBER_FINDING_FEATURES) {
             for rl in &roles {
-                let (v, snr): (Vec<f64>, Vec<f64>) = records
-                    .iter()
-                    .flat_map(|r| {
-                        r.members
-                            .iter()
-                            .filter(move |m| role(&m.member) == *rl)
-                            .map(move |f| (member_value(f, name), r.snr_db))
-                    })
-                    .unzip();
-                stats.push((format!("{rl}/{name}"), Stat::of_trend(&v, &snr)));
+                let pairs = records.iter().flat_map(|r| {
+                    r.members
+                        .iter()
+                        .filter(move |m| role(&m.member) == *rl)
+                        .map(move |f| (member_value(f, name), r.snr_db))
+                });
+                stats.push((format!("{rl}/{name}"), trend_of(pairs)));
             }
         }
         for name in MEMBER_FEATURES.iter().chain(&MEMBER_FINDING_FEATURES) {
-            let (v, snr): (Vec<f64>, Vec<f64>) = records
-                .iter()
-                .flat_map(|r| {
-                    r.members
-                        .iter()
-                        .map(move |f| (member_value(f, name), r.snr_db))
-                })
-                .unzip();
-            stats.push((format!("*/{name}"), Stat::of_trend(&v, &snr)));
+            let pairs = records.iter().flat_map(|r| {
+                r.members
+                    .iter()
+                    .map(move |f| (member_value(f, name), r.snr_db))
+            });
+            stats.push((format!("*/{name}"), trend_of(pairs)));
         }
         for name in STAGE_FEATURES {
-            let (v, snr): (Vec<f64>, Vec<f64>) = records
-                .iter()
-                .flat_map(|r| {
-                    r.stages
-                        .iter()
-                        .map(move |f| (stage_value(f, name), r.snr_db))
-                })
-                .unzip();
-            stats.push((format!("*/{name}"), Stat::of_trend(&v, &snr)));
+            let pairs = records.iter().flat_map(|r| {
+                r.stages
+                    .iter()
+                    .map(move |f| (stage_value(f, name), r.snr_db))
+            });
+            stats.push((format!("*/{name}"), trend_of(pairs)));
         }
         Reference {
             source: source.into(),
@@ -579,6 +570,12 @@ impl Reference {
             ..Default::default()
         }
     }
+}
+
+/// [`Stat::of_trend`] of (value, record SNR) pairs.
+fn trend_of(pairs: impl Iterator<Item = (f64, f64)>) -> Stat {
+    let (v, snr): (Vec<f64>, Vec<f64>) = pairs.unzip();
+    Stat::of_trend(&v, &snr)
 }
 
 /// The role of a member label: its kind (`sun`, `planet`, `ring`, `pinion`, `gear`), and
