@@ -890,15 +890,19 @@ fn noise_free_simulations_are_judged_at_the_calibrations_top_snr() {
 /// The diagnosis of simulation `cfg`'s housing channel against the simulator calibration,
 /// at the speed it was simulated at.
 fn diagnose_simulated(cfg: &gearscope::sim::SimulationConfig) -> gearscope::diagnose::Diagnosis {
+    diagnose_simulated_plus(cfg, |_| {})
+}
+
+/// [`diagnose_simulated`] with `add` applied to the housing channel first.
+fn diagnose_simulated_plus(
+    cfg: &gearscope::sim::SimulationConfig,
+    add: impl Fn(&mut [f64]),
+) -> gearscope::diagnose::Diagnosis {
     use gearscope::diagnose::{calibration, diagnose_with, setup, Speed};
     let sim = gearscope::sim::simulate(cfg, &mut |_| {}).unwrap();
-    let sig = Signal::named(
-        "housing_accel",
-        sim.channels[0].clone(),
-        cfg.fs,
-        Unit::MetrePerSecondSquared,
-    )
-    .unwrap();
+    let mut x = sim.channels[0].clone();
+    add(&mut x);
+    let sig = Signal::named("housing_accel", x, cfg.fs, Unit::MetrePerSecondSquared).unwrap();
     let mut p = Planner::new();
     let speed = Speed::Rpm(cfg.rpm);
     let st = setup(&mut p, &sig, Some(&cfg.gearbox), Some(&speed), None).unwrap();
@@ -949,6 +953,85 @@ fn a_ring_crack_is_found_on_its_comb_and_its_healthy_twin_is_not() {
             "{d:?}"
         );
     }
+}
+
+/// The paper's sun crack (xiao2020, 1.8 mm at 60°, 1000 r/min; DIGEST §1) at 30 dB, 3 s.
+/// The simulator has no bearing defect, yet the crack's envelope lines (9·f_rel = 107.58 Hz,
+/// f_rel = fs − fc, found for BPFI + fs = 106.67 Hz; 6·f_rel + 4·fc = 90.57 Hz for BPFI
+/// = 90.00 Hz) made an inner-race finding on the sun's bearing, p 8e-86. With the sun's
+/// envelope lattice set aside (`gearscope::diagnose::GearEnvelopeLattice`) there is no
+/// bearing finding, and a note says why.
+fn paper_sun_crack(duration_s: f64) -> gearscope::sim::SimulationConfig {
+    let mut cfg =
+        gearscope::sim::SimulationConfig::new(gearscope::gearbox::preset("xiao2020").unwrap());
+    cfg.rpm = 1000.0;
+    cfg.torque_nm = 30.0;
+    cfg.duration_s = duration_s;
+    cfg.fs = 25_600.0;
+    cfg.snr_db = Some(30.0);
+    cfg.seed = 5;
+    cfg.faults = vec!["crack:member=sun,depth=1.8mm,angle=60deg".parse().unwrap()];
+    cfg
+}
+
+#[test]
+fn a_sun_cracks_envelope_lines_are_not_a_bearing_finding() {
+    let d = diagnose_simulated(&paper_sun_crack(3.0));
+    assert_eq!(
+        (d.label.as_str(), d.member.as_str()),
+        ("cracked", "sun"),
+        "{d:?}"
+    );
+    assert!(
+        d.findings.iter().all(|f| f.kind != "bearing"),
+        "{:?}",
+        d.findings
+    );
+    assert!(
+        d.notes
+            .iter()
+            .any(|n| n.starts_with("bearing: inner race") && n.contains("sun's fault lattice")),
+        "{:?}",
+        d.notes
+    );
+}
+
+/// A real inner-race defect beside the same crack (10 s record) is still found at BPFI: an
+/// impulse train at BPFI = 4.5·(1 + 12/60)·fs = 90.000 Hz (xiao2020's bearing, oracles.md
+/// bearing frequencies) with 0.5 % random spacing (slip), each impulse a 6 kHz resonance
+/// decaying at 800 s⁻¹, amplitude-modulated at the shaft rate (an inner race turning through
+/// the load zone), 22 dB under the record. Its lines lie off the sun's lattice (the nearest
+/// point to 90.000 Hz, 6·f_rel + 4·fc = 90.57 Hz, is 5.7 bins away), so the mask leaves them.
+#[test]
+fn a_bearing_defect_beside_a_gear_crack_is_still_found() {
+    let cfg = paper_sun_crack(10.0);
+    let (fs, shaft) = (cfg.fs, cfg.rpm / 60.0);
+    let bpfi = 4.5 * (1.0 + 12.0 / 60.0) * shaft;
+    let d = diagnose_simulated_plus(&cfg, |x| {
+        let mut rng = Rng::new(1);
+        let mut t = 0.01;
+        while t < x.len() as f64 / fs {
+            let k0 = (t * fs) as usize;
+            let a = 4.0 * 0.5 * (1.0 + (2.0 * PI * shaft * t).cos());
+            for (i, v) in x[k0..].iter_mut().take(400).enumerate() {
+                let tt = i as f64 / fs;
+                *v += a * (-800.0 * tt).exp() * (2.0 * PI * 6000.0 * tt).sin();
+            }
+            t += (1.0 + 0.005 * rng.normal()) / bpfi;
+        }
+    });
+    assert_eq!(
+        (d.label.as_str(), d.member.as_str()),
+        ("cracked", "sun"),
+        "{d:?}"
+    );
+    let f = d
+        .findings
+        .iter()
+        .find(|f| f.kind == "bearing")
+        .unwrap_or_else(|| panic!("{:?} {:?}", d.findings, d.notes));
+    assert!(f.what.starts_with("inner race (BPFI)"), "{f:?}");
+    assert!((f.found.unwrap() - bpfi).abs() < 0.2, "{f:?}");
 }
 
 /// [`MIN_MESH_HARMONICS`] stands for the calibration's coverage: every one of its cases

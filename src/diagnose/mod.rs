@@ -34,7 +34,8 @@
 //! 5. **Findings** beyond the label: misalignment (see the rules below) and bearings
 //!    ([`bearing_findings`]): kurtogram band → envelope spectrum → fault
 //!    families of the gearbox's `[[bearing]]`s; the strongest flagged family per bearing is a
-//!    finding on that race.
+//!    finding on that race. When a gear member is labelled faulty, the envelope lines its
+//!    fault explains (m·f_fault + j·fc, [`GearEnvelopeLattice`]) are set aside first.
 //!
 //! ## Rules and their physical basis
 //! * **Local tooth fault → `cracked`** (crack, broken or chipped tooth). A damaged tooth
@@ -104,6 +105,7 @@
 //! | `reference.rs` | [`Reference`], [`Stat`]: healthy statistics and prediction p-values |
 //! | `decide.rs` | [`decide`], [`Diagnosis`], [`Evidence`], [`Finding`] |
 //! | `bearing.rs` | [`bearing_findings`] |
+//! | `gear_envelope.rs` | [`GearEnvelopeLattice`]: the envelope lines a faulty gear member explains, set aside from bearing findings |
 //! | `pipeline.rs` | [`setup`], [`diagnose_with`], [`baseline_reference`], segments |
 //! | `dither.rs` | [`estimate_snr`], [`dither_to`]: a record cleaner than the calibration's records is judged at their highest SNR |
 //! | `quality.rs` | [`require_vibration`], [`clipping`], [`band_note`], [`MIN_MESH_HARMONICS`]: checks of the record itself |
@@ -124,6 +126,7 @@ mod decide;
 mod dither;
 mod fault_lattice;
 mod features;
+mod gear_envelope;
 mod members;
 mod nonsync;
 mod parallel;
@@ -154,6 +157,7 @@ pub use features::{
     features_of_angle_signal_with, samples_per_rev, Features, MemberFeatures, StageFeatures,
     BAND_TOP,
 };
+pub use gear_envelope::GearEnvelopeLattice;
 pub use members::{bearing_orders, gear_members, GearMember};
 pub use nonsync::{nonsync_excess, NonSync};
 pub use parallel::parallel_map;

@@ -9,6 +9,7 @@ use super::dither::dither_to;
 use super::features::{
     compute_features_with, fastest_input_hz, Features, MemberFeatures, StageFeatures,
 };
+use super::gear_envelope::GearEnvelopeLattice;
 use super::members::{bearing_orders, gear_members, GearMember};
 use super::quality::{
     band_note, clipping, clipping_note, mesh_band_note, mesh_harmonics, require_vibration,
@@ -397,7 +398,13 @@ pub fn diagnose_with(
     notes.append(&mut d.notes);
     d.notes = notes;
     if let Some(k) = &setup.kinematics {
-        d.findings.extend(bearing_findings(planner, signal, k)?);
+        // A gear fault's own envelope lines are no bearing evidence (`gear_envelope`).
+        let gear = (d.label != "healthy")
+            .then(|| faulty_member_lattice(&setup.members, &d.member, k.input_hz))
+            .flatten();
+        let (findings, notes) = bearing_findings(planner, signal, k, gear.as_ref())?;
+        d.findings.extend(findings);
+        d.notes.extend(notes);
     }
     // A healthy label names the member of the first finding beyond it, if any.
     if d.label == "healthy" {
@@ -406,6 +413,17 @@ pub fn diagnose_with(
         }
     }
     Ok(d)
+}
+
+/// The envelope lattice of the member labelled `label` (as the diagnosis names it).
+fn faulty_member_lattice(
+    members: &[GearMember],
+    label: &str,
+    input_hz: f64,
+) -> Option<GearEnvelopeLattice> {
+    let stages = members.iter().map(|m| m.stage).max().unwrap_or(0) + 1;
+    let m = members.iter().find(|m| m.label(stages) == label)?;
+    GearEnvelopeLattice::of(m, members, input_hz, label)
 }
 
 /// Per stage (in stage order), its mesh order: members of one stage share it.

@@ -479,6 +479,30 @@ pub fn fault_evidence(
 ) -> Result<Vec<FaultEvidence>> {
     params.validate()?;
     let mask = line_mask(spectrum, known_hz, params.mask_rel);
+    fault_evidence_masked(spectrum, families, &mask, params)
+}
+
+/// [`fault_evidence`] with the explained bins given as a per-bin `mask` (true: left out of
+/// every search window and floor) instead of known lines; `fault_evidence` is this with
+/// [`line_mask`] of its `known_hz`. For masks that are not harmonic series (e.g. the
+/// envelope lattice of a faulty gear, [`crate::diagnose::GearEnvelopeLattice`]).
+///
+/// # Errors
+/// [`Error::InvalidParameter`] naming the offending field of `params`, or `mask` when its
+/// length is not the spectrum's.
+pub fn fault_evidence_masked(
+    spectrum: &Spectrum,
+    families: &[FaultFamily],
+    mask: &[bool],
+    params: &EvidenceParams,
+) -> Result<Vec<FaultEvidence>> {
+    params.validate()?;
+    if mask.len() != spectrum.len() {
+        return Err(Error::invalid(
+            "mask",
+            format!("has {} bins, the spectrum {}", mask.len(), spectrum.len()),
+        ));
+    }
     let mut out: Vec<FaultEvidence> = Vec::new();
     for fam in families {
         let mut lines = Vec::new();
@@ -486,14 +510,9 @@ pub fn fault_evidence(
         for l in &fam.lines {
             let tol =
                 (params.tolerance_bins * spectrum.resolution).max(params.tolerance_rel * l.hz);
-            if let Some(e) = line_evidence(
-                spectrum,
-                &l.label,
-                l.hz,
-                tol,
-                params.floor_bins,
-                Some(&mask),
-            ) {
+            if let Some(e) =
+                line_evidence(spectrum, &l.label, l.hz, tol, params.floor_bins, Some(mask))
+            {
                 if l.harmonic == 1 && l.sideband == 0 {
                     found_hz = Some(e.found_hz);
                 }

@@ -24,8 +24,8 @@ pub use baseband::{
     envelope_spectrum_to_with, BandFilter,
 };
 pub use evidence::{
-    fault_evidence, line_evidence, line_mask, shaft_rates, EvidenceParams, FaultEvidence,
-    LineEvidence,
+    fault_evidence, fault_evidence_masked, line_evidence, line_mask, shaft_rates, EvidenceParams,
+    FaultEvidence, LineEvidence,
 };
 pub(crate) use evidence::{line_evidence_peak, ln_chi2_sf_even};
 pub use fault_bands::{bearing_fault_families, FaultFamily, FaultKind, FaultLine, FAULT_HARMONICS};
