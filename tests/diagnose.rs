@@ -1034,6 +1034,48 @@ fn a_bearing_defect_beside_a_gear_crack_is_still_found() {
     assert!((f.found.unwrap() - bpfi).abs() < 0.2, "{f:?}");
 }
 
+/// A healthy dds record (1800 r/min, seed 21, default load) shorter than the calibration's:
+/// at 3 s and 40 dB its stage-3 planet's TSA holds 6 periods, the calibration's dds planets
+/// 13–21, and its FM4 was 3.62 against the calibration's 1.87 (2.43 with 6 s): labelled
+/// cracked/planet. At 1 s (`simulate`'s default length) the ring has no whole period and the
+/// record was refused (TooShort). Both are healthy now, with the TSA indicators of the short
+/// members unjudged and a note naming them (`gearscope::diagnose::TSA_INDICATORS`). The
+/// counts follow from the kinematics: the planet turns relative to its carrier at
+/// 2.819 Hz × 1800/2400 = 2.114 Hz (DIGEST §2), so ⌊3 s × 2.114⌋ = 6 and ⌊1 s × 2.114⌋ = 2;
+/// the calibration's slowest dds case (1894 r/min, 6 s) holds ⌊6 × 2.225⌋ = 13.
+#[test]
+fn a_record_shorter_than_the_calibrations_is_judged_on_what_it_holds() {
+    for (seconds, snr, planet) in [
+        (3.0, 40.0, "stage3.planet 6 of 13"),
+        (1.0, 30.0, "stage3.planet 2 of 13"),
+    ] {
+        let mut cfg =
+            gearscope::sim::SimulationConfig::new(gearscope::gearbox::preset("dds").unwrap());
+        cfg.rpm = 1800.0;
+        cfg.torque_nm = gearscope::sim::nominal_torque_nm(&cfg.gearbox);
+        cfg.duration_s = seconds;
+        cfg.fs = 25_600.0;
+        cfg.snr_db = Some(snr);
+        cfg.seed = 21;
+        let d = diagnose_simulated(&cfg);
+        assert_eq!(d.label, "healthy", "{seconds} s: {d:?}");
+        let note = d
+            .notes
+            .iter()
+            .find(|n| n.starts_with("TSA: "))
+            .unwrap_or_else(|| panic!("{:?}", d.notes));
+        assert!(note.contains(planet), "{note}");
+        // No TSA indicator of a listed member is evidence.
+        for e in &d.evidence {
+            let listed = note.contains(&format!("{} ", e.owner));
+            assert!(
+                !(listed && gearscope::diagnose::TSA_INDICATORS.contains(&e.feature.as_str())),
+                "{e:?}"
+            );
+        }
+    }
+}
+
 /// [`MIN_MESH_HARMONICS`] stands for the calibration's coverage: every one of its cases
 /// (`calibrate --cases 60 --seed 2026 --snr=-5:40`, as `tools/gen_calibration.sh`; case i is
 /// draw 3i) holds more mesh harmonics of each stage below fs/2 than the bound, computed from

@@ -150,7 +150,8 @@ pub fn samples_per_rev(fs: f64, max_hz: f64) -> usize {
 /// Computes [`Features`] of `signal` for `members`, with `angle` the input shaft's angle.
 ///
 /// # Errors
-/// [`Error::TooShort`] when a member has fewer than 2 whole averaging periods;
+/// [`Error::TooShort`] when no member has 2 whole averaging periods (a member with fewer has
+/// NaN TSA indicators, which are never evidence, and its spectral features);
 /// [`Error::InvalidParameter`] for an empty member list; errors of the order tracking, TSA
 /// and sideband search.
 pub fn compute_features(
@@ -420,6 +421,17 @@ fn features_band(
         }
         out.push(f);
     }
+    if out.iter().all(|f| f.revolutions < 2) {
+        // Not one member can be averaged: nothing in the record is judged by its TSA.
+        let fastest = members.iter().map(|m| m.period_order).fold(0.0, f64::max);
+        return Err(Error::TooShort {
+            analysis: "time-synchronous average of any member (whole averaging periods of the \
+                       fastest, not samples)"
+                .into(),
+            needed: 2,
+            got: (x.revolutions() * fastest).floor().max(0.0) as usize,
+        });
+    }
     let mut stages: Vec<StageFeatures> = Vec::new();
     for m in members {
         if stages.iter().any(|s| s.stage == m.stage) {
@@ -591,19 +603,17 @@ fn member_features(
     pre: Option<Tsa>,
 ) -> Result<MemberFeatures> {
     let tsa = match pre {
-        Some(t) => t,
-        None => time_synchronous_average_cached(planner, cache, m.period_order, tsa_density(x, m))?,
+        Some(t) => Ok(t),
+        None => time_synchronous_average_cached(planner, cache, m.period_order, tsa_density(x, m)),
     };
-    if tsa.revolutions < 2 {
-        return Err(Error::TooShort {
-            analysis: format!(
-                "time-synchronous average of the {} (whole averaging periods, not samples)",
-                m.member
-            ),
-            needed: 2,
-            got: tsa.revolutions,
-        });
-    }
+    // Fewer than 2 whole periods (or none): no TSA indicators for this member, NaN (never
+    // evidence); its spectral features are still computed by the caller.
+    let tsa = match tsa {
+        Ok(t) if t.revolutions >= 2 => t,
+        Ok(t) => return Ok(without_tsa(m, stages, t.revolutions)),
+        Err(Error::TooShort { .. }) => return Ok(without_tsa(m, stages, 0)),
+        Err(e) => return Err(e),
+    };
     let gp = GearSignalParams::new(m.teeth);
     let g = gear_signals_with(planner, &tsa.average, &gp)?;
     let sync_excess = match tsa.noise_rms {
@@ -638,6 +648,30 @@ fn member_features(
         sync_excess,
         fault_lines_log10_p: 0.0,
     })
+}
+
+/// The features of member `m` when its record holds only `revolutions` (< 2) whole
+/// averaging periods: every TSA indicator NaN, the spectral ones not yet set.
+fn without_tsa(m: &GearMember, stages: usize, revolutions: usize) -> MemberFeatures {
+    let fam_ev = FamilyEvidence::NONE;
+    MemberFeatures {
+        member: m.label(stages),
+        stage: m.stage,
+        teeth: m.teeth,
+        fault_order: m.fault_order,
+        revolutions,
+        fm4: f64::NAN,
+        m6a: f64::NAN,
+        na4: f64::NAN,
+        fm0: f64::NAN,
+        energy_ratio: f64::NAN,
+        sideband_log10_p: fam_ev.local_log10_p,
+        regular_sideband_log10_p: fam_ev.regular_log10_p,
+        regular_dominance: fam_ev.dominance,
+        sideband_lines: fam_ev.local_lines,
+        sync_excess: f64::NAN,
+        fault_lines_log10_p: 0.0,
+    }
 }
 
 /// The fault-rate sideband family of member `m` in `spectrum` about the mesh lines of

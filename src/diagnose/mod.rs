@@ -108,7 +108,7 @@
 //! | `gear_envelope.rs` | [`GearEnvelopeLattice`]: the envelope lines a faulty gear member explains, set aside from bearing findings |
 //! | `pipeline.rs` | [`setup`], [`diagnose_with`], [`baseline_reference`], segments |
 //! | `dither.rs` | [`estimate_snr`], [`dither_to`]: a record cleaner than the calibration's records is judged at their highest SNR |
-//! | `quality.rs` | [`require_vibration`], [`clipping`], [`band_note`], [`MIN_MESH_HARMONICS`]: checks of the record itself |
+//! | `quality.rs` | [`require_vibration`], [`clipping`], [`band_note`], [`MIN_MESH_HARMONICS`], [`TSA_INDICATORS`]: checks of the record itself |
 //! | `sidecar.rs` | [`self_description`]: gearbox and speed from a file's own metadata |
 //! | `calibration.rs` | [`calibration`], [`calibrate`] (`calibration_v1.json`) |
 //! | `cases.rs` | [`draw_case`]: random simulated cases |
@@ -165,8 +165,8 @@ pub use pipeline::{
     baseline_reference, diagnose_with, median_features, segment_features, setup, Setup, Speed,
 };
 pub use quality::{
-    band_note, clipping, mesh_harmonics, require_vibration, Clipping, CRACK_HARMONIC,
-    MESH_NORMALISED, MIN_MESH_HARMONICS, MIN_RAIL_SAMPLES, PILE_UP,
+    band_note, clipping, few_periods_note, mesh_harmonics, require_vibration, Clipping,
+    CRACK_HARMONIC, MESH_NORMALISED, MIN_MESH_HARMONICS, MIN_RAIL_SAMPLES, PILE_UP, TSA_INDICATORS,
 };
 pub use reference::{
     member_points_to, member_value, min_sd, role, stage_value, Reference, SnrTrend, Stat,

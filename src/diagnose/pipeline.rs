@@ -12,8 +12,8 @@ use super::features::{
 use super::gear_envelope::GearEnvelopeLattice;
 use super::members::{bearing_orders, gear_members, GearMember};
 use super::quality::{
-    band_note, clipping, clipping_note, mesh_band_note, mesh_harmonics, require_vibration,
-    MESH_NORMALISED, MIN_MESH_HARMONICS,
+    band_note, clipping, clipping_note, few_periods_note, mesh_band_note, mesh_harmonics,
+    require_vibration, MESH_NORMALISED, MIN_MESH_HARMONICS, TSA_INDICATORS,
 };
 use super::reference::Reference;
 use super::speed::{check_speed, healthy_comb};
@@ -441,13 +441,17 @@ fn stage_mesh_orders(members: &[GearMember]) -> Vec<f64> {
 
 /// `reference` without the [`MESH_NORMALISED`] features of the members of each stage whose
 /// mesh has fewer than [`MIN_MESH_HARMONICS`] harmonics below fs/2 at the record's fastest
-/// speed (`None` when no stage is short), with a note per such stage. For the simulator
-/// calibration only: its records all hold more; a machine baseline recorded at the same
-/// rate holds as many as the record.
-fn calibration_for_band(
+/// speed, and without the [`TSA_INDICATORS`] of each member of `f` whose TSA holds fewer
+/// whole periods than any record of its role behind the reference
+/// ([`Reference::min_revolutions_for`]); `None` when nothing is left out, with a note per
+/// stage or member left out. For the simulator calibration only: its records all hold more;
+/// a machine baseline recorded at the same rate holds as many harmonics as the record, and
+/// its segments as many periods.
+fn calibration_for_record(
     signal: &Signal,
     setup: &Setup,
     reference: &Reference,
+    f: &Features,
 ) -> (Option<Reference>, Vec<String>) {
     let max_hz = fastest_input_hz(signal, &setup.angle);
     let stages = stage_mesh_orders(&setup.members);
@@ -467,6 +471,32 @@ fn calibration_for_band(
             r = Some(base.without_for(&m.label(stages.len()), &MESH_NORMALISED));
         }
         notes.push(mesh_band_note(k, h, stages[k] * max_hz, fs_known));
+    }
+    let input_hz = f.revolutions / signal.duration();
+    let mut few = Vec::new();
+    for m in &f.members {
+        let Some(needed) = reference.min_revolutions_for(&m.member) else {
+            continue;
+        };
+        if m.revolutions >= needed {
+            continue;
+        }
+        let base = r.as_ref().unwrap_or(reference);
+        r = Some(base.without_for(&m.member, &TSA_INDICATORS));
+        let period_order = setup
+            .members
+            .iter()
+            .find(|g| g.label(stages.len()) == m.member)
+            .map_or(f64::NAN, |g| g.period_order);
+        few.push((
+            m.member.clone(),
+            m.revolutions,
+            needed,
+            needed as f64 / (period_order * input_hz),
+        ));
+    }
+    if !few.is_empty() {
+        notes.push(few_periods_note(&few));
     }
     (r, notes)
 }
@@ -492,9 +522,10 @@ pub(super) fn gear_diagnosis(
     };
     // Against the calibration (no segments: no machine baseline), a stage with fewer mesh
     // harmonics in the band than the calibration's records has its mesh-normalised features
-    // left unjudged (quality::MIN_MESH_HARMONICS).
+    // left unjudged (quality::MIN_MESH_HARMONICS), and a member with fewer averaged periods
+    // its TSA indicators (quality::TSA_INDICATORS).
     let (narrowed, band_notes) = match segment_samples {
-        None => calibration_for_band(signal, setup, reference),
+        None => calibration_for_record(signal, setup, reference, &f),
         Some(_) => (None, Vec::new()),
     };
     let reference = narrowed.as_ref().unwrap_or(reference);

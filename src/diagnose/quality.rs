@@ -216,6 +216,43 @@ pub fn band_note(fs: f64, max_input_hz: f64, mesh_orders: &[f64]) -> Option<Stri
 /// low-order content.
 pub const MIN_MESH_HARMONICS: f64 = 8.0;
 
+/// The member features computed from its time-synchronous average (the rest, `sideband`
+/// and `fault_lines`, from the record's spectrum). With R averaged periods the average keeps
+/// what is not synchronous with the member at about 1/√R (noise) to 1/R (other stages'
+/// lines at fractional orders) of its level, and a line at a fractional order, cut at the
+/// period's ends, leaves a step that the difference signal shows as an impulse: the
+/// indicators' healthy values depend on R. Measured on a healthy dds at 1800 r/min, 40 dB:
+/// the stage-3 planet's FM4 is 3.62 with a 3 s record (6 periods) and 2.43 with 6 s (12),
+/// against the calibration's 1.87 (threshold 3.13) from records with 13–21 periods; the
+/// 3 s record was labelled cracked/planet. So against the calibration a member whose TSA
+/// holds fewer periods than any calibration record of its role
+/// ([`super::Reference::min_revolutions_for`]) has these left unjudged.
+pub const TSA_INDICATORS: [&str; 6] = ["fm4", "na4", "m6a", "energy_ratio", "fm0", "sync_excess"];
+
+/// The note for the members whose TSA holds fewer whole periods than any calibration record
+/// of their role: `(member, got, needed, seconds)`, `seconds` the record length that holds
+/// `needed` at this speed.
+///
+/// ```
+/// use gearscope::diagnose::few_periods_note;
+/// let n = few_periods_note(&[("stage3.planet".into(), 6, 13, 6.15), ("stage3.ring".into(), 2, 4, 5.3)]);
+/// assert!(n.contains("stage3.planet 6 of 13, stage3.ring 2 of 4") && n.contains("6.2 s"), "{n}");
+/// ```
+pub fn few_periods_note(members: &[(String, usize, usize, f64)]) -> String {
+    let list: Vec<String> = members
+        .iter()
+        .map(|(m, got, needed, _)| format!("{m} {got} of {needed}"))
+        .collect();
+    let seconds = members.iter().map(|m| m.3).fold(0.0, f64::max);
+    format!(
+        "TSA: {} whole periods, fewer than any calibration record of the role holds, so their \
+         TSA indicators ({}) are not judged; at this speed a record of {seconds:.1} s holds \
+         enough",
+        list.join(", "),
+        TSA_INDICATORS.join(", "),
+    )
+}
+
 /// Features whose denominator is the stage's regular meshing components (Stewart 1977: FM0
 /// = peak-to-peak of the TSA over the sum of the mesh harmonic amplitudes; Swansson 1980:
 /// energy ratio = RMS(difference)/RMS(regular)): they depend on how many mesh harmonics the

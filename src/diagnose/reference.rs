@@ -418,6 +418,12 @@ pub struct Reference {
     /// baseline): a cleaner record is judged with dither down to it ([`super::dither_to`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub snr_db_max: Option<f64>,
+    /// Per member role, the fewest whole averaging periods behind its TSA statistics
+    /// (empty for a machine baseline, whose segments are as long as the record's): a
+    /// member whose TSA holds fewer is outside what the statistics describe, and its TSA
+    /// indicators are not judged ([`super::TSA_INDICATORS`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub min_revolutions: Vec<(String, usize)>,
 }
 
 impl Reference {
@@ -457,7 +463,18 @@ impl Reference {
                 .collect(),
             sample_rate: self.sample_rate,
             snr_db_max: self.snr_db_max,
+            min_revolutions: self.min_revolutions.clone(),
         }
+    }
+
+    /// The fewest whole averaging periods behind the TSA statistics of `member`'s role
+    /// ([`role`]), if the reference records it (the simulator calibration does).
+    pub fn min_revolutions_for(&self, member: &str) -> Option<usize> {
+        let r = role(member);
+        self.min_revolutions
+            .iter()
+            .find(|(k, _)| *k == r)
+            .map(|(_, n)| *n)
     }
 
     /// This reference without the statistics of `features` for `owner` alone (a member label
@@ -564,9 +581,21 @@ impl Reference {
             });
             stats.push((format!("*/{name}"), trend_of(pairs)));
         }
+        let min_revolutions = roles
+            .iter()
+            .filter_map(|rl| {
+                records
+                    .iter()
+                    .flat_map(|r| r.members.iter().filter(|m| role(&m.member) == *rl))
+                    .map(|m| m.revolutions)
+                    .min()
+                    .map(|n| (rl.clone(), n))
+            })
+            .collect();
         Reference {
             source: source.into(),
             stats,
+            min_revolutions,
             ..Default::default()
         }
     }
