@@ -85,7 +85,7 @@ pub fn bearing_findings(
         .map(|f| {
             format!(
                 "bearing: {} (p {:.2e}) is not reported: the envelope lines it rests on{} lie on \
-                 the {}'s fault lattice m·f_{} + j·fc (|j| ≤ {}), the gear fault's own \
+                 the {}'s fault lattice m·f + j·fc (f = {}; |j| ≤ {}), the gear fault's own \
                  modulation; that lattice covers {:.0} % of the envelope spectrum",
                 f.what,
                 f.p_value,
@@ -93,7 +93,11 @@ pub fn bearing_findings(
                     .map(|hz| format!(" (found {hz:.3} Hz = {})", gear.describe(hz)))
                     .unwrap_or_default(),
                 gear.member,
-                gear.member,
+                gear.rates_hz
+                    .iter()
+                    .map(|(n, hz)| format!("{n} {hz:.3} Hz"))
+                    .collect::<Vec<_>>()
+                    .join(" or "),
                 gear.reach,
                 100.0 * covered
             )
