@@ -207,6 +207,13 @@ pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
             String::new(),
         )
     };
+    let mut notes = vec![format!("reference: {}", reference.source)];
+    let group = match label {
+        "cracked" => Some("local fault"),
+        "worn" => Some("wear"),
+        _ => None,
+    };
+    notes.extend(group.and_then(|g| unresolved_member_note(&ev, g, &member)));
     let findings = misalignment_findings(features, reference, &mut ev);
     Diagnosis {
         label: label.into(),
@@ -216,8 +223,33 @@ pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
         wear_p,
         evidence: ev,
         findings,
-        notes: vec![format!("reference: {}", reference.source)],
+        notes,
     }
+}
+
+/// How much stronger (ratio of p-values) the named member's evidence must be than any other
+/// member's for the member to count as resolved: one decade.
+pub const MEMBER_RESOLUTION: f64 = 10.0;
+
+/// A note when another member's strongest evidence of `group` (`ev` sorted, strongest
+/// first) is within [`MEMBER_RESOLUTION`] of the named `member`'s: the label stands, but
+/// which member carries the fault is not resolved. Measured: a worn xiao2020 planet
+/// (0.225 mm, 1500 r/min, 3 s, noise-free) raises the synchronous excess of sun and planet
+/// alike (p 4.4e-9 and 4.1e-8: a profile that loses contact rattles the whole stage), and
+/// the sun, whose reference is the narrower, is named; so are a worn ring and a worn sun.
+fn unresolved_member_note(ev: &[Evidence], group: &str, member: &str) -> Option<String> {
+    let members = ev
+        .iter()
+        .filter(|e| e.points_to == group && !is_stage(&e.owner));
+    let named = members.clone().find(|e| short_member(&e.owner) == member)?;
+    let other = members.clone().find(|e| e.owner != named.owner)?;
+    (other.p_value <= MEMBER_RESOLUTION * named.p_value).then(|| {
+        format!(
+            "member: {} ({} p {:.1e}) and {} ({} p {:.1e}) are within {MEMBER_RESOLUTION}× of \
+             each other, so which member carries the fault is not resolved",
+            named.owner, named.feature, named.p_value, other.owner, other.feature, other.p_value
+        )
+    })
 }
 
 /// Feature `name` of `owner` at transformed value `x` against `reference` (none without
@@ -312,6 +344,13 @@ fn misalignment_findings(
 }
 
 /// `stage2.pinion` → `pinion`.
+/// Whether an evidence owner is a stage (`stage<k>`) rather than a member (`stage<k>.gear`).
+fn is_stage(owner: &str) -> bool {
+    owner
+        .strip_prefix("stage")
+        .is_some_and(|k| k.parse::<usize>().is_ok())
+}
+
 fn short_member(label: &str) -> String {
     label.rsplit('.').next().unwrap_or(label).to_string()
 }
@@ -322,4 +361,44 @@ fn normal_quantile_upper(p: f64) -> f64 {
     Normal::new(0.0, 1.0)
         .map(|n| n.inverse_cdf(1.0 - p.clamp(1e-300, 0.5)))
         .unwrap_or(3.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ev(owner: &str, p: f64, to: &str) -> Evidence {
+        Evidence {
+            owner: owner.into(),
+            feature: "sync_excess".into(),
+            value: 0.0,
+            reference: 0.0,
+            threshold: 0.0,
+            p_value: p,
+            points_to: to.into(),
+        }
+    }
+
+    #[test]
+    fn a_member_is_unresolved_only_within_a_decade_of_another() {
+        // Sorted strongest first, as `decide` has them; stage features name no member.
+        let near = [
+            ev("stage1", 1e-12, "wear"),
+            ev("sun", 1e-9, "wear"),
+            ev("planet", 9e-9, "wear"),
+        ];
+        let n = unresolved_member_note(&near, "wear", "sun").unwrap();
+        assert!(n.contains("sun (sync_excess p 1.0e-9) and planet"), "{n}");
+        let far = [ev("sun", 1e-9, "wear"), ev("planet", 1.1e-8, "wear")];
+        assert!(unresolved_member_note(&far, "wear", "sun").is_none());
+        // Another group's evidence does not count.
+        let other = [ev("sun", 1e-9, "wear"), ev("planet", 2e-9, "local fault")];
+        assert!(unresolved_member_note(&other, "wear", "sun").is_none());
+        // Two stages' members of one kind are two members.
+        let two = [
+            ev("stage1.gear", 1e-9, "wear"),
+            ev("stage2.gear", 2e-9, "wear"),
+        ];
+        assert!(unresolved_member_note(&two, "wear", "gear").is_some());
+    }
 }

@@ -148,7 +148,8 @@ pub use blind::{discover, mesh_line, BlindStructure};
 pub use calibration::{calibrate, calibration, simulate_features};
 pub use cases::{draw_case, CaseTruth, GeometryPool};
 pub use decide::{
-    decide, Diagnosis, Evidence, Finding, ALPHA, DOMINANCE, MISALIGNMENT, NOT_JUDGED,
+    decide, Diagnosis, Evidence, Finding, ALPHA, DOMINANCE, MEMBER_RESOLUTION, MISALIGNMENT,
+    NOT_JUDGED,
 };
 pub use dither::{dither_to, estimate_snr, SnrEstimate, DITHER_SEED, SNR_MAX_SAMPLES};
 pub use fault_lattice::{fault_lattice, FaultLattice, Lattice, REGULAR_ORDER};
