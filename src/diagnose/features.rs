@@ -629,29 +629,20 @@ fn member_features(
     };
     let safe = |r: Result<f64>| r.unwrap_or(f64::NAN);
     // The sideband family is set by `features_band`, on the spectrum it belongs to.
-    let fam_ev = FamilyEvidence::NONE;
     Ok(MemberFeatures {
-        member: m.label(stages),
-        stage: m.stage,
-        teeth: m.teeth,
-        fault_order: m.fault_order,
-        revolutions: tsa.revolutions,
         fm4: safe(fm4(&g.difference)),
         m6a: safe(m6a(&g.difference)),
         na4: safe(kurtosis(&g.residual)),
         fm0: safe(fm0(&tsa.average, &g.mesh_amplitudes)),
         energy_ratio: safe(energy_ratio(&g.difference, &g.regular)),
-        sideband_log10_p: fam_ev.local_log10_p,
-        regular_sideband_log10_p: fam_ev.regular_log10_p,
-        regular_dominance: fam_ev.dominance,
-        sideband_lines: fam_ev.local_lines,
         sync_excess,
-        fault_lines_log10_p: 0.0,
+        ..without_tsa(m, stages, tsa.revolutions)
     })
 }
 
-/// The features of member `m` when its record holds only `revolutions` (< 2) whole
-/// averaging periods: every TSA indicator NaN, the spectral ones not yet set.
+/// The features of member `m` with `revolutions` whole averaging periods before its TSA
+/// indicators are computed: every one NaN (all that a member with fewer than 2 has), the
+/// spectral ones not yet set (`features_band` sets them).
 fn without_tsa(m: &GearMember, stages: usize, revolutions: usize) -> MemberFeatures {
     let fam_ev = FamilyEvidence::NONE;
     MemberFeatures {

@@ -421,9 +421,13 @@ fn faulty_member_lattice(
     label: &str,
     input_hz: f64,
 ) -> Option<GearEnvelopeLattice> {
+    GearEnvelopeLattice::of(member_by_label(members, label)?, members, input_hz, label)
+}
+
+/// The member of `members` whose display label ([`GearMember::label`]) is `label`.
+fn member_by_label<'a>(members: &'a [GearMember], label: &str) -> Option<&'a GearMember> {
     let stages = members.iter().map(|m| m.stage).max().unwrap_or(0) + 1;
-    let m = members.iter().find(|m| m.label(stages) == label)?;
-    GearEnvelopeLattice::of(m, members, input_hz, label)
+    members.iter().find(|m| m.label(stages) == label)
 }
 
 /// Per stage (in stage order), its mesh order: members of one stage share it.
@@ -483,11 +487,8 @@ fn calibration_for_record(
         }
         let base = r.as_ref().unwrap_or(reference);
         r = Some(base.without_for(&m.member, &TSA_INDICATORS));
-        let period_order = setup
-            .members
-            .iter()
-            .find(|g| g.label(stages.len()) == m.member)
-            .map_or(f64::NAN, |g| g.period_order);
+        let period_order =
+            member_by_label(&setup.members, &m.member).map_or(f64::NAN, |g| g.period_order);
         few.push((
             m.member.clone(),
             m.revolutions,

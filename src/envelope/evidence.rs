@@ -477,7 +477,6 @@ pub fn fault_evidence(
     known_hz: &[f64],
     params: &EvidenceParams,
 ) -> Result<Vec<FaultEvidence>> {
-    params.validate()?;
     let mask = line_mask(spectrum, known_hz, params.mask_rel);
     fault_evidence_masked(spectrum, families, &mask, params)
 }
