@@ -1000,8 +1000,11 @@ fn a_sun_cracks_envelope_lines_are_not_a_bearing_finding() {
 /// impulse train at BPFI = 4.5·(1 + 12/60)·fs = 90.000 Hz (xiao2020's bearing, oracles.md
 /// bearing frequencies) with 0.5 % random spacing (slip), each impulse a 6 kHz resonance
 /// decaying at 800 s⁻¹, amplitude-modulated at the shaft rate (an inner race turning through
-/// the load zone), 22 dB under the record. Its lines lie off the sun's lattice (the nearest
-/// point to 90.000 Hz, 6·f_rel + 4·fc = 90.57 Hz, is 5.7 bins away), so the mask leaves them.
+/// the load zone), 28 dB under the record. Its lines lie off the sun's lattice (the nearest
+/// point to 90.000 Hz, 6·f_rel + 4·fc = 90.57 Hz, is 5.7 bins away), so the mask leaves them;
+/// the kurtogram's best band is the crack's (0–200 Hz), and the defect is found in the best
+/// band disjoint from it, 5867–6400 Hz (at this amplitude it was missed when only the best
+/// band was searched; the same band with jitter seeds 1, 2, 3).
 #[test]
 fn a_bearing_defect_beside_a_gear_crack_is_still_found() {
     let cfg = paper_sun_crack(10.0);
@@ -1012,7 +1015,7 @@ fn a_bearing_defect_beside_a_gear_crack_is_still_found() {
         let mut t = 0.01;
         while t < x.len() as f64 / fs {
             let k0 = (t * fs) as usize;
-            let a = 4.0 * 0.5 * (1.0 + (2.0 * PI * shaft * t).cos());
+            let a = 2.0 * 0.5 * (1.0 + (2.0 * PI * shaft * t).cos());
             for (i, v) in x[k0..].iter_mut().take(400).enumerate() {
                 let tt = i as f64 / fs;
                 *v += a * (-800.0 * tt).exp() * (2.0 * PI * 6000.0 * tt).sin();

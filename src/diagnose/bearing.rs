@@ -10,7 +10,14 @@
 //!
 //! When the gear analysis has found a faulty member, the bins of its fault's envelope
 //! lattice are masked too ([`super::gear_envelope`]); a finding that only the unmasked
-//! analysis makes is not reported, and a note says why.
+//! analysis makes is not reported, and a note says why. The kurtogram's best band may then
+//! be the gear fault's own impacts (measured: the paper's sun crack at 30 dB puts it at
+//! 0–200 Hz), so the best band disjoint from it is searched as well, each at α/2
+//! ([`crate::envelope::Kurtogram::best_band_outside`]): an inner-race impact train 28 dB
+//! under that record, ringing at 6 kHz, was missed in 0–200 Hz and is found in
+//! 5867–6400 Hz. At 34 dB under, the second band is a near-tie (kurtosis 3.06 at 6 kHz
+//! against 3.05 for a band of the crack's at 2.1 kHz) and the defect is found or not with
+//! the draw of its slip.
 
 use super::decide::Finding;
 use super::gear_envelope::GearEnvelopeLattice;
@@ -19,7 +26,7 @@ use crate::envelope::{
     line_mask, shaft_rates, EnvelopeParams, EvidenceParams, FaultEvidence,
 };
 use crate::gearbox::Kinematics;
-use crate::spectral::Planner;
+use crate::spectral::{Planner, Spectrum};
 use crate::{Result, Signal};
 
 /// Longest excerpt the bearing analysis uses, samples (2¹⁸).
@@ -55,33 +62,56 @@ pub fn bearing_findings(
         return Ok((Vec::new(), Vec::new()));
     }
     let kg = fast_kurtogram(x, fs, max_level.min(7))?;
-    let params = EnvelopeParams {
-        band: Some(kg.best_band()),
-        ..EnvelopeParams::default()
-    };
-    let spec = envelope_spectrum_with(planner, x, fs, &params)?;
+    let best = kg.best_band();
     let params = EvidenceParams::default();
-    let shaft_mask = line_mask(&spec, &shaft_rates(kin), params.mask_rel);
-    let (lo, hi) = kg.best_band();
-    let judged = |mask: &[bool]| -> Result<Vec<Finding>> {
-        let ev = fault_evidence_masked(&spec, &families, mask, &params)?;
-        Ok(strongest_per_bearing(ev, lo, hi))
-    };
+    let shafts = shaft_rates(kin);
+    let spec = envelope_of(planner, x, fs, best)?;
+    let shaft_mask = line_mask(&spec, &shafts, params.mask_rel);
+    let unmasked = fault_evidence_masked(&spec, &families, &shaft_mask, &params)?;
     let Some(gear) = gear else {
-        return Ok((judged(&shaft_mask)?, Vec::new()));
+        return Ok((strongest_per_bearing(tagged(unmasked, best)), Vec::new()));
     };
-    let gear_mask = gear.mask(&spec, 0.0);
-    let mask: Vec<bool> = shaft_mask
-        .iter()
-        .zip(&gear_mask)
-        .map(|(a, b)| *a || *b)
-        .collect();
-    let findings = judged(&mask)?;
-    let covered = gear_mask.iter().filter(|m| **m).count() as f64 / gear_mask.len().max(1) as f64;
-    // Say what the gear's lattice took away: each finding it removed.
-    let notes = judged(&shaft_mask)?
+    // Beside a gear fault the kurtogram's best band may hold the gear's own impacts, and a
+    // bearing's resonance another band: the best band disjoint from it is searched too, each
+    // at α/2 (Bonferroni over the two), both with the gear's envelope lattice masked.
+    let mut bands = vec![(best, spec)];
+    if let Some((lo, hi, _)) = kg.best_band_outside(best.0, best.1) {
+        bands.push(((lo, hi), envelope_of(planner, x, fs, (lo, hi))?));
+    }
+    let split = EvidenceParams {
+        alpha: params.alpha / bands.len() as f64,
+        ..params
+    };
+    let mut ev = Vec::new();
+    let mut covered = 0.0;
+    for (band, s) in &bands {
+        let gear_mask = gear.mask(s, 0.0);
+        if *band == best {
+            covered =
+                gear_mask.iter().filter(|m| **m).count() as f64 / gear_mask.len().max(1) as f64;
+        }
+        let mask: Vec<bool> = line_mask(s, &shafts, params.mask_rel)
+            .iter()
+            .zip(&gear_mask)
+            .map(|(a, b)| *a || *b)
+            .collect();
+        ev.extend(tagged(
+            fault_evidence_masked(s, &families, &mask, &split)?,
+            *band,
+        ));
+    }
+    ev.sort_by(|(a, _), (b, _)| {
+        b.evidence
+            .total_cmp(&a.evidence)
+            .then(b.score.total_cmp(&a.score))
+    });
+    let findings = strongest_per_bearing(ev);
+    // Say what the gear's lattice took away: each finding of the best band alone, unmasked,
+    // that is not made now.
+    let race_of = |f: &Finding| f.what.split(';').next().unwrap_or_default().to_string();
+    let notes = strongest_per_bearing(tagged(unmasked, best))
         .into_iter()
-        .filter(|f| !findings.iter().any(|g| g.what == f.what))
+        .filter(|f| !findings.iter().any(|g| race_of(g) == race_of(f)))
         .map(|f| {
             format!(
                 "bearing: {} (p {:.2e}) is not reported: the envelope lines it rests on{} lie on \
@@ -106,20 +136,34 @@ pub fn bearing_findings(
     Ok((findings, notes))
 }
 
-/// One finding per bearing: its strongest flagged family (`fault_evidence` orders by
-/// evidence, best first). One localised defect gives one family; an impulsive signal lifts
-/// the others too, and they are not reported as separate faults.
-fn strongest_per_bearing(ev: Vec<FaultEvidence>, lo: f64, hi: f64) -> Vec<Finding> {
+/// The envelope spectrum of `x` (rate `fs`) demodulated in `band` (Hz).
+fn envelope_of(planner: &mut Planner, x: &[f64], fs: f64, band: (f64, f64)) -> Result<Spectrum> {
+    let params = EnvelopeParams {
+        band: Some(band),
+        ..EnvelopeParams::default()
+    };
+    envelope_spectrum_with(planner, x, fs, &params)
+}
+
+/// Each evidence of `ev` with the band it was found in.
+fn tagged(ev: Vec<FaultEvidence>, band: (f64, f64)) -> Vec<(FaultEvidence, (f64, f64))> {
+    ev.into_iter().map(|e| (e, band)).collect()
+}
+
+/// One finding per bearing: its strongest flagged family (`ev` ordered by evidence, best
+/// first). One localised defect gives one family; an impulsive signal lifts the others too,
+/// and they are not reported as separate faults.
+fn strongest_per_bearing(ev: Vec<(FaultEvidence, (f64, f64))>) -> Vec<Finding> {
     let mut seen: Vec<String> = Vec::new();
     ev.into_iter()
-        .filter(|e| {
+        .filter(|(e, _)| {
             let first = e.flagged && !seen.contains(&e.bearing);
             if e.flagged {
                 seen.push(e.bearing.clone());
             }
             first
         })
-        .map(|e| Finding {
+        .map(|(e, (lo, hi))| Finding {
             kind: "bearing".into(),
             member: "bearing".into(),
             unit: "Hz".into(),

@@ -49,6 +49,53 @@ impl Kurtogram {
             (self.fc + self.bandwidth / 2.0).clamp(0.0, nyq),
         )
     }
+
+    /// The band of greatest kurtosis, over every level, that does not overlap `(lo, hi)` Hz:
+    /// `(lo, hi, kurtosis)`, or `None` when every band overlaps it. For a second impulsive
+    /// source beside the best band's (a bearing's resonance beside a gear fault's impacts).
+    ///
+    /// ```
+    /// use gearscope::envelope::fast_kurtogram;
+    /// use gearscope::random::Rng;
+    /// use std::f64::consts::PI;
+    /// // Two impulse trains ringing at 1 kHz (strong) and 3.5 kHz (weaker) in noise.
+    /// let fs = 10_000.0;
+    /// let mut rng = Rng::new(5);
+    /// let x: Vec<f64> = (0..40_000)
+    ///     .map(|i| {
+    ///         let ring = |f: f64, period: usize, a: f64| {
+    ///             let k = (i % period) as f64 / fs;
+    ///             a * (-600.0 * k).exp() * (2.0 * PI * f * k).sin()
+    ///         };
+    ///         ring(1000.0, 997, 8.0) + ring(3500.0, 613, 3.0) + 0.2 * rng.normal()
+    ///     })
+    ///     .collect();
+    /// let kg = fast_kurtogram(&x, fs, 6).unwrap();
+    /// let (lo, hi) = kg.best_band();
+    /// assert!(lo <= 1000.0 && hi >= 1000.0, "{lo}–{hi}");
+    /// let (lo2, hi2, _) = kg.best_band_outside(lo, hi).unwrap();
+    /// assert!(lo2 <= 3500.0 && hi2 >= 3500.0, "{lo2}–{hi2}");
+    /// ```
+    pub fn best_band_outside(&self, lo: f64, hi: f64) -> Option<(f64, f64, f64)> {
+        let nyq = self.fs / 2.0;
+        let mut best: Option<(f64, f64, f64)> = None;
+        for (row, &level) in self.levels.iter().enumerate() {
+            let bands = 2f64.powf(level).round().max(1.0) as usize;
+            let width = nyq / bands as f64;
+            let per = (self.kurtosis[row].len() / bands).max(1);
+            for b in 0..bands {
+                let (a, z) = (b as f64 * width, ((b + 1) as f64 * width).min(nyq));
+                if z > lo && a < hi {
+                    continue;
+                }
+                let k = self.kurtosis[row].get(b * per).copied().unwrap_or(0.0);
+                if best.is_none_or(|(.., bk)| k > bk) {
+                    best = Some((a, z, k));
+                }
+            }
+        }
+        best
+    }
 }
 
 /// The analysis filters of the tree (Antoni's `Fast_kurtogram.m`).
