@@ -23,7 +23,7 @@ use super::decide::Finding;
 use super::gear_envelope::GearEnvelopeLattice;
 use crate::envelope::{
     bearing_fault_families, envelope_spectrum_with, fast_kurtogram, fault_evidence_masked,
-    line_mask, shaft_rates, EnvelopeParams, EvidenceParams, FaultEvidence,
+    line_mask, shaft_rates, strongest_first, EnvelopeParams, EvidenceParams, FaultEvidence,
 };
 use crate::gearbox::Kinematics;
 use crate::spectral::{Planner, Spectrum};
@@ -74,9 +74,11 @@ pub fn bearing_findings(
     // Beside a gear fault the kurtogram's best band may hold the gear's own impacts, and a
     // bearing's resonance another band: the best band disjoint from it is searched too, each
     // at α/2 (Bonferroni over the two), both with the gear's envelope lattice masked.
-    let mut bands = vec![(best, spec)];
+    let mut bands = vec![(best, spec, shaft_mask)];
     if let Some((lo, hi, _)) = kg.best_band_outside(best.0, best.1) {
-        bands.push(((lo, hi), envelope_of(planner, x, fs, (lo, hi))?));
+        let s = envelope_of(planner, x, fs, (lo, hi))?;
+        let m = line_mask(&s, &shafts, params.mask_rel);
+        bands.push(((lo, hi), s, m));
     }
     let split = EvidenceParams {
         alpha: params.alpha / bands.len() as f64,
@@ -84,13 +86,13 @@ pub fn bearing_findings(
     };
     let mut ev = Vec::new();
     let mut covered = 0.0;
-    for (band, s) in &bands {
+    for (band, s, shaft_mask) in &bands {
         let gear_mask = gear.mask(s, 0.0);
         if *band == best {
             covered =
                 gear_mask.iter().filter(|m| **m).count() as f64 / gear_mask.len().max(1) as f64;
         }
-        let mask: Vec<bool> = line_mask(s, &shafts, params.mask_rel)
+        let mask: Vec<bool> = shaft_mask
             .iter()
             .zip(&gear_mask)
             .map(|(a, b)| *a || *b)
@@ -100,11 +102,7 @@ pub fn bearing_findings(
             *band,
         ));
     }
-    ev.sort_by(|(a, _), (b, _)| {
-        b.evidence
-            .total_cmp(&a.evidence)
-            .then(b.score.total_cmp(&a.score))
-    });
+    ev.sort_by(|(a, _), (b, _)| strongest_first(a, b));
     let findings = strongest_per_bearing(ev);
     // Say what the gear's lattice took away: each finding of the best band alone, unmasked,
     // that is not made now.

@@ -371,6 +371,13 @@ pub fn line_mask(spectrum: &Spectrum, lines_hz: &[f64], rel: f64) -> Vec<bool> {
     mask
 }
 
+/// The order of [`fault_evidence`]'s output: greater evidence first, then greater score.
+pub(crate) fn strongest_first(a: &FaultEvidence, b: &FaultEvidence) -> std::cmp::Ordering {
+    b.evidence
+        .total_cmp(&a.evidence)
+        .then(b.score.total_cmp(&a.score))
+}
+
 /// Natural log of the survival function of χ² with `2L` degrees of freedom at `x`:
 ///
 /// ```text
@@ -545,11 +552,7 @@ pub fn fault_evidence_masked(
     for f in &mut out {
         f.flagged = -f.evidence * std::f64::consts::LN_10 < ln_threshold;
     }
-    out.sort_by(|a, b| {
-        b.evidence
-            .total_cmp(&a.evidence)
-            .then(b.score.total_cmp(&a.score))
-    });
+    out.sort_by(strongest_first);
     Ok(out)
 }
 

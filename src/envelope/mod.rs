@@ -27,7 +27,7 @@ pub use evidence::{
     fault_evidence, fault_evidence_masked, line_evidence, line_mask, shaft_rates, EvidenceParams,
     FaultEvidence, LineEvidence,
 };
-pub(crate) use evidence::{line_evidence_peak, ln_chi2_sf_even};
+pub(crate) use evidence::{line_evidence_peak, ln_chi2_sf_even, strongest_first};
 pub use fault_bands::{bearing_fault_families, FaultFamily, FaultKind, FaultLine, FAULT_HARMONICS};
 pub use hilbert::{envelope, envelope_with, hilbert, hilbert_with};
 pub use kurtogram::{fast_kurtogram, Kurtogram};
