@@ -87,7 +87,7 @@ pub fn bearing_findings(
     let mut ev = Vec::new();
     let mut covered = 0.0;
     for (band, s, shaft_mask) in &bands {
-        let gear_mask = gear.mask(s, 0.0);
+        let gear_mask = gear.mask(s);
         if *band == best {
             covered =
                 gear_mask.iter().filter(|m| **m).count() as f64 / gear_mask.len().max(1) as f64;

@@ -69,7 +69,7 @@ const HALF: usize = 1;
 /// Floor bins per candidate.
 const FLOOR_BINS: usize = 64;
 /// Largest |b| of the carrier modulation.
-const MAX_B: i64 = 2;
+pub(super) const MAX_B: i64 = 2;
 /// Line strength X = A²/mean floor power from which a line is judged by its precision on
 /// the lattice rather than by its height (module docs, step 4): with ≤ 10⁴ candidates, white
 /// noise puts such a peak in some window with probability ≤ 10⁴ · 3e^−12 ≈ 0.2.

@@ -47,13 +47,10 @@
 //! diagnosis says in
 //! a note when this removed a finding, with the share covered.
 
+use super::fault_lattice::MAX_B;
 use super::members::GearMember;
 use super::ring_lattice::RING_WINDOW_REACH;
 use crate::spectral::Spectrum;
-
-/// Largest |b| of a local fault's carrier modulation on the record (as in the fault-lattice
-/// test).
-const MAX_B: i64 = 2;
 
 /// The envelope lattice m·f + j·`modulation_hz` (f in `rates_hz`, m ≥ 0, |j| ≤ `reach`) of
 /// a gear member's fault (module docs).
@@ -162,8 +159,8 @@ impl GearEnvelopeLattice {
         best
     }
 
-    /// Per-bin mask of `spectrum`: true within max(2·Δf, `rel`·p) of every lattice point p
-    /// (module docs).
+    /// Per-bin mask of `spectrum`: true within 2 bins (the Hann main lobe) of every lattice
+    /// point (module docs).
     ///
     /// ```
     /// use gearscope::diagnose::GearEnvelopeLattice;
@@ -176,11 +173,11 @@ impl GearEnvelopeLattice {
     ///     modulation_hz: 7.0,
     ///     reach: 1,
     /// };
-    /// let m = l.mask(&s, 0.0);
+    /// let m = l.mask(&s);
     /// // 93, 100, 107, 193, 200, 207, … ± 2 bins; 150 is off the lattice.
     /// assert!(m[91] && m[95] && m[100] && m[109] && m[205] && !m[90] && !m[150] && !m[110]);
     /// ```
-    pub fn mask(&self, spectrum: &Spectrum, rel: f64) -> Vec<bool> {
+    pub fn mask(&self, spectrum: &Spectrum) -> Vec<bool> {
         let mut mask = vec![false; spectrum.len()];
         let fmax = spectrum.frequencies.last().copied().unwrap_or(0.0) + 2.0 * spectrum.resolution;
         for &(_, rate) in &self.rates_hz {
@@ -191,7 +188,7 @@ impl GearEnvelopeLattice {
                     if p <= 0.0 || p > fmax {
                         continue;
                     }
-                    let w = (2.0 * spectrum.resolution).max(rel * p);
+                    let w = 2.0 * spectrum.resolution;
                     let (a, b) = spectrum.band_indices(p - w, p + w);
                     mask[a..b].iter_mut().for_each(|x| *x = true);
                 }
@@ -284,7 +281,7 @@ mod tests {
                 crate::spectral::AmplitudeScaling::Peak,
             )
             .unwrap();
-            let m = l.mask(&s, 0.0);
+            let m = l.mask(&s);
             for (k, f) in s
                 .frequencies
                 .iter()
