@@ -94,6 +94,57 @@ fn blind_mode_finds_both_shafts_of_a_gear_pair() {
     );
 }
 
+/// White noise has no gear mesh: blind discovery must refuse it, naming `signal`, rather
+/// than take its largest peak for one. Theory (`blind` module docs): a peak is mesh-like by
+/// chance with probability < 10⁻³ per record, so 20 records of pure noise are all refused.
+/// Before, each was analysed as a "dominant mesh-like line (harmonics 2, 3 present)" and
+/// labelled healthy at confidence 1.
+#[test]
+fn blind_mode_refuses_white_noise() {
+    for seed in 0..20 {
+        let mut rng = Rng::new(seed);
+        let x: Vec<f64> = (0..100_000).map(|_| rng.normal()).collect();
+        let s = Signal::new(x, 20_000.0, Unit::MetrePerSecondSquared).unwrap();
+        match discover(&mut Planner::new(), &s) {
+            Err(gearscope::Error::InvalidParameter { name, reason }) => {
+                assert_eq!(name, "signal");
+                assert!(reason.contains("no mesh-like line"), "{reason}");
+            }
+            other => panic!("seed {seed}: white noise must be refused, got {other:?}"),
+        }
+    }
+}
+
+/// A mesh that no shaft modulates (370 Hz with harmonics 1, 0.5, 0.3, plus white noise)
+/// shows no period to average over: the mesh line is found, and the record is refused at
+/// the shaft step ([`gearscope::diagnose::MIN_SHAFT_HARMONICS`]).
+#[test]
+fn blind_mode_refuses_a_mesh_that_no_shaft_modulates() {
+    let fs = 10_000.0;
+    let mut rng = Rng::new(3);
+    let x: Vec<f64> = (0..200_000)
+        .map(|i| {
+            let t = i as f64 / fs;
+            [1.0, 0.5, 0.3]
+                .iter()
+                .enumerate()
+                .map(|(l, a)| a * (2.0 * PI * (l + 1) as f64 * 370.0 * t).cos())
+                .sum::<f64>()
+                + 0.05 * rng.normal()
+        })
+        .collect();
+    let s = Signal::new(x, fs, Unit::MetrePerSecondSquared).unwrap();
+    let (fm, _) = gearscope::diagnose::mesh_line(&mut Planner::new(), &s).unwrap();
+    assert!((fm - 370.0).abs() < 0.05, "{fm}");
+    match discover(&mut Planner::new(), &s) {
+        Err(gearscope::Error::InvalidParameter { name, reason }) => {
+            assert_eq!(name, "signal");
+            assert!(reason.contains("no shaft rate"), "{reason}");
+        }
+        other => panic!("an unmodulated mesh must be refused, got {other:?}"),
+    }
+}
+
 fn member(name: &str, fm4: f64) -> MemberFeatures {
     MemberFeatures {
         member: name.into(),

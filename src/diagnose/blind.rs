@@ -9,7 +9,11 @@
 //! 1. fm: of the 8 largest spectrum peaks above 50 bins whose 2nd and 3rd harmonics both stand
 //!    ≥ 3× above their local median floor (a mesh has harmonics; a resonance or an electrical
 //!    line usually not), the one whose series A(f) + A(2f) + A(3f) + A(4f) is largest (a
-//!    harmonic of the mesh has a poorer series); the largest peak if none is mesh-like.
+//!    harmonic of the mesh has a poorer series). If none is mesh-like the record is refused:
+//!    white noise makes one of the 8 peaks mesh-like with probability ≈ 8·(5·e^(−9 ln 2))²
+//!    < 10⁻³ (a Hann bin's A² is exponential, its median ln 2 times its mean, and a 3×
+//!    amplitude ratio is 9× in power, over ≤ 5 bins), so the largest peak of a record
+//!    without one is not a mesh, and a label built on it would rest on nothing.
 //! 2. f_shaft: candidates are the 12 largest peaks of the envelope spectrum (whole band) and of
 //!    the spectrum below fm/6, and the spacings of the 6 largest peaks within ±fm/6 of fm; a
 //!    candidate c is kept when fm/c is within 0.5 % of an integer Z with 8 ≤ Z ≤ 400. Among
@@ -17,7 +21,8 @@
 //!    k = 1…10, are well present in the envelope spectrum (≥ 7 of 10 above 3× their floor) wins:
 //!    the TSA then averages over a true common period of the mesh and of the other lines (a
 //!    false sub-multiple has only every other harmonic present); if none reaches 7, the best
-//!    score.
+//!    score, provided it is at least [`MIN_SHAFT_HARMONICS`]; else the record is refused (no
+//!    shaft modulates the mesh, so no period to average over is evidenced).
 //! 3. f_shaft := fm / Z (exact tooth relation), member `gear` with Z teeth averaged over one
 //!    shaft turn.
 //! 4. The mate, reported in the notes: a mesh has two shafts, and fm is a multiple of both.
@@ -38,6 +43,12 @@ use crate::envelope::EnvelopeParams;
 use crate::spectral::Spectrum;
 use crate::spectral::{amplitude_spectrum_with, find_peaks, AmplitudeScaling, Planner, Window};
 use crate::{Error, Result, Signal};
+
+/// Fewest of a candidate shaft's 10 envelope harmonics that must stand ≥ 3× over their
+/// local floor for the shaft to count as found. Under white noise each does so with
+/// probability ≈ 5·e^(−9 ln 2) ≈ 0.01 (module docs, step 1), so 3 of 10 by chance has
+/// probability ≈ C(10, 3)·10⁻⁶ ≈ 1.2·10⁻⁴ per candidate, < 0.5 % over the ≤ 31 candidates.
+pub const MIN_SHAFT_HARMONICS: usize = 3;
 
 /// The structure found in a signal.
 #[derive(Debug, Clone, PartialEq)]
@@ -102,13 +113,16 @@ pub fn mesh_line(planner: &mut Planner, signal: &Signal) -> Result<(f64, Spectru
         .iter()
         .filter(|p| mesh_like(p.frequency))
         .max_by(|a, b| series(a.frequency).total_cmp(&series(b.frequency)))
-        .or_else(|| {
-            peaks
-                .iter()
-                .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
-        })
         .map(|p| p.frequency)
-        .ok_or_else(|| Error::invalid("signal", "no spectral peak to take as a mesh line"))?;
+        .ok_or_else(|| {
+            Error::invalid(
+                "signal",
+                format!(
+                    "no mesh-like line: none of the {} largest spectral peaks has both its 2nd and 3rd harmonics 3× over their floor, so blind mode finds no gear mesh to analyse (give --gearbox if the machine is known)",
+                    peaks.len()
+                ),
+            )
+        })?;
     Ok((fm, spec))
 }
 
@@ -116,7 +130,8 @@ pub fn mesh_line(planner: &mut Planner, signal: &Signal) -> Result<(f64, Spectru
 ///
 /// # Errors
 /// [`Error::TooShort`] below 4096 samples; [`Error::InvalidParameter`] naming `signal` when
-/// no mesh-like line with a consistent shaft is found.
+/// no mesh-like line is found, or no shaft whose multiple it is with at least
+/// [`MIN_SHAFT_HARMONICS`] harmonics in the envelope.
 pub fn discover(planner: &mut Planner, signal: &Signal) -> Result<BlindStructure> {
     let (fm, spec) = mesh_line(planner, signal)?;
     let (x, fs, res) = (signal.samples(), signal.fs(), spec.resolution);
@@ -166,12 +181,17 @@ pub fn discover(planner: &mut Planner, signal: &Signal) -> Result<BlindStructure
             best = Some((score, shaft, z));
         }
     }
-    let (score, shaft, teeth) = best.ok_or_else(|| {
-        Error::invalid(
-            "signal",
-            format!("no shaft rate found whose multiple is the mesh-like line at {fm:.6}"),
-        )
-    })?;
+    let (score, shaft, teeth) = best
+        .filter(|b| b.0 >= MIN_SHAFT_HARMONICS)
+        .ok_or_else(|| {
+            Error::invalid(
+                "signal",
+                format!(
+                    "no shaft rate found whose multiple is the mesh-like line at {fm:.6} and whose harmonics stand in the envelope ({} of 10 at best, {MIN_SHAFT_HARMONICS} needed); give --gearbox if the machine is known",
+                    best.map_or(0, |b| b.0)
+                ),
+            )
+        })?;
     // Step 4: the mate, the longest other period of the mesh that is not a harmonic.
     let mate = shafts
         .iter()

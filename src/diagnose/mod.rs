@@ -144,7 +144,7 @@ pub use baseline_case::{
     BASELINE_SEGMENTS, BASELINE_SPEED,
 };
 pub use bearing::bearing_findings;
-pub use blind::{discover, mesh_line, BlindStructure};
+pub use blind::{discover, mesh_line, BlindStructure, MIN_SHAFT_HARMONICS};
 pub use calibration::{calibrate, calibration, simulate_features};
 pub use cases::{draw_case, CaseTruth, GeometryPool};
 pub use decide::{
