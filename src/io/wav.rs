@@ -3,8 +3,13 @@
 //! Reading uses hound for integer PCM (8/16/24/32-bit, 24-bit also in 4-byte containers) and
 //! 32-bit IEEE float, plain or `WAVE_FORMAT_EXTENSIBLE`. hound 3.5 refuses 64-bit IEEE float
 //! ("bits per sample is not 32"), so [`scan_chunks`] walks the RIFF chunks itself and
-//! [`decode_f64`] decodes that one case. The same scan checks that the data chunk fits in the
+//! [`decode_direct`] decodes that case. The same scan checks that the data chunk fits in the
 //! file, so a truncated file is reported before any sample is decoded.
+//!
+//! [`decode_direct`] also decodes the two commonest layouts, 32-bit float (what
+//! `gearscope simulate` writes) and plain 16-bit PCM, straight from the bytes: hound's
+//! per-sample iterator took 8 % of `diagnose` on a 60 s, 51.2 kHz two-channel record (perf),
+//! and the values are the same (f32 → f64 is exact; i16 · 2⁻¹⁵ as hound's `i32` path gives).
 
 use super::atomic::write_atomic;
 use super::recording::{Channel, FileFormat, Recording};
@@ -39,6 +44,9 @@ const WAVE_FORMAT_EXTENSIBLE: u16 = 0xFFFE;
 struct Layout<'a> {
     /// Effective format code (the `SubFormat` GUID's code for `WAVE_FORMAT_EXTENSIBLE`).
     format: u16,
+    /// Valid bits per sample: the container's, or `wValidBitsPerSample` of a
+    /// `WAVE_FORMAT_EXTENSIBLE` chunk (fewer bits than the container are left to hound).
+    valid_bits: u16,
     /// Number of interleaved channels.
     channels: u16,
     /// Frames per second.
@@ -71,7 +79,7 @@ fn scan_chunks(b: &[u8]) -> std::result::Result<Layout<'_>, String> {
     if b.len() < 12 || &b[0..4] != b"RIFF" || &b[8..12] != b"WAVE" {
         return Err("not a WAV file (no RIFF/WAVE header)".into());
     }
-    let mut fmt: Option<(u16, u16, u32, u16, u16)> = None;
+    let mut fmt: Option<(u16, u16, u16, u32, u16, u16)> = None;
     let mut at = 12usize;
     loop {
         if at + 8 > b.len() {
@@ -85,7 +93,7 @@ fn scan_chunks(b: &[u8]) -> std::result::Result<Layout<'_>, String> {
         let body = at + 8;
         let rest = b.len() - body;
         if id == b"data" {
-            let Some((format, channels, sample_rate, block_align, bits)) = fmt else {
+            let Some((format, valid_bits, channels, sample_rate, block_align, bits)) = fmt else {
                 return Err("data chunk before fmt chunk".into());
             };
             if len > rest {
@@ -95,6 +103,7 @@ fn scan_chunks(b: &[u8]) -> std::result::Result<Layout<'_>, String> {
             }
             return Ok(Layout {
                 format,
+                valid_bits,
                 channels,
                 sample_rate,
                 block_align,
@@ -114,40 +123,69 @@ fn scan_chunks(b: &[u8]) -> std::result::Result<Layout<'_>, String> {
             }
             let c = &b[body..body + len];
             let mut format = le16(c, 0);
+            let mut valid_bits = le16(c, 14);
             if format == WAVE_FORMAT_EXTENSIBLE && len >= 40 {
-                // SubFormat GUID at offset 24; its first two bytes are the format code.
+                // SubFormat GUID at offset 24; its first two bytes are the format code;
+                // wValidBitsPerSample at offset 18.
                 format = le16(c, 24);
+                valid_bits = le16(c, 18);
             }
-            fmt = Some((format, le16(c, 2), le32(c, 4), le16(c, 12), le16(c, 14)));
+            fmt = Some((
+                format,
+                valid_bits,
+                le16(c, 2),
+                le32(c, 4),
+                le16(c, 12),
+                le16(c, 14),
+            ));
         }
         at = body + len + (len & 1);
     }
 }
 
-/// Decodes interleaved little-endian 64-bit IEEE float frames (the case hound cannot read)
-/// into one vector per channel.
-fn decode_f64(l: &Layout<'_>) -> std::result::Result<Vec<Vec<f64>>, String> {
+/// Decodes the layouts read straight from the bytes (module docs): interleaved
+/// little-endian 64-bit and 32-bit IEEE float, and plain 16-bit PCM scaled by 2⁻¹⁵, into one
+/// vector per channel; `None` for every other layout (hound reads those, and 16-bit
+/// containers with fewer valid bits).
+fn decode_direct(l: &Layout<'_>) -> Option<std::result::Result<Vec<Vec<f64>>, String>> {
+    let bytes = match (l.format, l.bits, l.valid_bits) {
+        (WAVE_FORMAT_IEEE_FLOAT, 64, _) => 8,
+        (WAVE_FORMAT_IEEE_FLOAT, 32, _) => 4,
+        (WAVE_FORMAT_PCM, 16, 16) => 2,
+        _ => return None,
+    };
     let n = l.channels as usize;
     if n == 0 {
-        return Err("file contains zero channels".into());
+        return Some(Err("file contains zero channels".into()));
     }
-    if l.block_align as usize != 8 * n {
-        return Err(format!(
+    if l.block_align as usize != bytes * n {
+        if bytes != 8 {
+            return None; // an unusual block align: hound's reading applies
+        }
+        return Some(Err(format!(
             "64-bit float with block align {} (expected {} for {n} channels)",
             l.block_align,
             8 * n
-        ));
+        )));
     }
-    if !l.data.len().is_multiple_of(8 * n) {
-        return Err("data chunk length is not a whole number of frames".into());
+    if !l.data.len().is_multiple_of(bytes * n) {
+        return Some(Err("data chunk length is not a whole number of frames".into()));
     }
-    let frames = l.data.len() / (8 * n);
+    let frames = l.data.len() / (bytes * n);
     let mut out = vec![Vec::with_capacity(frames); n];
-    for (k, v) in l.data.chunks_exact(8).enumerate() {
-        let x = f64::from_le_bytes(v.try_into().expect("chunks_exact(8)"));
-        out[k % n].push(x);
+    let value = |v: &[u8]| -> f64 {
+        match bytes {
+            8 => f64::from_le_bytes(v.try_into().expect("8 bytes")),
+            4 => f64::from(f32::from_le_bytes(v.try_into().expect("4 bytes"))),
+            _ => f64::from(i16::from_le_bytes([v[0], v[1]])) * (1.0 / 32768.0),
+        }
+    };
+    for frame in l.data.chunks_exact(bytes * n) {
+        for (ch, v) in out.iter_mut().zip(frame.chunks_exact(bytes)) {
+            ch.push(value(v));
+        }
     }
-    Ok(out)
+    Some(Ok(out))
 }
 
 /// Decodes all samples with hound into one vector per channel, integers scaled by
@@ -179,8 +217,8 @@ fn decode_hound(bytes: &[u8]) -> std::result::Result<(u32, Vec<Vec<f64>>), Strin
 /// Parses the bytes of a WAV file (see [`super::read`]).
 pub(crate) fn parse_wav(path: &Path, bytes: &[u8]) -> Result<Recording> {
     let layout = scan_chunks(bytes).map_err(|r| Error::format(path, r))?;
-    let (rate, data) = if layout.format == WAVE_FORMAT_IEEE_FLOAT && layout.bits == 64 {
-        (layout.sample_rate, decode_f64(&layout))
+    let (rate, data) = if let Some(d) = decode_direct(&layout) {
+        (layout.sample_rate, d)
     } else if layout.format != WAVE_FORMAT_PCM && layout.format != WAVE_FORMAT_IEEE_FLOAT {
         return Err(Error::format(
             path,
@@ -364,6 +402,33 @@ mod tests {
         match encode_wav(ch, 100.0, fmt) {
             Ok(b) => b,
             Err(_) => panic!("encode failed"),
+        }
+    }
+
+    proptest! {
+        /// The bytes-level decoder agrees exactly with hound's (an independent reader) on
+        /// the layouts it takes over: 32-bit float and 16-bit PCM, 1 to 3 channels.
+        #[test]
+        fn direct_decoding_matches_hound(
+            frames in proptest::collection::vec(
+                proptest::collection::vec(-1.0f64..1.0, 3), 1..200),
+            channels in 1usize..=3,
+            int in any::<bool>(),
+        ) {
+            let cols: Vec<Vec<f64>> = (0..channels)
+                .map(|c| frames.iter().map(|f| f[c]).collect())
+                .collect();
+            let refs: Vec<&[f64]> = cols.iter().map(|c| c.as_slice()).collect();
+            let fmt = if int { WavSampleFormat::Int16 } else { WavSampleFormat::Float32 };
+            let b = encode(&refs, fmt);
+            let layout = scan_chunks(&b).unwrap();
+            let direct = decode_direct(&layout).expect("a direct layout").unwrap();
+            let (_, hound) = decode_hound(&b).unwrap();
+            prop_assert_eq!(direct.len(), channels);
+            for (d, h) in direct.iter().zip(&hound) {
+                prop_assert_eq!(d.len(), frames.len());
+                prop_assert!(d.iter().zip(h).all(|(a, b)| a.to_bits() == b.to_bits()));
+            }
         }
     }
 
