@@ -76,6 +76,15 @@
 //! on the 60 s record (`simulate -g xiao2020 --rpm 1500 --duration 60 --fs 51200 --snr 30
 //! --seed 1`, then `diagnose --tach-channel 1`): 0.50 / 0.49 s user, 333.6 / 333.7 MB peak
 //! RSS, old / new.
+//!
+//! **Fifteenth session** (WAV decoding straight from the bytes; old = 24fe9f3, runs
+//! alternated, 16:12 UTC 2026-12-14, load 1.4–1.9), CLI on that 60 s record, `--jobs 1`,
+//! `/usr/bin/time` user / sys / wall, five runs each: old 0.46–0.59 / 0.20–0.30 /
+//! 0.69–0.90 s (median wall 0.72), new 0.41–0.53 / 0.19–0.30 / 0.63–0.83 s (median wall
+//! 0.65); peak RSS 357 MB both. The system time is the page faults of that peak (massif:
+//! 69 MB of FFT twiddles and 49 MB of window coefficients cached, ≈ 14 work buffers of
+//! 25 MB): earlier figures gave user time only, and the wall time of a single-file run is
+//! over the 0.5 s target.
 
 use std::hint::black_box;
 
