@@ -494,7 +494,8 @@ fn a_nominal_speed_one_percent_off_is_measured_from_the_healthy_lines() {
         );
     }
     // The same record through the library: the exact speed is kept as given, 1 % off is
-    // measured to 1e-5 of the truth, 2.4 % off (outside the ±2 % searched) is left alone.
+    // measured to 1e-5 of the truth; 2.4 % and 8 % off (outside the ±2 % searched first)
+    // by the ±10 % search; 20 % off is left alone, said not confirmed.
     let rec = gearscope::io::read(&dir.join("xiao2020_healthy.wav"), &Default::default()).unwrap();
     let sig = rec
         .signal(&gearscope::io::ChannelSelector::Index(0))
@@ -509,10 +510,37 @@ fn a_nominal_speed_one_percent_off_is_measured_from_the_healthy_lines() {
     assert!(!exact.refined && exact.hz == 25.0, "{exact:?}");
     let low = check(&mut p, 24.75).unwrap();
     assert!(low.refined && (low.hz / 25.0 - 1.0).abs() < 1e-5, "{low:?}");
-    let far = check(&mut p, 24.4).unwrap();
+    for off in [24.4, 23.0, 27.0] {
+        let wide = check(&mut p, off).unwrap();
+        assert!(
+            wide.refined && (wide.hz / 25.0 - 1.0).abs() < 1e-5 && !wide.unconfirmed,
+            "{off}: {wide:?}"
+        );
+        assert!(wide.note.contains("±10 % search"), "{}", wide.note);
+    }
+    let far = check(&mut p, 20.0).unwrap();
     assert!(
-        !far.refined && far.hz == 24.4 && far.measured_hz.is_none(),
+        !far.refined && far.hz == 20.0 && far.measured_hz.is_none() && far.unconfirmed,
         "{far:?}"
+    );
+    assert!(far.note.starts_with("NOT CONFIRMED"), "{}", far.note);
+}
+
+/// A speed that puts every mesh above fs/2 is refused, not analysed: the healthy fixture
+/// (xiao2020, fs 20 480 Hz) given 100 000 r/min has its mesh at 100 000/60 · 28·71/99 =
+/// 33 468 Hz (fm = Zr·fc, fc = fs·Zs/(Zs + Zr); oracles.md F1), over fs/2 = 10 240 Hz. Before, it was labelled
+/// cracked at confidence 1.
+#[test]
+fn a_speed_that_puts_every_mesh_above_nyquist_is_refused() {
+    let good = util::fixture("diagnose/xiao2020_healthy.wav");
+    let o = diagnose_json(&[&good], &["--rpm", "100000"]);
+    assert_eq!(o.status.code(), Some(2));
+    let r = &json(&o)[0];
+    assert!(r.get("label").is_none(), "{r}");
+    let e = r["error"].as_str().unwrap();
+    assert!(
+        e.contains("speed") && e.contains("above fs/2 = 10240 Hz") && e.contains("33468 Hz"),
+        "{e}"
     );
 }
 

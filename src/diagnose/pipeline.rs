@@ -59,7 +59,8 @@ pub struct Setup {
 ///   baseline's structure), the shaft is taken as the mesh line / that tooth count.
 ///
 /// # Errors
-/// [`Error::InvalidParameter`] naming `speed` when a gearbox is given without a speed, or
+/// [`Error::InvalidParameter`] naming `speed` when a gearbox is given without a speed or
+/// the speed puts every stage's mesh above fs/2, or
 /// `gearbox` for a gearbox without toothed members and without bearings; naming the signal
 /// when it is constant ([`require_vibration`]); errors of tach processing and blind
 /// discovery.
@@ -122,6 +123,7 @@ pub fn setup(
             let (t0, t1) = angle.span();
             let mean_hz = (angle.revolutions_at(t1) - angle.revolutions_at(t0)) / (t1 - t0);
             let kin = Kinematics::compute(g, mean_hz)?;
+            require_a_mesh_in_band(&members, mean_hz, signal.fs())?;
             if members.is_empty() && kin.bearings.is_empty() {
                 return Err(Error::invalid(
                     "gearbox",
@@ -428,6 +430,38 @@ fn faulty_member_lattice(
 fn member_by_label<'a>(members: &'a [GearMember], label: &str) -> Option<&'a GearMember> {
     let stages = members.iter().map(|m| m.stage).max().unwrap_or(0) + 1;
     members.iter().find(|m| m.label(stages) == label)
+}
+
+/// Refuses a setup in which every stage's mesh frequency, at the mean input rate `mean_hz`
+/// (Hz), lies at or above fs/2: such a record holds none of the gearbox's meshes, so its
+/// members' features would describe noise and aliases (measured before this check: the
+/// xiao2020 healthy fixture with `--rpm 100000`, mesh 33.5 kHz against fs/2 = 12.8 kHz, was
+/// labelled cracked at confidence 1; with the accelerometer given as the tach, a "mean
+/// 4 959 960 r/min", healthy with a finding). A stage below fs/2 beside one above is
+/// analysed (the mesh-band note says which features its harmonics support).
+///
+/// # Errors
+/// [`Error::InvalidParameter`] naming `speed`.
+fn require_a_mesh_in_band(members: &[GearMember], mean_hz: f64, fs: f64) -> Result<()> {
+    let meshes: Vec<f64> = stage_mesh_orders(members)
+        .iter()
+        .map(|o| o * mean_hz)
+        .collect();
+    if members.is_empty() || meshes.iter().any(|&fm| fm < fs / 2.0) {
+        return Ok(());
+    }
+    let lowest = meshes.iter().copied().fold(f64::INFINITY, f64::min);
+    Err(Error::invalid(
+        "speed",
+        format!(
+            "at the mean input speed {:.1} r/min every stage's mesh is above fs/2 = {} Hz \
+             (the lowest at {lowest:.0} Hz): the record holds no mesh of this gearbox; the \
+             speed (or the tach channel, or the sample rate) is wrong, or the record is \
+             sampled too slowly for it",
+            60.0 * mean_hz,
+            crate::text::decimal(fs / 2.0)
+        ),
+    ))
 }
 
 /// Per stage (in stage order), its mesh order: members of one stage share it.

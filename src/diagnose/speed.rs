@@ -36,6 +36,14 @@
 //!    orders has none at the nominal): exact speeds, e.g. a simulator's, are not touched.
 //!    Otherwise the measured rate replaces it, and the note says so.
 //!
+//! 4. **Wider search.** When no rate within ±[`SEARCH`] holds [`MIN_LINES`] consistent lines,
+//!    steps 1–3 run again over ±[`WIDE_SEARCH`] with [`WIDE_MIN_LINES`] needed, and a rate
+//!    found there replaces the nominal (the note says so). When neither finds one, the note
+//!    says in capitals that the speed is not confirmed: a healthy record given a speed 2–7 %
+//!    off (measured on the xiao2020 healthy fixture at 1400, 1470 and 1600 r/min for its
+//!    1500) was labelled worn at confidence 1, at 3000 and 20 000 r/min cracked, each with
+//!    only a "not checked" note; its lines were there all along.
+//!
 //! The speed is assumed constant over the record (a varying one needs a tach).
 
 use crate::spectral::peaks::{is_local_max, peak_at};
@@ -53,6 +61,15 @@ pub const PROMINENCE: f64 = 10.0;
 /// Comb lines that must stand out, and agree, for a measurement.
 pub const MIN_LINES: usize = 4;
 
+/// Relative speed error searched when nothing is found within ±[`SEARCH`] (step 4 of the
+/// module docs): a nameplate speed with the slip of a lightly loaded motor, a speed read off
+/// the wrong shaft of a belt drive, a log rounded to 100 r/min.
+pub const WIDE_SEARCH: f64 = 0.10;
+
+/// Consistent comb lines a measurement over ±[`WIDE_SEARCH`] needs: twice [`MIN_LINES`], as
+/// the wider search offers a line-rich record five times the rates to line up by chance.
+pub const WIDE_MIN_LINES: usize = 2 * MIN_LINES;
+
 /// Largest offset, bins, of a counted line from where the estimated rate puts it.
 const CONSISTENT: f64 = 0.25;
 
@@ -65,6 +82,9 @@ pub struct SpeedCheck {
     pub measured_hz: Option<f64>,
     /// Whether `hz` is the measured rate (the nominal was off by more than half a bin).
     pub refined: bool,
+    /// Whether the comb was searched for, within ±[`SEARCH`] and ±[`WIDE_SEARCH`], and not
+    /// found: the record does not confirm the nominal speed (step 4).
+    pub unconfirmed: bool,
     /// One line for the evidence: what was found and what was used.
     pub note: String,
 }
@@ -151,29 +171,81 @@ pub fn check_speed(
     nominal_hz: f64,
     comb: &[f64],
 ) -> Result<SpeedCheck> {
+    let (near, searched) = check_within(planner, signal, nominal_hz, comb, SEARCH, MIN_LINES)?;
+    if near.measured_hz.is_some() || !searched {
+        return Ok(near);
+    }
+    // Nothing within ±SEARCH: the given speed may be further off (step 4).
+    let (wide, _) = check_within(
+        planner,
+        signal,
+        nominal_hz,
+        comb,
+        WIDE_SEARCH,
+        WIDE_MIN_LINES,
+    )?;
+    if wide.measured_hz.is_some() {
+        return Ok(SpeedCheck {
+            note: format!(
+                "{} (found by the ±{:.0} % search; the ±{:.0} % one found fewer than \
+                 {MIN_LINES} consistent lines)",
+                wide.note,
+                100.0 * WIDE_SEARCH,
+                100.0 * SEARCH
+            ),
+            ..wide
+        });
+    }
+    Ok(SpeedCheck {
+        unconfirmed: true,
+        note: format!(
+            "NOT CONFIRMED: fewer than {MIN_LINES} healthy lines stand 20 dB over their floor \
+             at one rate within ±{:.0} % of it, nor {WIDE_MIN_LINES} within ±{:.0} %; every \
+             TSA and fault-lattice test assumes this speed, so with a wrong one the label \
+             means nothing",
+            100.0 * SEARCH,
+            100.0 * WIDE_SEARCH
+        ),
+        ..near
+    })
+}
+
+/// Steps 1–3 of [`check_speed`] over ±`search` of the nominal, with `min_lines` consistent
+/// lines needed for a measurement; `true` beside the result when the search ran and found
+/// too few lines (a wider one may find them), `false` when there was nothing to search
+/// (too few comb orders below 0.45·fs, a record under 4096 samples) or it found a rate.
+fn check_within(
+    planner: &mut Planner,
+    signal: &Signal,
+    nominal_hz: f64,
+    comb: &[f64],
+    search: f64,
+    min_lines: usize,
+) -> Result<(SpeedCheck, bool)> {
     let keep = |note: String| SpeedCheck {
         hz: nominal_hz,
         measured_hz: None,
         refined: false,
+        unconfirmed: false,
         note,
     };
     let not_enough = || {
         format!(
-            "not checked: fewer than {MIN_LINES} healthy lines stand 20 dB over their floor \
+            "not checked: fewer than {min_lines} healthy lines stand 20 dB over their floor \
              at one rate within ±{:.0} %",
-            100.0 * SEARCH
+            100.0 * search
         )
     };
     let fmax = 0.45 * signal.fs();
     let mut orders: Vec<f64> = comb
         .iter()
         .copied()
-        .filter(|o| o.is_finite() && *o > 0.0 && o * nominal_hz * (1.0 + SEARCH) < fmax)
+        .filter(|o| o.is_finite() && *o > 0.0 && o * nominal_hz * (1.0 + search) < fmax)
         .collect();
     orders.sort_by(f64::total_cmp);
     orders.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * *b);
-    if orders.len() < MIN_LINES || signal.len() < 4096 {
-        return Ok(keep("not checked against the healthy lines".into()));
+    if orders.len() < min_lines || signal.len() < 4096 {
+        return Ok((keep("not checked against the healthy lines".into()), false));
     }
     let spectrum = |planner: &mut Planner, x: &[f64]| {
         amplitude_spectrum_with(
@@ -185,7 +257,7 @@ pub fn check_speed(
         )
     };
     let omax = orders[orders.len() - 1];
-    let (f_lo, f_hi) = (nominal_hz * (1.0 - SEARCH), nominal_hz * (1.0 + SEARCH));
+    let (f_lo, f_hi) = (nominal_hz * (1.0 - search), nominal_hz * (1.0 + search));
     // 1. Comb search, first on a segment of at most SEGMENT samples (coarse grid of 1 bin at
     // the highest order, each position the best of ±1 bin, then ¼ bin), then on the whole
     // record about that rate (¼ bin of its finer resolution).
@@ -204,7 +276,7 @@ pub fn check_speed(
         )
         .and_then(|f| short.argmax(&orders, f - 2.0 * r1, r1 / 4.0, 16, false))
     else {
-        return Ok(keep(not_enough()));
+        return Ok((keep(not_enough()), true));
     };
     let spec = if seg.len() < x.len() {
         spectrum(planner, x)?
@@ -218,15 +290,15 @@ pub fn check_speed(
         let n = (4.0 * r1 / r).ceil() as usize;
         match full.argmax(&orders, f1 - 2.0 * r1, r, n, false) {
             Some(f) => f,
-            None => return Ok(keep(not_enough())),
+            None => return Ok((keep(not_enough()), true)),
         }
     } else {
         f1
     };
     // 2. Refinement from the comb lines that stand out at that rate.
     let cand = comb_lines(&spec, &orders, coarse);
-    if cand.len() < MIN_LINES {
-        return Ok(keep(not_enough()));
+    if cand.len() < min_lines {
+        return Ok((keep(not_enough()), true));
     }
     let hz = weighted_rate(&cand);
     let lines = cand.len();
@@ -238,37 +310,41 @@ pub fn check_speed(
         .iter()
         .filter(|(o, f, _)| (f - o * nominal_hz).abs() <= CONSISTENT * res)
         .count();
-    if at_nominal >= MIN_LINES && 2 * at_nominal >= lines {
-        return Ok(SpeedCheck {
+    if at_nominal >= min_lines && 2 * at_nominal >= lines {
+        let c = SpeedCheck {
             measured_hz: Some(hz),
             ..keep(format!(
                 "{at_nominal} healthy lines agree with it (the best rate within ±{:.0} %, \
                  {:.6} Hz, holds {lines})",
-                100.0 * SEARCH,
+                100.0 * search,
                 hz
             ))
-        });
+        };
+        return Ok((c, false));
     }
     let off_bins = (hz - nominal_hz).abs() * top / res;
     if off_bins <= 0.5 {
-        return Ok(SpeedCheck {
+        let c = SpeedCheck {
             measured_hz: Some(hz),
             ..keep(format!(
                 "{lines} healthy lines agree with it ({off_bins:.2} bins at order {top:.2})"
             ))
-        });
+        };
+        return Ok((c, false));
     }
-    Ok(SpeedCheck {
+    let c = SpeedCheck {
         hz,
         measured_hz: Some(hz),
         refined: true,
+        unconfirmed: false,
         note: format!(
             "measured from {lines} healthy lines (up to order {top:.2}): {:.3} r/min, the given \
              speed off by {:+.3} %",
             hz * 60.0,
             100.0 * (nominal_hz / hz - 1.0)
         ),
-    })
+    };
+    Ok((c, false))
 }
 
 /// The comb lines about `rate` (Hz) that stand out ([`check_speed`], step 2), each as

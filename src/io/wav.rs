@@ -169,7 +169,9 @@ fn decode_direct(l: &Layout<'_>) -> Option<std::result::Result<Vec<Vec<f64>>, St
         )));
     }
     if !l.data.len().is_multiple_of(bytes * n) {
-        return Some(Err("data chunk length is not a whole number of frames".into()));
+        return Some(Err(
+            "data chunk length is not a whole number of frames".into()
+        ));
     }
     let frames = l.data.len() / (bytes * n);
     let mut out = vec![Vec::with_capacity(frames); n];
