@@ -495,7 +495,7 @@ fn a_nominal_speed_one_percent_off_is_measured_from_the_healthy_lines() {
     }
     // The same record through the library: the exact speed is kept as given, 1 % off is
     // measured to 1e-5 of the truth; 2.4 % and 8 % off (outside the ±2 % searched first)
-    // by the ±10 % search; 20 % off is left alone, said not confirmed.
+    // by the ±10 % search.
     let rec = gearscope::io::read(&dir.join("xiao2020_healthy.wav"), &Default::default()).unwrap();
     let sig = rec
         .signal(&gearscope::io::ChannelSelector::Index(0))
@@ -518,12 +518,16 @@ fn a_nominal_speed_one_percent_off_is_measured_from_the_healthy_lines() {
         );
         assert!(wide.note.contains("±10 % search"), "{}", wide.note);
     }
-    let far = check(&mut p, 20.0).unwrap();
-    assert!(
-        !far.refined && far.hz == 20.0 && far.measured_hz.is_none() && far.unconfirmed,
-        "{far:?}"
-    );
-    assert!(far.note.starts_with("NOT CONFIRMED"), "{}", far.note);
+    // 20 % off, and twice or three times the speed (whose combs land on every second or
+    // third of the true comb's lines): not confirmed, the nominal kept as given.
+    for off in [20.0, 50.0, 75.0] {
+        let far = check(&mut p, off).unwrap();
+        assert!(
+            !far.refined && far.hz == off && far.measured_hz.is_none() && far.unconfirmed,
+            "{off}: {far:?}"
+        );
+        assert!(far.note.starts_with("NOT CONFIRMED"), "{}", far.note);
+    }
 }
 
 /// A speed that puts every mesh above fs/2 is refused, not analysed: the healthy fixture

@@ -178,8 +178,8 @@ pub use ring_lattice::RING_WINDOW_REACH;
 pub use sidecar::{self_description, SelfDescription};
 pub use signature::{fault_signature, Signature, LOAD_STEP};
 pub use speed::{
-    check_speed, healthy_comb, SpeedCheck, HARMONICS, MIN_LINES, PROMINENCE, SEARCH, SIDEBANDS,
-    WIDE_MIN_LINES, WIDE_SEARCH,
+    check_speed, healthy_comb, SpeedCheck, ALIAS_RATIO, HARMONICS, MIN_LINES, PROMINENCE, SEARCH,
+    SEPARATION, SIDEBANDS, WIDE_MIN_LINES, WIDE_SEARCH,
 };
 pub use validate::{
     roc_auc, validate, CaseReference, CaseResult, SignatureSummary, SnrBand, ValidationReport,

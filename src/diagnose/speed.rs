@@ -73,6 +73,20 @@ pub const WIDE_MIN_LINES: usize = 2 * MIN_LINES;
 /// Largest offset, bins, of a counted line from where the estimated rate puts it.
 const CONSISTENT: f64 = 0.25;
 
+/// Fewest bins between two comb lines for either to be used (step 2): a Hann line leaks
+/// −31 dB into its neighbour 2.5 bins away and −41 dB 3.5 bins away, and a neighbour 20 dB
+/// stronger then pulls the refined frequency by a tenth of a bin or more. Measured: 1 s
+/// helicopter records (carrier lines 3.2 bins apart) at 30 dB SNR and the right speed were
+/// not confirmed by a single line, though their comb lines stood 40–60 dB over the floor.
+pub const SEPARATION: f64 = 4.0;
+
+/// How many times the nominal's consistent comb lines half or a third of it must explain
+/// for the nominal to be taken as a harmonic alias of the true rate ([`check_speed`],
+/// steps 2–3; measurements in the code): an alias at k times the rate leaves the true rate
+/// about k times its lines, a right speed leaves half of it at most 0.6 times (and
+/// coincidences between a multistage record's combs 1.14 times) its lines.
+pub const ALIAS_RATIO: f64 = 1.5;
+
 /// A constant speed checked against the healthy lines ([`check_speed`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpeedCheck {
@@ -200,9 +214,10 @@ pub fn check_speed(
         unconfirmed: true,
         note: format!(
             "NOT CONFIRMED: fewer than {MIN_LINES} healthy lines stand 20 dB over their floor \
-             at one rate within ±{:.0} % of it, nor {WIDE_MIN_LINES} within ±{:.0} %; every \
-             TSA and fault-lattice test assumes this speed, so with a wrong one the label \
-             means nothing",
+             at one rate within ±{:.0} % of it, nor {WIDE_MIN_LINES} within ±{:.0} % (lines \
+             that half or a third of the speed explains {ALIAS_RATIO}× better do not count); \
+             every TSA and fault-lattice test assumes this speed, so with a wrong one the \
+             label means nothing",
             100.0 * SEARCH,
             100.0 * WIDE_SEARCH
         ),
@@ -244,6 +259,35 @@ fn check_within(
         .collect();
     orders.sort_by(f64::total_cmp);
     orders.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * *b);
+    // Lines closer than SEPARATION bins leak into each other's refined frequency: those
+    // orders cannot be located to ¼ bin at this record length (step 2).
+    let res = signal.fs() / signal.len() as f64;
+    let apart = |o: &f64, p: &f64| (o - p).abs() * nominal_hz >= SEPARATION * res;
+    let resolved: Vec<f64> = (0..orders.len())
+        .filter(|&i| {
+            (i == 0 || apart(&orders[i], &orders[i - 1]))
+                && (i + 1 == orders.len() || apart(&orders[i], &orders[i + 1]))
+        })
+        .map(|i| orders[i])
+        .collect();
+    if resolved.len() < min_lines && orders.len() >= min_lines && signal.len() >= 4096 {
+        let spacing = orders
+            .windows(2)
+            .map(|w| (w[1] - w[0]) * nominal_hz)
+            .fold(f64::INFINITY, f64::min);
+        return Ok((
+            keep(format!(
+                "not checked: the healthy lines are {:.2} bins apart at this record's \
+                 resolution ({} Hz), closer than the {SEPARATION} bins that keep each one's \
+                 frequency its own; a record of ≥ {:.1} s separates them",
+                spacing / res,
+                crate::text::decimal(res),
+                SEPARATION / spacing
+            )),
+            false,
+        ));
+    }
+    let orders = resolved;
     if orders.len() < min_lines || signal.len() < 4096 {
         return Ok((keep("not checked against the healthy lines".into()), false));
     }
@@ -284,6 +328,25 @@ fn check_within(
         short_spec
     };
     let res = spec.resolution;
+    let on_comb = |rate: f64| -> Vec<(f64, f64, f64)> {
+        comb_lines(&spec, &orders, rate)
+            .into_iter()
+            .filter(|(o, f, _)| (f - o * rate).abs() <= CONSISTENT * res)
+            .collect()
+    };
+    // A comb at twice or three times the true rate lands on the true comb's every second or
+    // third line, to its precision, so the true rate explains k times as many: the nominal
+    // is such an alias when half or a third of it explains ALIAS_RATIO times its lines.
+    // Measured (consistent lines at f, at f/2, at f/3): the healthy xiao2020 fixture, 1500
+    // r/min, given 3000: 6, 21; given 4500: 7, 5, 13 (before this test 4500 was "confirmed"
+    // and the record labelled cracked). Right speeds: xiao2020 700 r/min 79, 45, 22; dds
+    // 1800 r/min 30, 20, 11; helicopter 1200 r/min 14, 7, 3; a 1 s dds record at 5 dB
+    // 7, 8 (coincidences between its three stages' combs).
+    let nominal_is_alias = |n: usize| {
+        [2.0, 3.0]
+            .iter()
+            .any(|k| on_comb(nominal_hz / k).len() as f64 >= ALIAS_RATIO * n as f64)
+    };
     let coarse = if seg.len() < x.len() {
         let full = Scores::new(&spec, &orders, f_lo, f_hi);
         let r = res / omax / 4.0;
@@ -298,7 +361,23 @@ fn check_within(
     // 2. Refinement from the comb lines that stand out at that rate.
     let cand = comb_lines(&spec, &orders, coarse);
     if cand.len() < min_lines {
-        return Ok((keep(not_enough()), true));
+        // The score's best rate can be another structure's (a rattling set's lines off the
+        // comb); the nominal is the likeliest rate a priori, so its own comb is read too.
+        let at_nominal = on_comb(nominal_hz);
+        let alias = nominal_is_alias(at_nominal.len());
+        if at_nominal.len() < min_lines || alias {
+            return Ok((keep(not_enough()), true));
+        }
+        let c = SpeedCheck {
+            measured_hz: Some(weighted_rate(&at_nominal)),
+            ..keep(format!(
+                "{} healthy lines agree with it (the comb search's best rate within ±{:.0} % \
+                 held fewer)",
+                at_nominal.len(),
+                100.0 * search
+            ))
+        };
+        return Ok((c, false));
     }
     let hz = weighted_rate(&cand);
     let lines = cand.len();
@@ -306,10 +385,10 @@ fn check_within(
     // 3. The nominal rate stands if its own comb holds at least half as many lines (a
     // speed truly off by more than a bin at the low orders has none there): a spectrum
     // rich in lines can line up a few of them at a wrong rate as well.
-    let at_nominal = comb_lines(&spec, &orders, nominal_hz)
-        .iter()
-        .filter(|(o, f, _)| (f - o * nominal_hz).abs() <= CONSISTENT * res)
-        .count();
+    let at_nominal = on_comb(nominal_hz).len();
+    if at_nominal >= min_lines && nominal_is_alias(at_nominal) {
+        return Ok((keep(not_enough()), true));
+    }
     if at_nominal >= min_lines && 2 * at_nominal >= lines {
         let c = SpeedCheck {
             measured_hz: Some(hz),
@@ -502,5 +581,42 @@ mod tests {
         )
         .unwrap();
         assert!(c.refined && (c.hz / f - 1.0).abs() < 1e-6, "{c:?}");
+    }
+
+    /// Carrier lines 3 bins apart (fc = 0.12 orders at 25 Hz = 3 Hz, a 1 s record at
+    /// fs = 8192 Hz: resolution 1 Hz) cannot each be located to ¼ bin ([`SEPARATION`]):
+    /// the check says so and how long a record would do (4 bins / 3 Hz = 1.33 s), rather
+    /// than that the speed is not confirmed; 2 s of the same comb is checked.
+    #[test]
+    fn carrier_lines_closer_than_the_separation_are_not_used() {
+        let (fs, f) = (8192.0, 25.0);
+        let record = |n: usize| {
+            let mut rng = Rng::new(6);
+            let x: Vec<f64> = (0..n)
+                .map(|i| {
+                    let t = i as f64 / fs;
+                    // Carrier multiples about each mesh harmonic (the planet-pass lines).
+                    (1..=5)
+                        .flat_map(|l| {
+                            let m = (20.0 * l as f64 / 0.12).round();
+                            (-2..=2).map(move |k| 0.12 * (m + k as f64))
+                        })
+                        .map(|o| 0.1 * (std::f64::consts::TAU * o * f * t).sin())
+                        .sum::<f64>()
+                        + 0.01 * rng.normal()
+                })
+                .collect();
+            Signal::new(x, fs, Unit::MetrePerSecondSquared).unwrap()
+        };
+        let comb = healthy_comb(20.0, Some(0.12));
+        let short = check_speed(&mut Planner::new(), &record(8192), f, &comb).unwrap();
+        assert!(!short.unconfirmed && short.hz == f, "{short:?}");
+        assert!(
+            short.note.contains("3.00 bins apart") && short.note.contains("≥ 1.3 s"),
+            "{}",
+            short.note
+        );
+        let long = check_speed(&mut Planner::new(), &record(2 * 8192), f, &comb).unwrap();
+        assert!(long.measured_hz.is_some() && long.hz == f, "{long:?}");
     }
 }
