@@ -1162,6 +1162,31 @@ fn a_record_shorter_than_the_calibrations_is_judged_on_what_it_holds() {
     }
 }
 
+/// A healthy 1 s dds record at 1000 r/min (30 dB, seed 5): its planetary stage's carrier
+/// turns at 0.4229 Hz (kinematics: 16.667 Hz × 29/100 × 36/90 × 28/128), so the ±fc/2 floor
+/// about its sub-harmonics fm/2, fm/3 (fm = 42.29 Hz) spans 0.42 of the record's 1 Hz bins:
+/// no floor. Before, the line over an empty floor (the smallest float) made "subharmonic"
+/// 5.6·10²¹⁰ and the record worn at p 10⁻²²²; now that feature is not measured and the
+/// record is healthy.
+#[test]
+fn a_subharmonic_without_a_floor_is_not_measured() {
+    let mut cfg = gearscope::sim::SimulationConfig::new(gearscope::gearbox::preset("dds").unwrap());
+    cfg.rpm = 1000.0;
+    cfg.torque_nm = gearscope::sim::nominal_torque_nm(&cfg.gearbox);
+    cfg.duration_s = 1.0;
+    cfg.fs = 25_600.0;
+    cfg.snr_db = Some(30.0);
+    cfg.seed = 5;
+    let d = diagnose_simulated(&cfg);
+    assert_eq!(d.label, "healthy", "{d:?}");
+    let sub = d
+        .evidence
+        .iter()
+        .find(|e| e.owner == "stage3" && e.feature == "subharmonic")
+        .unwrap_or_else(|| panic!("{:?}", d.evidence));
+    assert!(sub.value.is_nan() && sub.p_value == 1.0, "{sub:?}");
+}
+
 /// [`MIN_MESH_HARMONICS`] stands for the calibration's coverage: every one of its cases
 /// (`calibrate --cases 60 --seed 2026 --snr=-5:40`, as `tools/gen_calibration.sh`; case i is
 /// draw 3i) holds more mesh harmonics of each stage below fs/2 than the bound, computed from

@@ -92,13 +92,18 @@ pub struct MemberFeatures {
     pub fault_lines_log10_p: f64,
 }
 
+/// Fewest bins of the local floor a sub-harmonic line is measured against
+/// ([`StageFeatures::subharmonic_ratio`]).
+pub const SUB_FLOOR_BINS: usize = 5;
+
 /// Features of one stage's mesh.
 ///
 /// `harmonic_ratio` = (A₂ + A₃)/A₁ of the mesh harmonics l·fm in the order spectrum (Hann,
 /// peak scaling, scallop-corrected by taking the largest bin within ±1.5 bins);
 /// `floor_ratio` = median amplitude of the bins within ±`n_side` sideband spacings of
 /// fm (lines of the expected families removed by the median) over A₁;
-/// `subharmonic_ratio` = max amplitude near fm/2 and fm/3 over the local median floor.
+/// `subharmonic_ratio` = max amplitude near fm/2 and fm/3 over the local median floor of the
+/// bins within ±spacing/2 (NaN, not judged, when neither floor holds [`SUB_FLOOR_BINS`]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StageFeatures {
     /// Stage index, 0-based.
@@ -735,14 +740,25 @@ fn stage_features(spectrum: &Spectrum, stage: usize, fm: f64, spacing: f64) -> S
     let n_side = 6.0;
     let (_, band) = spectrum.band(fm - n_side * spacing, fm + n_side * spacing);
     let floor = median(band.to_vec());
-    let sub = [fm / 2.0, fm / 3.0]
+    // A floor of fewer than SUB_FLOOR_BINS bins is no floor: a short record of a slow
+    // carrier has no bin at all within ±spacing/2 (measured: a healthy 1 s dds record at
+    // 1000 r/min, fc ≈ 0.2 bins, had "subharmonic" 5.6·10²¹⁰, the line over the smallest
+    // float, and was labelled worn at p 10⁻²²²); that sub-harmonic is then not measured.
+    let subs: Vec<f64> = [fm / 2.0, fm / 3.0]
         .iter()
-        .map(|&f| {
+        .filter_map(|&f| {
             let (_, b) = spectrum.band(f - 0.5 * spacing, f + 0.5 * spacing);
-            let fl = median(b.to_vec()).max(f64::MIN_POSITIVE);
-            line(spectrum, f, half) / fl
+            (b.len() >= SUB_FLOOR_BINS).then(|| {
+                let fl = median(b.to_vec()).max(f64::MIN_POSITIVE);
+                line(spectrum, f, half) / fl
+            })
         })
-        .fold(0.0, f64::max);
+        .collect();
+    let sub = if subs.is_empty() {
+        f64::NAN
+    } else {
+        subs.into_iter().fold(0.0, f64::max)
+    };
     StageFeatures {
         stage,
         mesh_order: fm,
