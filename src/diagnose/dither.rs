@@ -64,8 +64,8 @@ pub const SNR_MAX_SAMPLES: usize = 1 << 18;
 /// of its Welch PSD (module docs).
 ///
 /// # Errors
-/// [`Error::InvalidParameter`] naming `x` when it has fewer than 2048 samples (8 segments of
-/// 256), and those of [`welch_with`] (NaN samples, a bad `fs`).
+/// [`Error::TooShort`] when `x` has fewer than 2048 samples (8 segments of 256), and those of
+/// [`welch_with`] (NaN samples, a bad `fs`).
 ///
 /// ```
 /// use gearscope::diagnose::estimate_snr;
@@ -87,13 +87,11 @@ pub const SNR_MAX_SAMPLES: usize = 1 << 18;
 /// ```
 pub fn estimate_snr(planner: &mut Planner, x: &[f64], fs: f64) -> Result<SnrEstimate> {
     if x.len() < 2048 {
-        return Err(Error::invalid(
-            "x",
-            format!(
-                "{} samples: the SNR estimate needs ≥ 2048 (8 segments of 256)",
-                x.len()
-            ),
-        ));
+        return Err(Error::TooShort {
+            analysis: "the SNR estimate (8 segments of 256)".into(),
+            needed: 2048,
+            got: x.len(),
+        });
     }
     let x = &x[..x.len().min(SNR_MAX_SAMPLES)];
     let nperseg = prev_power_of_two((x.len() / 8).min(4096));

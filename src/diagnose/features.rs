@@ -155,10 +155,10 @@ pub fn samples_per_rev(fs: f64, max_hz: f64) -> usize {
 /// Computes [`Features`] of `signal` for `members`, with `angle` the input shaft's angle.
 ///
 /// # Errors
-/// [`Error::TooShort`] when no member has 2 whole averaging periods (a member with fewer has
-/// NaN TSA indicators, which are never evidence, and its spectral features);
-/// [`Error::InvalidParameter`] for an empty member list; errors of the order tracking, TSA
-/// and sideband search.
+/// [`Error::InvalidParameter`] naming `signal` when no member has 2 whole averaging periods
+/// (a member with fewer has NaN TSA indicators, which are never evidence, and its spectral
+/// features), or for an empty member list; errors of the order tracking, TSA and sideband
+/// search.
 pub fn compute_features(
     planner: &mut Planner,
     signal: &Signal,
@@ -429,13 +429,15 @@ fn features_band(
     if out.iter().all(|f| f.revolutions < 2) {
         // Not one member can be averaged: nothing in the record is judged by its TSA.
         let fastest = members.iter().map(|m| m.period_order).fold(0.0, f64::max);
-        return Err(Error::TooShort {
-            analysis: "time-synchronous average of any member (whole averaging periods of the \
-                       fastest, not samples)"
-                .into(),
-            needed: 2,
-            got: (x.revolutions() * fastest).floor().max(0.0) as usize,
-        });
+        return Err(Error::invalid(
+            "signal",
+            format!(
+                "too short for a time-synchronous average of any member: the fastest holds {} \
+                 whole averaging period(s), 2 are needed ({:.2} input revolutions)",
+                (x.revolutions() * fastest).floor().max(0.0),
+                2.0 / fastest
+            ),
+        ));
     }
     let mut stages: Vec<StageFeatures> = Vec::new();
     for m in members {
