@@ -564,6 +564,60 @@ fn a_bad_file_is_reported_and_the_rest_go_on() {
     assert!(err.contains("1 of 2"), "{err}");
 }
 
+/// A baseline judges only records of its own machine near its speed: the healthy fixture
+/// (xiao2020 at 1500 r/min) against a healthy xiao2020 baseline simulated at 1000 r/min
+/// (1500/1000 − 1 = +50 %, beyond `BASELINE_SPEED_TOLERANCE`) and against a healthy
+/// helicopter baseline is refused naming `baseline` (before: labelled worn and cracked);
+/// against a baseline at 1560 r/min (−3.8 %, within it) it is judged, with a note.
+#[test]
+fn a_baseline_of_another_machine_or_speed_is_refused() {
+    let dir = std::env::temp_dir().join(format!("gearscope-baseline-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let record = util::fixture("diagnose/xiao2020_healthy.wav");
+    let fs = "20480";
+    let run = |name: &str, g: &str, rpm: &str| {
+        let out = dir.join(format!("{name}.wav"));
+        let o = gearscope(&[
+            "simulate",
+            "-g",
+            g,
+            "--rpm",
+            rpm,
+            "--duration",
+            "3",
+            "--fs",
+            fs,
+            "--snr",
+            "30",
+            "--seed",
+            "9",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        out
+    };
+    let slow = run("slow", "xiao2020", "1000");
+    let other = run("other", "helicopter", "1500");
+    let near = run("near", "xiao2020", "1560");
+    for (b, expect) in [(&slow, "+50.0 %"), (&other, "another machine")] {
+        let o = diagnose_json(&[&record], &["--baseline", b.to_str().unwrap()]);
+        assert_eq!(
+            o.status.code(),
+            Some(2),
+            "{}",
+            String::from_utf8_lossy(&o.stdout)
+        );
+        let e = json(&o)[0]["error"].as_str().unwrap().to_string();
+        assert!(e.contains("baseline") && e.contains(expect), "{e}");
+    }
+    let o = diagnose_json(&[&record], &["--baseline", near.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let notes = json(&o)[0]["notes"].to_string();
+    assert!(notes.contains("differs by -3.8 %"), "{notes}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// A directory of recordings often holds notes too. A `README.txt` of prose beside the
 /// healthy fixture (and its sidecar) is skipped when the directory is expanded, with a line
 /// on stderr: the batch is the one recording, healthy, exit 0. Named as a file, the same

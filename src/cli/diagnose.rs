@@ -6,8 +6,8 @@ use super::common::{emit_json, Format, ReadArgs};
 use anyhow::Context;
 use clap::Args;
 use gearscope::diagnose::{
-    baseline_reference, calibration, diagnose_with, parallel_map, self_description, setup,
-    Diagnosis, Reference, Setup, Speed,
+    baseline_matches, baseline_reference, calibration, diagnose_with, parallel_map,
+    self_description, setup, Diagnosis, Reference, Setup, Speed,
 };
 use gearscope::gearbox::{load, Gearbox};
 use gearscope::io::{has_number_rows, ChannelSelector, FileFormat};
@@ -182,10 +182,10 @@ pub fn run(a: DiagnoseArgs, format: Format, out: &mut dyn Write) -> anyhow::Resu
     let ctx = Ctx { args: &a, gearbox };
     // Reference: the baseline's statistics, else the simulator calibration.
     let mut planner = Planner::new();
+    let mut base = Vec::new();
     let (reference, segment, blind_teeth) = if a.baseline.is_empty() {
         (calibration()?, None, None)
     } else {
-        let mut base = Vec::new();
         let mut teeth = None;
         for b in &a.baseline {
             let (s, st) = ctx
@@ -205,7 +205,13 @@ pub fn run(a: DiagnoseArgs, format: Format, out: &mut dyn Write) -> anyhow::Resu
         let path = &files[i];
         let r = ctx
             .prepare(planner, path, blind_teeth)
-            .and_then(|(sig, st)| Ok(diagnose_with(planner, &sig, &st, &reference, segment)?));
+            .and_then(|(sig, mut st)| {
+                // A baseline judges only records of its machine near its speed.
+                if !base.is_empty() {
+                    st.notes.extend(baseline_matches(&base, &st)?);
+                }
+                Ok(diagnose_with(planner, &sig, &st, &reference, segment)?)
+            });
         let (diagnosis, error) = match r {
             Ok(d) => (Some(d), None),
             Err(e) => (None, Some(super::one_line(&e))),

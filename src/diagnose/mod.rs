@@ -163,7 +163,8 @@ pub use members::{bearing_orders, gear_members, GearMember};
 pub use nonsync::{nonsync_excess, NonSync};
 pub use parallel::parallel_map;
 pub use pipeline::{
-    baseline_reference, diagnose_with, median_features, segment_features, setup, Setup, Speed,
+    baseline_matches, baseline_reference, diagnose_with, median_features, segment_features, setup,
+    Setup, Speed, BASELINE_SPEED_TOLERANCE,
 };
 pub use quality::{
     band_note, clipping, few_periods_note, mesh_harmonics, require_vibration, Clipping,

@@ -578,6 +578,28 @@ pub(super) fn gear_diagnosis(
         decide(&f, reference)
     };
     d.notes.extend(band_notes);
+    if let Some(seg) = segment_samples.filter(|&seg| signal.len() / seg.max(1) >= 2) {
+        // A baseline built from short records judges a long record in their short segments:
+        // every lattice test sees the segment's resolution, not the record's.
+        // Blind mode without a sample rate works in samples (fs = 1).
+        let length = |n: usize| {
+            if setup.blind_teeth.is_some() && signal.fs() == 1.0 {
+                format!("{n} samples")
+            } else {
+                format!("{} s", decimal(n as f64 / signal.fs()))
+            }
+        };
+        d.notes.push(format!(
+            "judged as the median of {} segments of {}, the baseline's segment length (its \
+             shortest record over the segment count): baseline records as many times longer \
+             than this {} record as they are cut into segments would judge it whole, at a \
+             {}× finer resolution",
+            signal.len() / seg,
+            length(seg),
+            length(signal.len()),
+            signal.len() / seg
+        ));
+    }
     Ok(d)
 }
 
@@ -630,6 +652,94 @@ pub fn baseline_reference(
     );
     r.sample_rate = Some(fs);
     Ok((r, seg))
+}
+
+/// Largest relative difference between a record's mean input speed and the nearest of its
+/// baseline records' for the baseline to judge it ([`baseline_matches`]): ±10 %, the
+/// half-power band 2ζ of a structural resonance with ζ = 5 % (the upper range of a gearbox
+/// housing's damping). A speed change larger than that can carry a mesh harmonic from the
+/// peak of a resonance out of its band, and every level, ratio and floor feature of the
+/// baseline with it.
+pub const BASELINE_SPEED_TOLERANCE: f64 = 0.10;
+
+/// Checks that `record` (its setup, from [`setup`]) is of the machine and the operating
+/// point its `baselines` describe: the same toothed members (names, stages, teeth and
+/// orders: one gearbox, or one blind-mode structure), and a mean input speed within
+/// [`BASELINE_SPEED_TOLERANCE`] of the nearest baseline record's. Returns a note when the
+/// speed differs from every baseline record's by more than 2 % (within tolerance).
+///
+/// Measured before this check (`simulate -g xiao2020 … --snr 30`, 3 s): a healthy record at
+/// 1500 r/min judged against a healthy baseline at 1000 r/min was labelled worn, against a
+/// healthy helicopter baseline cracked.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] naming `baseline` when the members differ or the speed is out
+/// of tolerance.
+pub fn baseline_matches(
+    baselines: &[(String, Signal, Setup)],
+    record: &Setup,
+) -> Result<Option<String>> {
+    let mean_hz = |st: &Setup| {
+        let (t0, t1) = st.angle.span();
+        (st.angle.revolutions_at(t1) - st.angle.revolutions_at(t0)) / (t1 - t0)
+    };
+    let describe = |st: &Setup| {
+        let stages = st.members.iter().map(|m| m.stage).max().unwrap_or(0) + 1;
+        st.members
+            .iter()
+            .map(|m| format!("{} ({} teeth)", m.label(stages), m.teeth))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let name = |st: &Setup| st.kinematics.as_ref().map(|k| k.gearbox.clone());
+    let hz = mean_hz(record);
+    let mut nearest: Option<(f64, &str, f64)> = None;
+    for (n, _, b) in baselines {
+        if b.members != record.members || name(b) != name(record) {
+            return Err(Error::invalid(
+                "baseline",
+                format!(
+                    "{n} is of another machine: its members are {} ({}), this record's {} ({}); \
+                     a baseline judges only records of its own machine",
+                    describe(b),
+                    name(b).unwrap_or_else(|| "blind mode".into()),
+                    describe(record),
+                    name(record).unwrap_or_else(|| "blind mode".into()),
+                ),
+            ));
+        }
+        let rel = hz / mean_hz(b) - 1.0;
+        if nearest.is_none_or(|(r, _, _)| rel.abs() < r.abs()) {
+            nearest = Some((rel, n.as_str(), mean_hz(b)));
+        }
+    }
+    let Some((rel, n, base_hz)) = nearest else {
+        return Ok(None);
+    };
+    let unit = if record.kinematics.is_some() {
+        "r/min"
+    } else {
+        "shaft turns/min"
+    };
+    let said = format!(
+        "the record's mean input speed {:.1} {unit} differs by {:+.1} % from that of the nearest \
+         baseline record ({n}, {:.1} {unit})",
+        60.0 * hz,
+        100.0 * rel,
+        60.0 * base_hz
+    );
+    if rel.abs() > BASELINE_SPEED_TOLERANCE {
+        return Err(Error::invalid(
+            "baseline",
+            format!(
+                "{said}, more than the ±{:.0} % over which a baseline describes the machine (a \
+                 mesh harmonic can leave a structural resonance's band): give a baseline \
+                 recorded near this speed",
+                100.0 * BASELINE_SPEED_TOLERANCE
+            ),
+        ));
+    }
+    Ok((rel.abs() > 0.02).then(|| format!("baseline: {said}")))
 }
 
 /// Whether two sample rates are the same (to 1 ppm: a WAV header rounds to whole hertz, a
