@@ -530,6 +530,54 @@ fn a_nominal_speed_one_percent_off_is_measured_from_the_healthy_lines() {
     }
 }
 
+/// A tach read with the wrong pulses per revolution: the healthy fixture's once-per-turn
+/// tach (its sidecar's truth: 1500 r/min) read with `--ppr 2` gives 750 r/min, with `--ppr 3`
+/// 500 r/min, and the record's healthy lines confirm 2 and 3 times that: refused naming
+/// `ppr`, with the likely count (before: labelled cracked at confidence 1). A tach of two
+/// pulses per turn (made here from the true rate, 25 Hz) read as one gives 3000 r/min, whose
+/// half the lines confirm. Read right, both are judged as usual.
+#[test]
+fn a_tach_read_with_the_wrong_pulses_per_revolution_is_refused() {
+    let good = util::fixture("diagnose/xiao2020_healthy.wav");
+    for (ppr, likely) in [("2", "likely 1 (given 2)"), ("3", "likely 1 (given 3)")] {
+        let o = diagnose_json(&[&good], &["--tach-channel", "1", "--ppr", ppr]);
+        assert_eq!(o.status.code(), Some(2));
+        let e = json(&o)[0]["error"].as_str().unwrap().to_string();
+        assert!(e.contains("ppr") && e.contains(likely), "{e}");
+    }
+    let o = diagnose_json(&[&good], &["--tach-channel", "1", "--ppr", "1"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(json(&o)[0]["label"], "healthy");
+    use gearscope::diagnose::{setup, Speed};
+    let rec = gearscope::io::read(&good, &Default::default()).unwrap();
+    let sig = rec
+        .signal(&gearscope::io::ChannelSelector::Index(0))
+        .unwrap();
+    let g = gearscope::gearbox::preset("xiao2020").unwrap();
+    let fs = sig.fs();
+    // 1 ms pulses twice per turn at 25 Hz.
+    let tach: Vec<f64> = (0..sig.len())
+        .map(|i| f64::from(u8::from((i as f64 / fs * 50.0).fract() < 0.05)))
+        .collect();
+    let tach = Signal::new(tach, fs, Unit::Volt).unwrap();
+    let mut p = Planner::new();
+    for (ppr, ok) in [(1, false), (2, true)] {
+        let speed = Speed::Tach {
+            signal: tach.clone(),
+            pulses_per_rev: ppr,
+        };
+        match setup(&mut p, &sig, Some(&g), Some(&speed), None) {
+            Ok(_) => assert!(ok, "ppr {ppr} must be refused"),
+            Err(gearscope::Error::InvalidParameter { name, reason }) => {
+                assert!(!ok, "ppr {ppr}: {reason}");
+                assert_eq!(name, "ppr");
+                assert!(reason.contains("likely 2 (given 1)"), "{reason}");
+            }
+            Err(e) => panic!("{e}"),
+        }
+    }
+}
+
 /// A speed that puts every mesh above fs/2 is refused, not analysed: the healthy fixture
 /// (xiao2020, fs 20 480 Hz) given 100 000 r/min has its mesh at 100 000/60 · 28·71/99 =
 /// 33 468 Hz (fm = Zr·fc, fc = fs·Zs/(Zs + Zr); oracles.md F1), over fs/2 = 10 240 Hz. Before, it was labelled

@@ -16,7 +16,7 @@ use super::quality::{
     require_vibration, MESH_NORMALISED, MIN_MESH_HARMONICS, TSA_INDICATORS,
 };
 use super::reference::Reference;
-use super::speed::{check_speed, healthy_comb};
+use super::speed::{check_speed, healthy_comb, WIDE_MIN_LINES};
 use crate::gearbox::{Gearbox, Kinematics};
 use crate::order::{process_tach, ShaftAngle, TachParams};
 use crate::spectral::Planner;
@@ -83,19 +83,7 @@ pub fn setup(
                             return Err(Error::invalid("rpm", format!("must be > 0, got {rpm}")));
                         }
                         // A nominal speed checked against the record's healthy lines.
-                        // (per stage: a planetary stage's carrier comb, else its mesh harmonics)
-                        let comb: Vec<f64> = members
-                            .iter()
-                            .enumerate()
-                            .filter(|(i, m)| !members[..*i].iter().any(|o| o.stage == m.stage))
-                            .flat_map(|(_, m)| {
-                                let fc = members
-                                    .iter()
-                                    .filter(|o| o.stage == m.stage)
-                                    .find_map(|o| o.modulation_order);
-                                healthy_comb(m.mesh_order, fc)
-                            })
-                            .collect();
+                        let comb = stage_combs(&members);
                         let c = check_speed(planner, signal, rpm / 60.0, &comb)?;
                         (
                             ShaftAngle::constant(c.hz, duration)?,
@@ -113,6 +101,13 @@ pub fn setup(
                         let a = process_tach(tach, &params)?.angle()?;
                         let (t0, t1) = a.span();
                         let mean = (a.revolutions_at(t1) - a.revolutions_at(t0)) / (t1 - t0);
+                        require_tach_not_a_multiple(
+                            planner,
+                            signal,
+                            &a,
+                            &stage_combs(&members),
+                            *pulses_per_rev,
+                        )?;
                         (a, format!("speed: tach, mean {:.1} r/min", mean * 60.0))
                     }
                     None => return Err(Error::invalid(
@@ -430,6 +425,81 @@ fn faulty_member_lattice(
 fn member_by_label<'a>(members: &'a [GearMember], label: &str) -> Option<&'a GearMember> {
     let stages = members.iter().map(|m| m.stage).max().unwrap_or(0) + 1;
     members.iter().find(|m| m.label(stages) == label)
+}
+
+/// The healthy comb of every stage of `members` ([`healthy_comb`]: a planetary stage's
+/// carrier multiples about its mesh harmonics, else its mesh harmonics), orders of the input.
+fn stage_combs(members: &[GearMember]) -> Vec<f64> {
+    members
+        .iter()
+        .enumerate()
+        .filter(|(i, m)| !members[..*i].iter().any(|o| o.stage == m.stage))
+        .flat_map(|(_, m)| {
+            let fc = members
+                .iter()
+                .filter(|o| o.stage == m.stage)
+                .find_map(|o| o.modulation_order);
+            healthy_comb(m.mesh_order, fc)
+        })
+        .collect()
+}
+
+/// Refuses a tach whose speed is a simple fraction or multiple of the record's: when the
+/// healthy comb ([`check_speed`]) does not confirm the tach's mean rate over the record's
+/// first 2¹⁸ samples but confirms 2, 3 or 4 times it, or a half, third or quarter of it, the
+/// pulses per revolution are wrong (measured before this check: the healthy xiao2020 fixture,
+/// its once-per-turn tach read with `--ppr 2` or `3`, was labelled cracked at confidence 1).
+/// A tach the comb neither confirms nor contradicts (a run-up, a noisy record) is used as it
+/// is: only its integer ratios are tried, each only after the tach's own rate failed.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] naming `ppr`; those of the spectrum.
+fn require_tach_not_a_multiple(
+    planner: &mut Planner,
+    signal: &Signal,
+    angle: &ShaftAngle,
+    comb: &[f64],
+    ppr: usize,
+) -> Result<()> {
+    let n = signal.len().min(1 << 18);
+    let head = Signal::named(
+        signal.name(),
+        signal.samples()[..n].to_vec(),
+        signal.fs(),
+        signal.unit(),
+    )?;
+    let (s0, s1) = angle.span();
+    let (t0, t1) = (s0.max(0.0), s1.min(head.duration()));
+    if t1 <= t0 {
+        return Ok(());
+    }
+    let hz = (angle.revolutions_at(t1) - angle.revolutions_at(t0)) / (t1 - t0);
+    let own = check_speed(planner, &head, hz, comb)?;
+    if !own.unconfirmed {
+        return Ok(());
+    }
+    for k in [2.0, 3.0, 4.0, 0.5, 1.0 / 3.0, 0.25] {
+        let c = check_speed(planner, &head, hz * k, comb)?;
+        // A comb at a fraction of a rate holds that rate's comb whole, so a few lines can
+        // agree with a fraction of a right tach in a noisy multistage record (measured: a
+        // 1 s dds record at −5 dB, its tach right, half its rate "held" a handful): the
+        // ratio must be confirmed by the wide search's count.
+        if c.measured_hz.is_some() && !c.refined && c.lines >= WIDE_MIN_LINES {
+            return Err(Error::invalid(
+                "ppr",
+                format!(
+                    "the tach gives {:.1} r/min, but the record's healthy lines confirm {:.1} \
+                     r/min ({} × the tach's) and not the tach's own rate: the tach's pulses per \
+                     revolution are likely {} (given {ppr})",
+                    60.0 * hz,
+                    60.0 * hz * k,
+                    crate::text::decimal(k),
+                    crate::text::decimal(ppr as f64 / k)
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Refuses a setup in which every stage's mesh frequency, at the mean input rate `mean_hz`

@@ -99,6 +99,8 @@ pub struct SpeedCheck {
     /// Whether the comb was searched for, within ±[`SEARCH`] and ±[`WIDE_SEARCH`], and not
     /// found: the record does not confirm the nominal speed (step 4).
     pub unconfirmed: bool,
+    /// Consistent comb lines behind `measured_hz` (0 without a measurement).
+    pub lines: usize,
     /// One line for the evidence: what was found and what was used.
     pub note: String,
 }
@@ -242,6 +244,7 @@ fn check_within(
         measured_hz: None,
         refined: false,
         unconfirmed: false,
+        lines: 0,
         note,
     };
     let not_enough = || {
@@ -342,10 +345,23 @@ fn check_within(
     // and the record labelled cracked). Right speeds: xiao2020 700 r/min 79, 45, 22; dds
     // 1800 r/min 30, 20, 11; helicopter 1200 r/min 14, 7, 3; a 1 s dds record at 5 dB
     // 7, 8 (coincidences between its three stages' combs).
+    //
+    // A comb at a half, third or quarter of the true rate holds the true comb whole (its
+    // every second line is one), so there the faster rate explains as many lines with a
+    // sparser comb: the nominal is such an alias when 2, 3 or 4 times it explains more
+    // lines than it, and at least WIDE_MIN_LINES. Measured: the fixture given 750, 500,
+    // 375 r/min holds 26, 18, 10 lines, 1500 r/min 30. Right speeds of the 139 preset
+    // records of the sweep: twice the rate explains at most 0.77 of the lines where 8 or
+    // more agree (dds at 1000 r/min, noise-free: 60, 46); a parallel stage's harmonic comb
+    // can leave as many (4 of 4, a 1 s dds record at 5 dB), hence the floor of 8.
     let nominal_is_alias = |n: usize| {
-        [2.0, 3.0]
+        let fast = [2.0, 3.0]
             .iter()
-            .any(|k| on_comb(nominal_hz / k).len() as f64 >= ALIAS_RATIO * n as f64)
+            .any(|k| on_comb(nominal_hz / k).len() as f64 >= ALIAS_RATIO * n as f64);
+        fast || [2.0, 3.0, 4.0].iter().any(|k| {
+            let m = on_comb(k * nominal_hz).len();
+            m > n && m >= WIDE_MIN_LINES
+        })
     };
     let coarse = if seg.len() < x.len() {
         let full = Scores::new(&spec, &orders, f_lo, f_hi);
@@ -370,6 +386,7 @@ fn check_within(
         }
         let c = SpeedCheck {
             measured_hz: Some(weighted_rate(&at_nominal)),
+            lines: at_nominal.len(),
             ..keep(format!(
                 "{} healthy lines agree with it (the comb search's best rate within ±{:.0} % \
                  held fewer)",
@@ -392,6 +409,7 @@ fn check_within(
     if at_nominal >= min_lines && 2 * at_nominal >= lines {
         let c = SpeedCheck {
             measured_hz: Some(hz),
+            lines: at_nominal,
             ..keep(format!(
                 "{at_nominal} healthy lines agree with it (the best rate within ±{:.0} %, \
                  {:.6} Hz, holds {lines})",
@@ -405,6 +423,7 @@ fn check_within(
     if off_bins <= 0.5 {
         let c = SpeedCheck {
             measured_hz: Some(hz),
+            lines,
             ..keep(format!(
                 "{lines} healthy lines agree with it ({off_bins:.2} bins at order {top:.2})"
             ))
@@ -416,6 +435,7 @@ fn check_within(
         measured_hz: Some(hz),
         refined: true,
         unconfirmed: false,
+        lines,
         note: format!(
             "measured from {lines} healthy lines (up to order {top:.2}): {:.3} r/min, the given \
              speed off by {:+.3} %",
