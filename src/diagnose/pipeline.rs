@@ -444,10 +444,10 @@ fn stage_combs(members: &[GearMember]) -> Vec<f64> {
         .collect()
 }
 
-/// Refuses a tach whose speed is a simple fraction or multiple of the record's: when the
-/// healthy comb ([`check_speed`]) does not confirm the tach's mean rate over the record's
-/// first 2¹⁸ samples but confirms 2, 3 or 4 times it, or a half, third or quarter of it, the
-/// pulses per revolution are wrong (measured before this check: the healthy xiao2020 fixture,
+/// Refuses a tach whose speed is a simple fraction of the record's: when the healthy comb
+/// ([`check_speed`]) does not confirm the tach's mean rate over the record's first 2¹⁸
+/// samples but confirms 2, 3 or 4 times it (with at least [`WIDE_MIN_LINES`] lines), the
+/// pulses per revolution given are too many (measured before this check: the healthy xiao2020 fixture,
 /// its once-per-turn tach read with `--ppr 2` or `3`, was labelled cracked at confidence 1).
 /// A tach the comb neither confirms nor contradicts (a run-up, a noisy record) is used as it
 /// is: only its integer ratios are tried, each only after the tach's own rate failed.
@@ -478,7 +478,12 @@ fn require_tach_not_a_multiple(
     if !own.unconfirmed {
         return Ok(());
     }
-    for k in [2.0, 3.0, 4.0, 0.5, 1.0 / 3.0, 0.25] {
+    // Only a tach too slow (pulses per revolution given too high) is recognised: a comb at
+    // a fraction of the true rate holds the true comb, and a cracked planet of even tooth
+    // count puts lines on half carrier orders besides (measured: a 1 s xiao2020 record, its
+    // tach right, had half its rate "confirmed" by 13 lines), so a tach too fast cannot be
+    // told from a right one by the comb.
+    for k in [2.0, 3.0, 4.0] {
         let c = check_speed(planner, &head, hz * k, comb)?;
         // A comb at a fraction of a rate holds that rate's comb whole, so a few lines can
         // agree with a fraction of a right tach in a noisy multistage record (measured: a

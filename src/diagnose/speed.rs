@@ -346,22 +346,52 @@ fn check_within(
     // 1800 r/min 30, 20, 11; helicopter 1200 r/min 14, 7, 3; a 1 s dds record at 5 dB
     // 7, 8 (coincidences between its three stages' combs).
     //
-    // A comb at a half, third or quarter of the true rate holds the true comb whole (its
-    // every second line is one), so there the faster rate explains as many lines with a
-    // sparser comb: the nominal is such an alias when 2, 3 or 4 times it explains more
-    // lines than it, and at least WIDE_MIN_LINES. Measured: the fixture given 750, 500,
-    // 375 r/min holds 26, 18, 10 lines, 1500 r/min 30. Right speeds of the 139 preset
-    // records of the sweep: twice the rate explains at most 0.77 of the lines where 8 or
-    // more agree (dds at 1000 r/min, noise-free: 60, 46); a parallel stage's harmonic comb
-    // can leave as many (4 of 4, a 1 s dds record at 5 dB), hence the floor of 8.
-    let nominal_is_alias = |n: usize| {
-        let fast = [2.0, 3.0]
+    // A comb at a half, third or quarter of the true rate holds the true comb whole: a
+    // nominal f/k finds its lines only at orders o whose o/k is a comb order (o·f/k =
+    // (o/k)·f). So the nominal is such an alias when every one of at least WIDE_MIN_LINES
+    // consistent lines has o/k on the comb; at a right speed each line does so by chance
+    // about once in two or less (o/2 = (m/2)·fc needs m even), all 8 once in ≥ 256.
+    // Measured: the fixture given 750, 500 and 375 r/min holds 26, 18 and 10 such lines,
+    // every one an alias line. (A count-based form, "k times the rate explains more lines",
+    // failed on right speeds: the comb at 2f reaches ±12 carrier orders about the even mesh
+    // harmonics, the comb at f only ±6, and 1 s records of a misaligned xiao2020 set and a
+    // cracked planet were left unconfirmed.)
+    let mut whole: Vec<f64> = comb.to_vec();
+    whole.sort_by(f64::total_cmp);
+    let on_comb_order = |o: f64| {
+        let i = whole.partition_point(|p| *p < o);
+        [i.wrapping_sub(1), i]
             .iter()
-            .any(|k| on_comb(nominal_hz / k).len() as f64 >= ALIAS_RATIO * n as f64);
-        fast || [2.0, 3.0, 4.0].iter().any(|k| {
-            let m = on_comb(k * nominal_hz).len();
-            m > n && m >= WIDE_MIN_LINES
-        })
+            .filter_map(|&j| whole.get(j))
+            .any(|p| (p - o).abs() <= 1e-9 * o.abs().max(1.0))
+    };
+    // The comb at nominal/k is as dense as k times the nominal's: it is read only where its
+    // lines are SEPARATION bins apart (a 1 s record of a misaligned xiao2020 set at its
+    // right 1000 r/min, its dense spectrum read on a comb 2.4 bins apart, put 16 lines
+    // within ¼ bin of it by chance), and it must explain WIDE_MIN_LINES lines the nominal's
+    // comb does not (o/k off the comb: measured 16 and 11 for the fixture given 3000 and
+    // 4500 r/min; 5 for a cracked planet's 1 s record at its right 1800 r/min).
+    let min_gap = orders
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(f64::INFINITY, f64::min);
+    let nominal_is_alias = |n: usize| {
+        let fast = [2.0, 3.0].iter().any(|k| {
+            if min_gap * nominal_hz / k < SEPARATION * res {
+                return false;
+            }
+            let slower = on_comb(nominal_hz / k);
+            let unexplained = slower
+                .iter()
+                .filter(|(o, _, _)| !on_comb_order(o / k))
+                .count();
+            slower.len() as f64 >= ALIAS_RATIO * n as f64 && unexplained >= WIDE_MIN_LINES
+        });
+        let lines = on_comb(nominal_hz);
+        fast || (lines.len() >= WIDE_MIN_LINES
+            && [2.0, 3.0]
+                .iter()
+                .any(|k| lines.iter().all(|(o, _, _)| on_comb_order(o / k))))
     };
     let coarse = if seg.len() < x.len() {
         let full = Scores::new(&spec, &orders, f_lo, f_hi);
