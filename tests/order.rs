@@ -242,6 +242,32 @@ fn tach_polarity_is_detected_and_forced() {
     assert!((lag - 0.05 / 20.0).abs() < 0.2 / fs, "{lag}");
 }
 
+/// White noise is no tach: its threshold crossings come microseconds apart at random, so
+/// anchoring on four of them and "repairing" the rest inserts nearly every pulse of the
+/// train. Refused naming `tach` (before: 6 million revolutions at 88 million r/min out of
+/// 3 s, after minutes of quadratic bookkeeping); a real tach with a tenth of its pulses
+/// missing is repaired as before.
+#[test]
+fn white_noise_read_as_a_tach_is_refused() {
+    let mut rng = Rng::new(2);
+    let x: Vec<f64> = (0..76_800).map(|_| rng.normal()).collect();
+    let sig = Signal::new(x, 25_600.0, Unit::Volt).unwrap();
+    match process_tach(&sig, &TachParams::default()) {
+        Err(gearscope::Error::InvalidParameter { name, reason }) => {
+            assert_eq!(name, "tach");
+            assert!(reason.contains("inserted"), "{reason}");
+        }
+        other => panic!("white noise must be refused as a tach: {other:?}"),
+    }
+    // 10 Hz, one pulse per turn, every 10th pulse missing: 9 inserted of 90, kept.
+    let t: Vec<f64> = (0..90)
+        .filter(|k| k % 10 != 5)
+        .map(|k| k as f64 * 0.1)
+        .collect();
+    let p = gearscope::order::repair_pulses(&t, &TachParams::default()).unwrap();
+    assert_eq!(p.times_s.len(), 90);
+}
+
 /// Mesh-like test signal: orders 29, 58, 87 (amplitudes 1, 0.5, 0.3), shaft order 1 (0.3),
 /// white noise σ.
 fn mesh_signal(ramp: Ramp, fs: f64, duration: f64, sigma: f64, seed: u64) -> Vec<f64> {

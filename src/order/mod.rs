@@ -59,6 +59,6 @@ pub use spectrum::{
 };
 pub use tach::{
     process_tach, repair_pulses, state_levels, Polarity, PulseTrain, RepairReason, Revolution,
-    SpeedProfile, StateLevels, TachParams,
+    SpeedProfile, StateLevels, TachParams, MAX_INSERTED_FRACTION,
 };
 pub use tachless::{estimate_speed, TachlessEstimate, TachlessParams};

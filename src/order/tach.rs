@@ -441,6 +441,12 @@ fn walk(t: &[f64], tol: f64) -> Walk {
     w
 }
 
+/// Largest share of a repaired pulse train that may be inserted pulses ([`repair_pulses`]):
+/// a tach misses a pulse now and then (a dirty tape, a dropout), not a quarter of them.
+/// White noise read as a tach anchored on four noise crossings microseconds apart and
+/// "repaired" 6 million pulses into 3 s (88 million r/min) before this bound.
+pub const MAX_INSERTED_FRACTION: f64 = 0.25;
+
 /// Repairs a train of pulse times (s) that should be equally spaced in angle: removes
 /// spurious pulses, inserts missing ones, flags every affected revolution and computes the
 /// speed profile.
@@ -462,7 +468,9 @@ fn walk(t: &[f64], tol: f64) -> Walk {
 ///
 /// # Errors
 /// [`Error::TooShort`] with fewer than 5 pulses; [`Error::Numerical`] when no 4 consecutive
-/// pulses have consistent intervals; [`Error::InvalidParameter`] as [`TachParams`].
+/// pulses have consistent intervals; [`Error::InvalidParameter`] as [`TachParams`], and
+/// naming `tach` when more than [`MAX_INSERTED_FRACTION`] of the repaired train would be
+/// inserted pulses.
 ///
 /// # Example
 /// ```
@@ -542,7 +550,26 @@ pub fn repair_pulses(raw_times_s: &[f64], params: &TachParams) -> Result<PulseTr
             inserted.push(k);
         }
     }
-    let irregular: Vec<usize> = irregular.iter().map(|k| (k - k0) as usize).collect();
+    if inserted.len() as f64 > MAX_INSERTED_FRACTION * times.len() as f64 {
+        return Err(Error::invalid(
+            "tach",
+            format!(
+                "not the pulse train of a shaft: {} of its {} pulses would have to be \
+                 inserted (more than {:.0} %), {} detected ones removed; is this channel \
+                 the tach, and its pulses per revolution right?",
+                inserted.len(),
+                times.len(),
+                100.0 * MAX_INSERTED_FRACTION,
+                removed.len()
+            ),
+        ));
+    }
+    let mut irregular: Vec<usize> = irregular.iter().map(|k| (k - k0) as usize).collect();
+    irregular.sort_unstable();
+    // `inserted` is ascending (filled in k order), `removed_s` too (`removed` is sorted and
+    // the raw times increase): each revolution's membership tests are binary searches, so a
+    // tach channel of noise (thousands of repairs over thousands of turns) is not quadratic
+    // (measured before: `speed --tach-channel` on 3 s of white noise ran for minutes).
     let removed_s: Vec<f64> = removed.iter().map(|&q| t[q]).collect();
     let ppr = params.pulses_per_rev;
     let n_rev = (times.len() - 1) / ppr;
@@ -550,9 +577,15 @@ pub fn repair_pulses(raw_times_s: &[f64], params: &TachParams) -> Result<PulseTr
         .map(|r| {
             let (a, b) = (r * ppr, (r + 1) * ppr);
             let (ts, te) = (times[a], times[b]);
-            let miss = inserted.iter().any(|&k| k >= a && k <= b);
-            let extra = removed_s.iter().any(|&v| v > ts && v < te);
-            let irr = irregular.iter().any(|&k| k > a && k <= b);
+            let miss = inserted
+                .get(inserted.partition_point(|&k| k < a))
+                .is_some_and(|&k| k <= b);
+            let extra = removed_s
+                .get(removed_s.partition_point(|&v| v <= ts))
+                .is_some_and(|&v| v < te);
+            let irr = irregular
+                .get(irregular.partition_point(|&k| k <= a))
+                .is_some_and(|&k| k <= b);
             let reason = match (miss, extra, irr) {
                 (_, _, true) => Some(RepairReason::IrregularInterval),
                 (true, true, _) => Some(RepairReason::MissingAndExtraPulse),
