@@ -509,3 +509,20 @@ fn cli_simulate_defaults_to_the_presets_nominal_torque() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A record longer than the simulator holds (`MAX_INTERNAL_SAMPLES` at 2·fs: an hour at
+/// 51.2 kHz is 2 × 51 200 × 3600 ≈ 3.7·10⁸ samples per channel) is refused naming `duration`
+/// before any allocation (before: the process aborted on a failed 2.9 GB allocation).
+#[test]
+fn a_record_longer_than_the_simulator_holds_is_refused() {
+    let mut cfg =
+        gearscope::sim::SimulationConfig::new(gearscope::gearbox::preset("xiao2020").unwrap());
+    cfg.rpm = 1000.0;
+    cfg.fs = 51_200.0;
+    cfg.duration_s = 3600.0;
+    assert!(2.0 * cfg.fs * cfg.duration_s > gearscope::sim::MAX_INTERNAL_SAMPLES as f64);
+    match gearscope::sim::simulate(&cfg, &mut |_| {}) {
+        Err(gearscope::Error::InvalidParameter { name, .. }) => assert_eq!(name, "duration"),
+        other => panic!("{:?}", other.map(|s| s.channels.len())),
+    }
+}

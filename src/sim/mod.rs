@@ -20,4 +20,6 @@ pub mod simulate;
 pub mod stiffness;
 
 pub use operating_point::nominal_torque_nm;
-pub use simulate::{simulate, Fault, GroundTruth, Simulation, SimulationConfig};
+pub use simulate::{
+    simulate, Fault, GroundTruth, Simulation, SimulationConfig, MAX_INTERNAL_SAMPLES,
+};

@@ -345,6 +345,11 @@ fn cracked(member: &str, depth_m: f64, angle_rad: f64, tooth: u32) -> ToothFault
     }
 }
 
+/// Most internal samples (at 2·fs, warm-up included) per channel [`simulate`] runs: 2²⁶, half
+/// a gigabyte per channel of f64 (≈ 11 min at 51.2 kHz). Before this bound `--duration 3600`
+/// aborted on a failed 2.9 GB allocation instead of an error.
+pub const MAX_INTERNAL_SAMPLES: usize = 1 << 26;
+
 /// Runs a simulation. `progress` is called with the completed fraction (0…1).
 ///
 /// The model is recorded at 2·fs, then every channel but the tach is low-pass filtered and
@@ -358,8 +363,9 @@ fn cracked(member: &str, depth_m: f64, angle_rad: f64, tooth: u32) -> ToothFault
 ///
 /// # Errors
 /// [`Error::InvalidParameter`] for a gearbox without a planetary stage (or not ring-fixed,
-/// sun-input), a bad operating point, output name or fault; errors of the stiffness and
-/// model construction.
+/// sun-input), a bad operating point, output name or fault, or a record longer than
+/// [`MAX_INTERNAL_SAMPLES`] (naming `duration`); errors of the stiffness and model
+/// construction.
 pub fn simulate(cfg: &SimulationConfig, progress: &mut dyn FnMut(f64)) -> Result<Simulation> {
     use super::decimate::{decimate_by_2, taps, HALF};
     for (name, v) in [("fs", cfg.fs), ("duration", cfg.duration_s)] {
@@ -395,6 +401,20 @@ pub fn simulate(cfg: &SimulationConfig, progress: &mut dyn FnMut(f64)) -> Result
         (0, HALF - start)
     };
     let n_i = 2 * (n_out - 1) + 2 * HALF + 1 - pad;
+    if n_warm_i + n_i > MAX_INTERNAL_SAMPLES {
+        return Err(Error::invalid(
+            "duration",
+            format!(
+                "{} s of warm-up and record at fs = {} Hz is {} internal samples per channel \
+                 (at 2·fs), over the {MAX_INTERNAL_SAMPLES} this simulator holds in memory \
+                 (≈ {:.0} min at 51.2 kHz); shorten the duration or lower fs",
+                crate::text::decimal(cfg.warmup_s + cfg.duration_s),
+                crate::text::decimal(cfg.fs),
+                n_warm_i + n_i,
+                MAX_INTERNAL_SAMPLES as f64 / 102_400.0 / 60.0
+            ),
+        ));
+    }
     let raw = simulate_sampled(&inner, n_warm_i, n_i, progress)?;
     let h = taps();
     let last = raw.channels.len() - 1; // the tach, regenerated at fs below
