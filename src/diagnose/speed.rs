@@ -36,6 +36,10 @@
 //!    orders has none at the nominal): exact speeds, e.g. a simulator's, are not touched.
 //!    Otherwise the measured rate replaces it, and the note says so.
 //!
+//!    A nominal that is a harmonic alias of the true rate (2 or 3 times it, or a half, third
+//!    or quarter of it) holds some of the true comb's lines to their precision; it is not
+//!    taken as confirmed ([`ALIAS_RATIO`]; the rules and their measurements in the code).
+//!    Comb lines closer than [`SEPARATION`] bins are not used.
 //! 4. **Wider search.** When no rate within ±[`SEARCH`] holds [`MIN_LINES`] consistent lines,
 //!    steps 1–3 run again over ±[`WIDE_SEARCH`] with [`WIDE_MIN_LINES`] needed, and a rate
 //!    found there replaces the nominal (the note says so). When neither finds one, the note
@@ -217,9 +221,9 @@ pub fn check_speed(
         note: format!(
             "NOT CONFIRMED: fewer than {MIN_LINES} healthy lines stand 20 dB over their floor \
              at one rate within ±{:.0} % of it, nor {WIDE_MIN_LINES} within ±{:.0} % (lines \
-             that half or a third of the speed explains {ALIAS_RATIO}× better do not count); \
-             every TSA and fault-lattice test assumes this speed, so with a wrong one the \
-             label means nothing",
+             that make it twice or three times a slower rate, or a fraction of a faster one, \
+             do not count); every TSA and fault-lattice test assumes this speed, so with a \
+             wrong one the label means nothing",
             100.0 * SEARCH,
             100.0 * WIDE_SEARCH
         ),
@@ -356,7 +360,7 @@ fn check_within(
     // failed on right speeds: the comb at 2f reaches ±12 carrier orders about the even mesh
     // harmonics, the comb at f only ±6, and 1 s records of a misaligned xiao2020 set and a
     // cracked planet were left unconfirmed.)
-    let mut whole: Vec<f64> = comb.to_vec();
+    let mut whole: Vec<f64> = comb.to_vec(); // the comb before the band and separation cuts
     whole.sort_by(f64::total_cmp);
     let on_comb_order = |o: f64| {
         let i = whole.partition_point(|p| *p < o);
@@ -375,7 +379,9 @@ fn check_within(
         .windows(2)
         .map(|w| w[1] - w[0])
         .fold(f64::INFINITY, f64::min);
-    let nominal_is_alias = |n: usize| {
+    // `lines`: the nominal's own consistent lines (`on_comb(nominal_hz)`).
+    let nominal_is_alias = |lines: &[(f64, f64, f64)]| {
+        let n = lines.len();
         let fast = [2.0, 3.0].iter().any(|k| {
             if min_gap * nominal_hz / k < SEPARATION * res {
                 return false;
@@ -387,8 +393,7 @@ fn check_within(
                 .count();
             slower.len() as f64 >= ALIAS_RATIO * n as f64 && unexplained >= WIDE_MIN_LINES
         });
-        let lines = on_comb(nominal_hz);
-        fast || (lines.len() >= WIDE_MIN_LINES
+        fast || (n >= WIDE_MIN_LINES
             && [2.0, 3.0]
                 .iter()
                 .any(|k| lines.iter().all(|(o, _, _)| on_comb_order(o / k))))
@@ -410,8 +415,7 @@ fn check_within(
         // The score's best rate can be another structure's (a rattling set's lines off the
         // comb); the nominal is the likeliest rate a priori, so its own comb is read too.
         let at_nominal = on_comb(nominal_hz);
-        let alias = nominal_is_alias(at_nominal.len());
-        if at_nominal.len() < min_lines || alias {
+        if at_nominal.len() < min_lines || nominal_is_alias(&at_nominal) {
             return Ok((keep(not_enough()), true));
         }
         let c = SpeedCheck {
@@ -432,8 +436,9 @@ fn check_within(
     // 3. The nominal rate stands if its own comb holds at least half as many lines (a
     // speed truly off by more than a bin at the low orders has none there): a spectrum
     // rich in lines can line up a few of them at a wrong rate as well.
-    let at_nominal = on_comb(nominal_hz).len();
-    if at_nominal >= min_lines && nominal_is_alias(at_nominal) {
+    let nominal_lines = on_comb(nominal_hz);
+    let at_nominal = nominal_lines.len();
+    if at_nominal >= min_lines && nominal_is_alias(&nominal_lines) {
         return Ok((keep(not_enough()), true));
     }
     if at_nominal >= min_lines && 2 * at_nominal >= lines {
