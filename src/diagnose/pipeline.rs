@@ -447,8 +447,9 @@ fn stage_combs(members: &[GearMember]) -> Vec<f64> {
 /// Refuses a tach whose speed is a simple fraction of the record's: when the healthy comb
 /// ([`check_speed`]) does not confirm the tach's mean rate over the record's first 2¹⁸
 /// samples but confirms 2, 3 or 4 times it (with at least [`WIDE_MIN_LINES`] lines), the
-/// pulses per revolution given are too many (measured before this check: the healthy xiao2020 fixture,
-/// its once-per-turn tach read with `--ppr 2` or `3`, was labelled cracked at confidence 1).
+/// pulses per revolution given are too many (measured before this check: the healthy
+/// xiao2020 fixture, its once-per-turn tach read with `--ppr 2` or `3`, was labelled cracked
+/// at confidence 1).
 /// A tach the comb neither confirms nor contradicts (a run-up, a noisy record) is used as it
 /// is: only its integer ratios are tried, each only after the tach's own rate failed.
 ///
@@ -485,10 +486,9 @@ fn require_tach_not_a_multiple(
     // told from a right one by the comb.
     for k in [2.0, 3.0, 4.0] {
         let c = check_speed(planner, &head, hz * k, comb)?;
-        // A comb at a fraction of a rate holds that rate's comb whole, so a few lines can
-        // agree with a fraction of a right tach in a noisy multistage record (measured: a
-        // 1 s dds record at −5 dB, its tach right, half its rate "held" a handful): the
-        // ratio must be confirmed by the wide search's count.
+        // The ratio must be confirmed by the wide search's count: a few lines can agree with
+        // a wrong rate by coincidence in a noisy multistage record (measured: a 1 s dds
+        // record at −5 dB, its tach right, had half its rate "held" by a handful).
         if c.measured_hz.is_some() && !c.refined && c.lines >= WIDE_MIN_LINES {
             return Err(Error::invalid(
                 "ppr",
@@ -510,7 +510,7 @@ fn require_tach_not_a_multiple(
 /// Refuses a setup in which every stage's mesh frequency, at the mean input rate `mean_hz`
 /// (Hz), lies at or above fs/2: such a record holds none of the gearbox's meshes, so its
 /// members' features would describe noise and aliases (measured before this check: the
-/// xiao2020 healthy fixture with `--rpm 100000`, mesh 33.5 kHz against fs/2 = 12.8 kHz, was
+/// xiao2020 healthy fixture with `--rpm 100000`, mesh 33.5 kHz against fs/2 = 10.24 kHz, was
 /// labelled cracked at confidence 1; with the accelerometer given as the tach, a "mean
 /// 4 959 960 r/min", healthy with a finding). A stage below fs/2 beside one above is
 /// analysed (the mesh-band note says which features its harmonics support).
