@@ -21,5 +21,5 @@ pub mod stiffness;
 
 pub use operating_point::nominal_torque_nm;
 pub use simulate::{
-    simulate, Fault, GroundTruth, Simulation, SimulationConfig, MAX_INTERNAL_SAMPLES,
+    simulate, Fault, GroundTruth, Simulation, SimulationConfig, MAX_INTERNAL_SAMPLES, SNR_LIMIT_DB,
 };

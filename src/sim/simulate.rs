@@ -345,6 +345,10 @@ fn cracked(member: &str, depth_m: f64, angle_rad: f64, tooth: u32) -> ToothFault
     }
 }
 
+/// Largest |SNR| (dB) [`simulate`] accepts: 300 dB is an amplitude ratio of 10¹⁵, past
+/// f64's 16 significant digits.
+pub const SNR_LIMIT_DB: f64 = 300.0;
+
 /// Most internal samples (at 2·fs, warm-up included) per channel [`simulate`] runs: 2²⁶, half
 /// a gigabyte per channel of f64 (≈ 11 min at 51.2 kHz). Before this bound `--duration 3600`
 /// aborted on a failed 2.9 GB allocation instead of an error.
@@ -363,9 +367,9 @@ pub const MAX_INTERNAL_SAMPLES: usize = 1 << 26;
 ///
 /// # Errors
 /// [`Error::InvalidParameter`] for a gearbox without a planetary stage (or not ring-fixed,
-/// sun-input), a bad operating point, output name or fault, or a record longer than
-/// [`MAX_INTERNAL_SAMPLES`] (naming `duration`); errors of the stiffness and model
-/// construction.
+/// sun-input), a bad operating point, output name or fault, an SNR outside ±[`SNR_LIMIT_DB`]
+/// (naming `snr`), or a record longer than [`MAX_INTERNAL_SAMPLES`] (naming `duration`);
+/// errors of the stiffness and model construction.
 pub fn simulate(cfg: &SimulationConfig, progress: &mut dyn FnMut(f64)) -> Result<Simulation> {
     use super::decimate::{decimate_by_2, taps, HALF};
     for (name, v) in [("fs", cfg.fs), ("duration", cfg.duration_s)] {
@@ -373,6 +377,17 @@ pub fn simulate(cfg: &SimulationConfig, progress: &mut dyn FnMut(f64)) -> Result
             return Err(Error::invalid(
                 name,
                 format!("must be finite and > 0, got {v}"),
+            ));
+        }
+    }
+    if let Some(snr) = cfg.snr_db {
+        // Checked before the run, not after it. Beyond ±SNR_LIMIT_DB the noise (or the
+        // signal) is more than 10¹⁵ times the other in amplitude: the 32-bit WAV cannot hold
+        // the record (`--snr=-1000` failed after the run on "outside the f32 range").
+        if !(snr.is_finite() && snr.abs() <= SNR_LIMIT_DB) {
+            return Err(Error::invalid(
+                "snr",
+                format!("must be finite and within ±{SNR_LIMIT_DB} dB, got {snr}"),
             ));
         }
     }
@@ -429,9 +444,6 @@ pub fn simulate(cfg: &SimulationConfig, progress: &mut dyn FnMut(f64)) -> Result
         .collect();
     let mut rng = Rng::new(cfg.seed);
     if let Some(snr) = cfg.snr_db {
-        if !snr.is_finite() {
-            return Err(Error::invalid("snr", format!("must be finite, got {snr}")));
-        }
         add_noise(&mut channels[0], snr, &mut rng);
     }
     let kin = &raw.truth.kinematics;
@@ -981,4 +993,25 @@ fn simulate_pair(
     let mean = out.iter().sum::<f64>() / out.len().max(1) as f64;
     out.iter_mut().for_each(|v| *v -= mean);
     Ok((out, force))
+}
+
+#[cfg(test)]
+mod snr_tests {
+    use super::*;
+
+    /// An SNR beyond ±300 dB is refused before the run, naming `snr`.
+    #[test]
+    fn an_snr_beyond_the_limit_is_refused_before_the_run() {
+        let mut cfg = SimulationConfig::new(crate::gearbox::preset("xiao2020").unwrap());
+        cfg.rpm = 1000.0;
+        for snr in [-1000.0, 301.0, f64::NAN] {
+            cfg.snr_db = Some(snr);
+            let mut calls = 0;
+            match simulate(&cfg, &mut |_| calls += 1) {
+                Err(Error::InvalidParameter { name, .. }) => assert_eq!(name, "snr"),
+                other => panic!("{snr}: {:?}", other.map(|s| s.channels.len())),
+            }
+            assert_eq!(calls, 0, "refused before any step");
+        }
+    }
 }
