@@ -118,7 +118,9 @@ pub fn mesh_line(planner: &mut Planner, signal: &Signal) -> Result<(f64, Spectru
             Error::invalid(
                 "signal",
                 format!(
-                    "no mesh-like line: none of the {} largest spectral peaks has both its 2nd and 3rd harmonics 3× over their floor, so blind mode finds no gear mesh to analyse (give --gearbox if the machine is known)",
+                    "no mesh-like line: none of the {} largest spectral peaks has both its 2nd \
+                     and 3rd harmonics 3× over their floor, so blind mode finds no gear mesh to \
+                     analyse (give --gearbox if the machine is known)",
                     peaks.len()
                 ),
             )
@@ -181,17 +183,17 @@ pub fn discover(planner: &mut Planner, signal: &Signal) -> Result<BlindStructure
             best = Some((score, shaft, z));
         }
     }
-    let (score, shaft, teeth) = best
-        .filter(|b| b.0 >= MIN_SHAFT_HARMONICS)
-        .ok_or_else(|| {
-            Error::invalid(
-                "signal",
-                format!(
-                    "no shaft rate found whose multiple is the mesh-like line at {fm:.6} and whose harmonics stand in the envelope ({} of 10 at best, {MIN_SHAFT_HARMONICS} needed); give --gearbox if the machine is known",
-                    best.map_or(0, |b| b.0)
-                ),
-            )
-        })?;
+    let (score, shaft, teeth) = best.filter(|b| b.0 >= MIN_SHAFT_HARMONICS).ok_or_else(|| {
+        Error::invalid(
+            "signal",
+            format!(
+                "no shaft rate found whose multiple is the mesh-like line at {fm:.6} and \
+                     whose harmonics stand in the envelope ({} of 10 at best, \
+                     {MIN_SHAFT_HARMONICS} needed); give --gearbox if the machine is known",
+                best.map_or(0, |b| b.0)
+            ),
+        )
+    })?;
     // Step 4: the mate, the longest other period of the mesh that is not a harmonic.
     let mate = shafts
         .iter()

@@ -746,7 +746,8 @@ fn stage_features(spectrum: &Spectrum, stage: usize, fm: f64, spacing: f64) -> S
     // carrier has no bin at all within ±spacing/2 (measured: a healthy 1 s dds record at
     // 1000 r/min, fc ≈ 0.2 bins, had "subharmonic" 5.6·10²¹⁰, the line over the smallest
     // float, and was labelled worn at p 10⁻²²²); that sub-harmonic is then not measured.
-    let subs: Vec<f64> = [fm / 2.0, fm / 3.0]
+    // Ratios are ≥ 0, so the fold from NaN is their maximum, or NaN when none is measured.
+    let sub = [fm / 2.0, fm / 3.0]
         .iter()
         .filter_map(|&f| {
             let (_, b) = spectrum.band(f - 0.5 * spacing, f + 0.5 * spacing);
@@ -755,12 +756,7 @@ fn stage_features(spectrum: &Spectrum, stage: usize, fm: f64, spacing: f64) -> S
                 line(spectrum, f, half) / fl
             })
         })
-        .collect();
-    let sub = if subs.is_empty() {
-        f64::NAN
-    } else {
-        subs.into_iter().fold(0.0, f64::max)
-    };
+        .fold(f64::NAN, f64::max);
     StageFeatures {
         stage,
         mesh_order: fm,

@@ -173,21 +173,29 @@ fn decode_direct(l: &Layout<'_>) -> Option<std::result::Result<Vec<Vec<f64>>, St
             "data chunk length is not a whole number of frames".into()
         ));
     }
-    let frames = l.data.len() / (bytes * n);
-    let mut out = vec![Vec::with_capacity(frames); n];
-    let value = |v: &[u8]| -> f64 {
-        match bytes {
-            8 => f64::from_le_bytes(v.try_into().expect("8 bytes")),
-            4 => f64::from(f32::from_le_bytes(v.try_into().expect("4 bytes"))),
-            _ => f64::from(i16::from_le_bytes([v[0], v[1]])) * (1.0 / 32768.0),
-        }
-    };
-    for frame in l.data.chunks_exact(bytes * n) {
+    Some(Ok(match bytes {
+        8 => demux(l.data, n, 8, |v| {
+            f64::from_le_bytes(v.try_into().expect("8 bytes"))
+        }),
+        4 => demux(l.data, n, 4, |v| {
+            f64::from(f32::from_le_bytes(v.try_into().expect("4 bytes")))
+        }),
+        _ => demux(l.data, n, 2, |v| {
+            f64::from(i16::from_le_bytes([v[0], v[1]])) * (1.0 / 32768.0)
+        }),
+    }))
+}
+
+/// Splits interleaved frames of `n` samples of `bytes` bytes each into one vector per
+/// channel, each sample converted by `value` (one loop per layout, no per-sample dispatch).
+fn demux(data: &[u8], n: usize, bytes: usize, value: impl Fn(&[u8]) -> f64) -> Vec<Vec<f64>> {
+    let mut out = vec![Vec::with_capacity(data.len() / (bytes * n)); n];
+    for frame in data.chunks_exact(bytes * n) {
         for (ch, v) in out.iter_mut().zip(frame.chunks_exact(bytes)) {
             ch.push(value(v));
         }
     }
-    Some(Ok(out))
+    out
 }
 
 /// Decodes all samples with hound into one vector per channel, integers scaled by

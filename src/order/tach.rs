@@ -536,6 +536,22 @@ pub fn repair_pulses(raw_times_s: &[f64], params: &TachParams) -> Result<PulseTr
         times[(k - k0) as usize] = v;
     }
     let known: Vec<usize> = (0..times.len()).filter(|&k| !times[k].is_nan()).collect();
+    // Refused before the missing pulses are interpolated.
+    let missing = times.len() - known.len();
+    if missing as f64 > MAX_INSERTED_FRACTION * times.len() as f64 {
+        return Err(Error::invalid(
+            "tach",
+            format!(
+                "not the pulse train of a shaft: {} of its {} pulses would have to be \
+                 inserted (more than {:.0} %), {} detected ones removed; is this channel \
+                 the tach, and its pulses per revolution right?",
+                missing,
+                times.len(),
+                100.0 * MAX_INSERTED_FRACTION,
+                removed.len()
+            ),
+        ));
+    }
     let mut inserted = Vec::new();
     for k in 0..times.len() {
         if times[k].is_nan() {
@@ -549,20 +565,6 @@ pub fn repair_pulses(raw_times_s: &[f64], params: &TachParams) -> Result<PulseTr
             times[k] = lagrange(&sel, k as f64);
             inserted.push(k);
         }
-    }
-    if inserted.len() as f64 > MAX_INSERTED_FRACTION * times.len() as f64 {
-        return Err(Error::invalid(
-            "tach",
-            format!(
-                "not the pulse train of a shaft: {} of its {} pulses would have to be \
-                 inserted (more than {:.0} %), {} detected ones removed; is this channel \
-                 the tach, and its pulses per revolution right?",
-                inserted.len(),
-                times.len(),
-                100.0 * MAX_INSERTED_FRACTION,
-                removed.len()
-            ),
-        ));
     }
     let mut irregular: Vec<usize> = irregular.iter().map(|k| (k - k0) as usize).collect();
     irregular.sort_unstable();

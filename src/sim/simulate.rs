@@ -996,7 +996,7 @@ fn simulate_pair(
 }
 
 #[cfg(test)]
-mod snr_tests {
+mod tests {
     use super::*;
 
     /// An SNR beyond ±300 dB is refused before the run, naming `snr`.
