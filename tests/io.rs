@@ -373,6 +373,17 @@ fn csv_missing_fs_and_override() {
         Err(Error::MissingSampleRate { path }) => assert_eq!(path, p),
         other => panic!("{other:?}"),
     }
+    // The moving form gives the same errors: an unknown channel before the missing rate.
+    match rec.clone().into_signals(&[idx(0)]) {
+        Err(Error::MissingSampleRate { path }) => assert_eq!(path, p),
+        other => panic!("{other:?}"),
+    }
+    match rec.clone().into_signals(&[idx(0), name("b")]) {
+        Err(Error::Unknown { kind, name, known }) => {
+            assert_eq!((kind.as_str(), name.as_str(), known.as_str()), ("channel", "b", "0:a"))
+        }
+        other => panic!("{other:?}"),
+    }
     let rec = read(
         &p,
         &ReadOptions {

@@ -110,7 +110,10 @@ impl ChannelArgs {
     pub fn signal(&self) -> anyhow::Result<Signal> {
         let rec = self.read.read(&self.file)?;
         let sel: ChannelSelector = self.channel.parse()?;
-        let sig = rec.signal(&sel)?;
+        let sig = rec
+            .into_signals(std::slice::from_ref(&sel))?
+            .pop()
+            .context("no channel read")?;
         match &self.sensitivity {
             None => Ok(sig),
             Some(s) => {

@@ -132,11 +132,18 @@ impl Ctx<'_> {
             // Blind mode works in cycles per sample when no rate is known.
             rec.fs = Some(1.0);
         }
-        let sel: ChannelSelector = self.args.channel.parse()?;
-        let sig = rec.signal(&sel)?;
-        let speed = match (&self.args.tach_channel, self.args.rpm.or(desc.rpm)) {
-            (Some(ch), _) => Some(Speed::Tach {
-                signal: rec.signal(&ch.parse()?)?,
+        let mut sels: Vec<ChannelSelector> = vec![self.args.channel.parse()?];
+        if let Some(ch) = &self.args.tach_channel {
+            sels.push(ch.parse()?);
+        }
+        let fs_source = rec.fs_source();
+        let preamble_lines = rec.preamble.len();
+        // The channels' samples are moved, not copied (25 MB each for 60 s at 51.2 kHz).
+        let mut signals = rec.into_signals(&sels)?.into_iter();
+        let sig = signals.next().context("no accelerometer channel")?;
+        let speed = match (signals.next(), self.args.rpm.or(desc.rpm)) {
+            (Some(tach), _) => Some(Speed::Tach {
+                signal: tach,
                 pulses_per_rev: self.args.ppr,
             }),
             (None, Some(r)) => Some(Speed::Rpm(r)),
@@ -147,17 +154,17 @@ impl Ctx<'_> {
             st.notes
                 .push("sample rate unknown: frequencies in cycles per sample".into());
         }
-        if let (Some(t), None) = (rec.fs_source(), self.args.read.fs) {
+        if let (Some(t), None) = (fs_source, self.args.read.fs) {
             st.notes.push(format!(
                 "sample rate {} Hz from {t}",
                 gearscope::text::decimal(sig.fs())
             ));
         }
-        if !rec.preamble.is_empty() {
+        if preamble_lines > 0 {
             st.notes.push(format!(
                 "{} preamble line{} before the table skipped",
-                rec.preamble.len(),
-                if rec.preamble.len() == 1 { "" } else { "s" }
+                preamble_lines,
+                if preamble_lines == 1 { "" } else { "s" }
             ));
         }
         // Only what was used: the command line's gearbox and speed come before the file's.

@@ -252,9 +252,15 @@ impl Recording {
     /// assert_eq!(rec.signal(&ChannelSelector::Index(0)).unwrap().fs(), 10.0);
     /// ```
     pub fn channel(&self, sel: &ChannelSelector) -> Result<&Channel> {
+        self.channel_index(sel).map(|i| &self.channels[i])
+    }
+
+    /// The index in [`Recording::channels`] of the channel `sel` picks (errors as
+    /// [`Recording::channel`]).
+    fn channel_index(&self, sel: &ChannelSelector) -> Result<usize> {
         let found = match sel {
-            ChannelSelector::Index(i) => self.channels.get(*i),
-            ChannelSelector::Name(n) => self.channels.iter().find(|c| &c.name == n),
+            ChannelSelector::Index(i) => Some(*i).filter(|&i| i < self.channels.len()),
+            ChannelSelector::Name(n) => self.channels.iter().position(|c| &c.name == n),
         };
         found.ok_or_else(|| Error::Unknown {
             kind: "channel".into(),
@@ -275,6 +281,55 @@ impl Recording {
             path: self.path.clone(),
         })?;
         Signal::named(ch.name.clone(), ch.samples.clone(), fs, ch.unit)
+    }
+
+    /// The channels `sels` pick, as [`Signal`]s in the order given, consuming the recording:
+    /// each channel's samples are moved into the first signal that names it, not copied (a
+    /// 60 s, 51.2 kHz channel is 25 MB); a channel named twice is copied for the second.
+    ///
+    /// # Errors
+    /// As [`Recording::signal`]: [`Error::Unknown`] for the first selector that names no
+    /// channel, then [`Error::MissingSampleRate`].
+    ///
+    /// ```
+    /// use gearscope::io::{Channel, FileFormat, Recording};
+    /// use gearscope::Unit;
+    /// let ch = |n: &str, v: f64| Channel { name: n.into(), samples: vec![v; 3], unit: Unit::Unknown };
+    /// let rec = Recording {
+    ///     path: "x.csv".into(), format: FileFormat::Csv,
+    ///     channels: vec![ch("a1", 1.0), ch("a2", 2.0)], fs: Some(10.0), metadata: vec![],
+    ///     time_column: None, preamble: vec![],
+    /// };
+    /// let sels = ["a2".parse().unwrap(), "0".parse().unwrap(), "a2".parse().unwrap()];
+    /// let s = rec.into_signals(&sels).unwrap();
+    /// assert_eq!((s[0].samples()[0], s[1].samples()[0], s[2].samples()[0]), (2.0, 1.0, 2.0));
+    /// ```
+    pub fn into_signals(mut self, sels: &[ChannelSelector]) -> Result<Vec<Signal>> {
+        let index = sels
+            .iter()
+            .map(|sel| self.channel_index(sel))
+            .collect::<Result<Vec<usize>>>()?;
+        let fs = match (self.fs, index.is_empty()) {
+            (Some(fs), _) => fs,
+            (None, true) => return Ok(Vec::new()),
+            (None, false) => {
+                return Err(Error::MissingSampleRate {
+                    path: self.path.clone(),
+                })
+            }
+        };
+        let mut out = Vec::with_capacity(sels.len());
+        for (k, &i) in index.iter().enumerate() {
+            let again = index[k + 1..].contains(&i);
+            let ch = &mut self.channels[i];
+            let samples = if again {
+                ch.samples.clone()
+            } else {
+                std::mem::take(&mut ch.samples)
+            };
+            out.push(Signal::named(ch.name.clone(), samples, fs, ch.unit)?);
+        }
+        Ok(out)
     }
 
     /// Sample rate in Hz, when known.
