@@ -399,6 +399,29 @@ fn on_bin_sine_reads_its_amplitude_in_every_scaling() {
     }
 }
 
+/// Records of ≥ 2²⁰ samples have their window computed while copied, not cached: the tone
+/// still reads its amplitude (theory: A at its bin, with the window's coherent gain divided
+/// out, every window), the noise floor beside it is the window's sidelobe level, and a NaN
+/// deep in the record is named with its index.
+#[test]
+fn long_record_window_streamed_reads_the_tone_and_names_a_nan() {
+    let (fs, n, a) = (51_200.0, 1 << 21, 1.75);
+    let k = 123_457; // bin of the tone: f = k·fs/n
+    let x = sine(n, fs, k as f64 * fs / n as f64, a, 0.3);
+    for window in [Window::Hann, Window::FlatTop, Window::Rectangular] {
+        let s = amplitude_spectrum(&x, fs, window, AmplitudeScaling::Peak).unwrap();
+        assert!((s.values[k] - a).abs() < 1e-9, "{window}: {}", s.values[k]);
+        // 100 bins away every window's leakage is far below 1e-6 of the tone.
+        assert!(s.values[k + 100] < 1e-6 * a, "{window}: {}", s.values[k + 100]);
+    }
+    let mut bad = x.clone();
+    bad[1_500_001] = f64::NAN;
+    match amplitude_spectrum(&bad, fs, Window::Hann, AmplitudeScaling::Peak) {
+        Err(Error::NonFinite { index, .. }) => assert_eq!(index, 1_500_001),
+        other => panic!("{other:?}"),
+    }
+}
+
 #[test]
 fn flattop_peaks_recover_amplitude_and_frequency_between_bins() {
     let (fs, n, a) = (25_600.0, 8192, 1.7);

@@ -109,35 +109,25 @@ pub(crate) fn amplitude_spectrum_padded_with(
             got: 0,
         });
     }
-    let w = planner.window(window, n);
-    let (sum_w, sum_w2) = planner.window_sums(window, n);
     let fft = planner.forward(nfft);
     // Work buffers from the planner's pool (no page faults, no zeroing: every element is
     // written before it is read; only the padding is zeroed). realfft uses its input as
     // scratch, hence the copy.
     let mut input = planner.real_work(nfft);
     input[n..].fill(0.0);
-    // Windowed copy and finite check in one pass (`v − v` is 0 for finite v, else NaN;
-    // 8 independent lanes so the loop vectorises); the error's index comes from a rescan.
-    let mut acc = [0.0f64; 8];
-    let mut tail = 0.0;
-    {
-        let mut d = input[..n].chunks_exact_mut(8);
-        let mut xs = x.chunks_exact(8);
-        let mut ws = w.chunks_exact(8);
-        for ((d, xs), ws) in (&mut d).zip(&mut xs).zip(&mut ws) {
-            for j in 0..8 {
-                acc[j] += xs[j] - xs[j];
-                d[j] = (xs[j] - offset) * ws[j];
-            }
+    // Windowed copy and finite check in one pass; the error's index comes from a rescan.
+    let streamed = (n >= STREAMED_WINDOW_MIN)
+        .then(|| window.periodic_iter(n))
+        .flatten();
+    let (finite, sum_w, sum_w2) = match streamed {
+        Some(w) => windowed_copy_streamed(&mut input[..n], x, w, offset),
+        None => {
+            let w = planner.window(window, n);
+            let (sum_w, sum_w2) = planner.window_sums(window, n);
+            (windowed_copy(&mut input[..n], x, &w, offset), sum_w, sum_w2)
         }
-        let (d, xs, ws) = (d.into_remainder(), xs.remainder(), ws.remainder());
-        for ((d, &v), &w) in d.iter_mut().zip(xs).zip(ws) {
-            tail += v - v;
-            *d = (v - offset) * w;
-        }
-    }
-    if !(tail == 0.0 && acc.iter().all(|&a| a == 0.0)) {
+    };
+    if !finite {
         planner.recycle_real(input);
         return Err(crate::signal::check_finite("x", x)
             .err()
@@ -294,4 +284,54 @@ pub fn periodogram_with(
         average: Average::Mean,
     };
     welch_with(planner, x, fs, &wp)
+}
+
+/// Windows at least this long are computed while the record is copied
+/// ([`windowed_copy_streamed`]) instead of cached by the [`Planner`]: a cached 60 s,
+/// 51.2 kHz window is 25 MB that must be written and page-faulted once and then held, while
+/// computing it again costs a few multiplications per sample. Shorter windows (Welch
+/// segments, used many times) stay cached.
+const STREAMED_WINDOW_MIN: usize = 1 << 20;
+
+/// `d[i] = (x[i] − offset)·w[i]`; `false` when `x` holds a NaN or infinity. The finite check
+/// rides along (`v − v` is 0 for finite v, else NaN; 8 independent lanes so the loop
+/// vectorises).
+fn windowed_copy(d: &mut [f64], x: &[f64], w: &[f64], offset: f64) -> bool {
+    let mut acc = [0.0f64; 8];
+    let mut tail = 0.0;
+    let mut dc = d.chunks_exact_mut(8);
+    let mut xs = x.chunks_exact(8);
+    let mut ws = w.chunks_exact(8);
+    for ((d, xs), ws) in (&mut dc).zip(&mut xs).zip(&mut ws) {
+        for j in 0..8 {
+            acc[j] += xs[j] - xs[j];
+            d[j] = (xs[j] - offset) * ws[j];
+        }
+    }
+    let (d, xs, ws) = (dc.into_remainder(), xs.remainder(), ws.remainder());
+    for ((d, &v), &w) in d.iter_mut().zip(xs).zip(ws) {
+        tail += v - v;
+        *d = (v - offset) * w;
+    }
+    tail == 0.0 && acc.iter().all(|&a| a == 0.0)
+}
+
+/// [`windowed_copy`] with the window's coefficients `w` computed on the way (the values
+/// [`Planner::window`] would cache), returning also `(Σw, Σw²)` summed in index order as
+/// [`Planner::window_sums`] does: the same numbers, bit for bit.
+fn windowed_copy_streamed(
+    d: &mut [f64],
+    x: &[f64],
+    w: impl Iterator<Item = f64>,
+    offset: f64,
+) -> (bool, f64, f64) {
+    let mut finite = 0.0;
+    let (mut sum_w, mut sum_w2) = (0.0, 0.0);
+    for ((d, &v), w) in d.iter_mut().zip(x).zip(w) {
+        finite += v - v;
+        sum_w += w;
+        sum_w2 += w * w;
+        *d = (v - offset) * w;
+    }
+    (finite == 0.0, sum_w, sum_w2)
 }

@@ -172,7 +172,7 @@ impl Window {
     /// the intermediate `Vec` and its copy ([`Window::coefficients_shared`]). Coefficient
     /// `b + j` uses the same factors `cos θ_b, sin θ_b` (one `sin_cos` per block, tabled)
     /// and `cos θ_j, sin θ_j` in the same order of operations, so the values are identical.
-    fn cosine_sum_periodic_fast_iter(&self, n: usize) -> impl Iterator<Item = f64> {
+    fn cosine_sum_periodic_fast_iter(&self, n: usize) -> impl Iterator<Item = f64> + use<> {
         const BLOCK: usize = 2048;
         let a = self.cosine_terms();
         let nf = n as f64;
@@ -198,6 +198,13 @@ impl Window {
             }
             w
         })
+    }
+
+    /// The values of [`Window::coefficients`]`(n)`, one by one, for `n` ≥
+    /// `FAST_PERIODIC_MIN` (2¹⁶; `None` below): a long window applied as it is computed,
+    /// never stored.
+    pub(crate) fn periodic_iter(&self, n: usize) -> Option<impl Iterator<Item = f64> + use<>> {
+        (n >= FAST_PERIODIC_MIN).then(|| self.cosine_sum_periodic_fast_iter(n))
     }
 
     /// [`Window::coefficients`] as a shared slice (what [`super::Planner::window`] caches).
