@@ -416,11 +416,11 @@ pub fn read(path: &Path, opts: &ReadOptions) -> Result<Recording> {
             format!("only CSV files have a time column, not {format} files"),
         ));
     }
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let bytes = || std::fs::read(path).map_err(|e| Error::io(path, e));
     let mut rec = match format {
-        FileFormat::Wav => super::wav::parse_wav(path, &bytes)?,
-        FileFormat::Csv => super::csv::parse_csv(path, &bytes, opts)?,
-        FileFormat::Mat => super::mat::parse_mat(path, &bytes)?,
+        FileFormat::Wav => super::wav::read_wav(path)?,
+        FileFormat::Csv => super::csv::parse_csv(path, &bytes()?, opts)?,
+        FileFormat::Mat => super::mat::parse_mat(path, &bytes()?)?,
     };
     if opts.fs.is_some() {
         rec.fs = opts.fs;

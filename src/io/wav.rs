@@ -3,13 +3,15 @@
 //! Reading uses hound for integer PCM (8/16/24/32-bit, 24-bit also in 4-byte containers) and
 //! 32-bit IEEE float, plain or `WAVE_FORMAT_EXTENSIBLE`. hound 3.5 refuses 64-bit IEEE float
 //! ("bits per sample is not 32"), so [`scan_chunks`] walks the RIFF chunks itself and
-//! [`decode_direct`] decodes that case. The same scan checks that the data chunk fits in the
-//! file, so a truncated file is reported before any sample is decoded.
+//! [`decode_direct_into`] decodes that case. The same scan checks that the data chunk fits in
+//! the file, so a truncated file is reported before any sample is decoded.
 //!
-//! [`decode_direct`] also decodes the two commonest layouts, 32-bit float (what
+//! [`decode_direct_into`] also decodes the two commonest layouts, 32-bit float (what
 //! `gearscope simulate` writes) and plain 16-bit PCM, straight from the bytes: hound's
 //! per-sample iterator took 8 % of `diagnose` on a 60 s, 51.2 kHz two-channel record (perf),
 //! and the values are the same (f32 → f64 is exact; i16 · 2⁻¹⁵ as hound's `i32` path gives).
+//! These layouts are read from the file in blocks ([`read_wav`]), so the file's bytes are
+//! never held whole beside the samples.
 
 use super::atomic::write_atomic;
 use super::recording::{Channel, FileFormat, Recording};
@@ -41,7 +43,7 @@ const WAVE_FORMAT_EXTENSIBLE: u16 = 0xFFFE;
 
 /// What [`scan_chunks`] learns from the fmt and data chunks.
 #[derive(Debug)]
-struct Layout<'a> {
+struct Layout {
     /// Effective format code (the `SubFormat` GUID's code for `WAVE_FORMAT_EXTENSIBLE`).
     format: u16,
     /// Valid bits per sample: the container's, or `wValidBitsPerSample` of a
@@ -55,8 +57,8 @@ struct Layout<'a> {
     block_align: u16,
     /// Container bits per sample.
     bits: u16,
-    /// The data chunk's bytes (checked to lie inside the file).
-    data: &'a [u8],
+    /// Where the data chunk's bytes lie in the file (checked to lie inside it).
+    data: std::ops::Range<usize>,
 }
 
 /// Little-endian u16 at `at`; caller guarantees the bounds.
@@ -70,28 +72,39 @@ fn le32(b: &[u8], at: usize) -> u32 {
 }
 
 /// Walks the RIFF chunks of a WAVE file up to the data chunk (chunks are word-aligned: an
-/// odd-length chunk is followed by a pad byte). Returns the fmt fields and the data bytes.
+/// odd-length chunk is followed by a pad byte). Returns the fmt fields and where the data
+/// bytes lie. `b` is the start of a file of `file_len` bytes (all of it, or a prefix:
+/// `Ok(None)` when the chunks up to the data chunk's header do not fit in it).
 ///
 /// # Errors
 /// A reason string for a missing RIFF/WAVE tag, a short or missing fmt chunk, a missing data
 /// chunk, or a data chunk longer than the rest of the file (truncation).
-fn scan_chunks(b: &[u8]) -> std::result::Result<Layout<'_>, String> {
-    if b.len() < 12 || &b[0..4] != b"RIFF" || &b[8..12] != b"WAVE" {
+fn scan_chunks(b: &[u8], file_len: usize) -> std::result::Result<Option<Layout>, String> {
+    if file_len < 12 || b.len() < 12 {
+        return match file_len < 12 {
+            true => Err("not a WAV file (no RIFF/WAVE header)".into()),
+            false => Ok(None),
+        };
+    }
+    if &b[0..4] != b"RIFF" || &b[8..12] != b"WAVE" {
         return Err("not a WAV file (no RIFF/WAVE header)".into());
     }
     let mut fmt: Option<(u16, u16, u16, u32, u16, u16)> = None;
     let mut at = 12usize;
     loop {
-        if at + 8 > b.len() {
+        if at + 8 > file_len {
             return Err(match fmt {
                 None => "truncated: no fmt chunk".into(),
                 Some(_) => "truncated: no data chunk".into(),
             });
         }
+        if at + 8 > b.len() {
+            return Ok(None);
+        }
         let id = &b[at..at + 4];
         let len = le32(b, at + 4) as usize;
         let body = at + 8;
-        let rest = b.len() - body;
+        let rest = file_len - body;
         if id == b"data" {
             let Some((format, valid_bits, channels, sample_rate, block_align, bits)) = fmt else {
                 return Err("data chunk before fmt chunk".into());
@@ -101,15 +114,15 @@ fn scan_chunks(b: &[u8]) -> std::result::Result<Layout<'_>, String> {
                     "truncated: the data chunk declares {len} bytes but only {rest} follow"
                 ));
             }
-            return Ok(Layout {
+            return Ok(Some(Layout {
                 format,
                 valid_bits,
                 channels,
                 sample_rate,
                 block_align,
                 bits,
-                data: &b[body..body + len],
-            });
+                data: body..body + len,
+            }));
         }
         if len > rest {
             return Err(format!(
@@ -121,7 +134,9 @@ fn scan_chunks(b: &[u8]) -> std::result::Result<Layout<'_>, String> {
             if len < 16 {
                 return Err(format!("fmt chunk too short ({len} bytes, need 16)"));
             }
-            let c = &b[body..body + len];
+            let Some(c) = b.get(body..body + len) else {
+                return Ok(None);
+            };
             let mut format = le16(c, 0);
             let mut valid_bits = le16(c, 14);
             if format == WAVE_FORMAT_EXTENSIBLE && len >= 40 {
@@ -143,11 +158,14 @@ fn scan_chunks(b: &[u8]) -> std::result::Result<Layout<'_>, String> {
     }
 }
 
-/// Decodes the layouts read straight from the bytes (module docs): interleaved
-/// little-endian 64-bit and 32-bit IEEE float, and plain 16-bit PCM scaled by 2⁻¹⁵, into one
-/// vector per channel; `None` for every other layout (hound reads those, and 16-bit
-/// containers with fewer valid bits).
-fn decode_direct(l: &Layout<'_>) -> Option<std::result::Result<Vec<Vec<f64>>, String>> {
+/// The sample width in bytes of the layouts read straight from the bytes (module docs):
+/// interleaved little-endian 64-bit and 32-bit IEEE float, and plain 16-bit PCM; `None` for
+/// every other layout (hound reads those, and 16-bit containers with fewer valid bits).
+///
+/// # Errors
+/// Zero channels, a 64-bit float block align other than 8 per channel, a data chunk that is
+/// not a whole number of frames.
+fn direct_width(l: &Layout) -> Option<std::result::Result<usize, String>> {
     let bytes = match (l.format, l.bits, l.valid_bits) {
         (WAVE_FORMAT_IEEE_FLOAT, 64, _) => 8,
         (WAVE_FORMAT_IEEE_FLOAT, 32, _) => 4,
@@ -173,29 +191,34 @@ fn decode_direct(l: &Layout<'_>) -> Option<std::result::Result<Vec<Vec<f64>>, St
             "data chunk length is not a whole number of frames".into()
         ));
     }
-    Some(Ok(match bytes {
-        8 => demux(l.data, n, 8, |v| {
-            f64::from_le_bytes(v.try_into().expect("8 bytes"))
-        }),
-        4 => demux(l.data, n, 4, |v| {
-            f64::from(f32::from_le_bytes(v.try_into().expect("4 bytes")))
-        }),
-        _ => demux(l.data, n, 2, |v| {
-            f64::from(i16::from_le_bytes([v[0], v[1]])) * (1.0 / 32768.0)
-        }),
-    }))
+    Some(Ok(bytes))
 }
 
-/// Splits interleaved frames of `n` samples of `bytes` bytes each into one vector per
+/// Appends the whole frames of `data` (interleaved, `out.len()` channels, samples `bytes`
+/// wide as [`direct_width`] found) to one vector per channel: f64 as stored, f32 widened
+/// (exact), i16 scaled by 2⁻¹⁵.
+fn decode_direct_into(out: &mut [Vec<f64>], data: &[u8], bytes: usize) {
+    match bytes {
+        8 => demux(out, data, 8, |v| {
+            f64::from_le_bytes(v.try_into().expect("8 bytes"))
+        }),
+        4 => demux(out, data, 4, |v| {
+            f64::from(f32::from_le_bytes(v.try_into().expect("4 bytes")))
+        }),
+        _ => demux(out, data, 2, |v| {
+            f64::from(i16::from_le_bytes([v[0], v[1]])) * (1.0 / 32768.0)
+        }),
+    }
+}
+
+/// Splits interleaved frames of `out.len()` samples of `bytes` bytes each onto one vector per
 /// channel, each sample converted by `value` (one loop per layout, no per-sample dispatch).
-fn demux(data: &[u8], n: usize, bytes: usize, value: impl Fn(&[u8]) -> f64) -> Vec<Vec<f64>> {
-    let mut out = vec![Vec::with_capacity(data.len() / (bytes * n)); n];
-    for frame in data.chunks_exact(bytes * n) {
+fn demux(out: &mut [Vec<f64>], data: &[u8], bytes: usize, value: impl Fn(&[u8]) -> f64) {
+    for frame in data.chunks_exact(bytes * out.len()) {
         for (ch, v) in out.iter_mut().zip(frame.chunks_exact(bytes)) {
             ch.push(value(v));
         }
     }
-    out
 }
 
 /// Decodes all samples with hound into one vector per channel, integers scaled by
@@ -224,11 +247,70 @@ fn decode_hound(bytes: &[u8]) -> std::result::Result<(u32, Vec<Vec<f64>>), Strin
     Ok((spec.sample_rate, out))
 }
 
+/// Bytes read at a time from a WAV file's data chunk ([`read_wav`]), and the prefix searched
+/// for its header first.
+const READ_BLOCK: usize = 1 << 20;
+
+/// Reads a WAV file (see [`super::read`]). The layouts [`direct_width`] takes are decoded
+/// from the file block by block: the whole file is never held as bytes beside its samples
+/// (25 MB for a 60 s, 51.2 kHz two-channel float record). Others are read whole and parsed by
+/// [`parse_wav`].
+///
+/// # Errors
+/// As [`parse_wav`]; [`Error::Io`] when the file cannot be read.
+pub(crate) fn read_wav(path: &Path) -> Result<Recording> {
+    use std::io::{Read, Seek, SeekFrom};
+    let io = |e| Error::io(path, e);
+    let mut file = std::fs::File::open(path).map_err(io)?;
+    let file_len = file.metadata().map_err(io)?.len() as usize;
+    let mut head = Vec::with_capacity(READ_BLOCK.min(file_len));
+    (&mut file)
+        .take(READ_BLOCK as u64)
+        .read_to_end(&mut head)
+        .map_err(io)?;
+    let layout = scan_chunks(&head, file_len).map_err(|r| Error::format(path, r))?;
+    let streamed = layout.and_then(|l| direct_width(&l).map(|w| (l, w)));
+    let Some((layout, width)) = streamed else {
+        // The header beyond the first block, or a layout hound reads: the whole file.
+        file.read_to_end(&mut head).map_err(io)?;
+        return parse_wav(path, &head);
+    };
+    let width = width.map_err(|r| Error::format(path, r))?;
+    if layout.sample_rate == 0 {
+        return Err(Error::format(path, "sample rate is 0 in the WAV header"));
+    }
+    let n = layout.channels as usize;
+    let frame = width * n;
+    let mut out = vec![Vec::with_capacity(layout.data.len() / frame); n];
+    // Whole frames block by block (the data length is a whole number of frames).
+    file.seek(SeekFrom::Start(layout.data.start as u64))
+        .map_err(io)?;
+    let mut block = vec![0u8; (READ_BLOCK / frame).max(1) * frame];
+    let mut left = layout.data.len();
+    while left > 0 {
+        let want = left.min(block.len());
+        file.read_exact(&mut block[..want]).map_err(io)?;
+        decode_direct_into(&mut out, &block[..want], width);
+        left -= want;
+    }
+    recording(path, layout.sample_rate, out)
+}
+
 /// Parses the bytes of a WAV file (see [`super::read`]).
 pub(crate) fn parse_wav(path: &Path, bytes: &[u8]) -> Result<Recording> {
-    let layout = scan_chunks(bytes).map_err(|r| Error::format(path, r))?;
-    let (rate, data) = if let Some(d) = decode_direct(&layout) {
-        (layout.sample_rate, d)
+    let layout = scan_chunks(bytes, bytes.len())
+        .map_err(|r| Error::format(path, r))?
+        .ok_or_else(|| Error::Internal("WAV scan of a whole file asked for more bytes".into()))?;
+    let (rate, data) = if let Some(w) = direct_width(&layout) {
+        let data = w.map(|w| {
+            let mut out = vec![
+                Vec::with_capacity(layout.data.len() / (w * layout.channels as usize));
+                layout.channels as usize
+            ];
+            decode_direct_into(&mut out, &bytes[layout.data.clone()], w);
+            out
+        });
+        (layout.sample_rate, data)
     } else if layout.format != WAVE_FORMAT_PCM && layout.format != WAVE_FORMAT_IEEE_FLOAT {
         return Err(Error::format(
             path,
@@ -244,6 +326,14 @@ pub(crate) fn parse_wav(path: &Path, bytes: &[u8]) -> Result<Recording> {
         }
     };
     let data = data.map_err(|r| Error::format(path, format!("invalid WAV: {r}")))?;
+    recording(path, rate, data)
+}
+
+/// The [`Recording`] of decoded channels `data` at `rate` frames per second.
+///
+/// # Errors
+/// A rate of 0; a non-finite sample (channel named `ch<i>`).
+fn recording(path: &Path, rate: u32, data: Vec<Vec<f64>>) -> Result<Recording> {
     if rate == 0 {
         return Err(Error::format(path, "sample rate is 0 in the WAV header"));
     }
@@ -431,15 +521,86 @@ mod tests {
             let refs: Vec<&[f64]> = cols.iter().map(|c| c.as_slice()).collect();
             let fmt = if int { WavSampleFormat::Int16 } else { WavSampleFormat::Float32 };
             let b = encode(&refs, fmt);
-            let layout = scan_chunks(&b).unwrap();
-            let direct = decode_direct(&layout).expect("a direct layout").unwrap();
+            let layout = scan_chunks(&b, b.len()).unwrap().unwrap();
+            prop_assert!(direct_width(&layout).is_some(), "a direct layout");
+            let direct = parse_wav(Path::new("p.wav"), &b).unwrap();
             let (_, hound) = decode_hound(&b).unwrap();
-            prop_assert_eq!(direct.len(), channels);
-            for (d, h) in direct.iter().zip(&hound) {
-                prop_assert_eq!(d.len(), frames.len());
-                prop_assert!(d.iter().zip(h).all(|(a, b)| a.to_bits() == b.to_bits()));
+            prop_assert_eq!(direct.channels.len(), channels);
+            for (d, h) in direct.channels.iter().zip(&hound) {
+                prop_assert_eq!(d.samples.len(), frames.len());
+                prop_assert!(d.samples.iter().zip(h).all(|(a, b)| a.to_bits() == b.to_bits()));
             }
         }
+    }
+
+    fn temp(name: &str) -> std::path::PathBuf {
+        let d = std::env::temp_dir().join(format!("gearscope-wav-{}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        d.join(name)
+    }
+
+    /// Read from the file block by block, records of several blocks (frames of 6 and 12
+    /// bytes, which do not divide the block) decode as hound decodes the whole file, bit
+    /// for bit; a file whose header outgrows the first block (a 1.5 MB chunk before the data)
+    /// is read whole, with the same result.
+    #[test]
+    fn block_reading_matches_hound_across_blocks_and_long_headers() {
+        let frames = 200_003; // 2.4 MB of 3-channel f32, 1.2 MB of 3-channel i16
+        let cols: Vec<Vec<f64>> = (0..3)
+            .map(|c| {
+                (0..frames)
+                    .map(|k| ((k * (c + 3)) as f64 * 0.001).sin() * 0.9)
+                    .collect()
+            })
+            .collect();
+        let refs: Vec<&[f64]> = cols.iter().map(|c| c.as_slice()).collect();
+        for fmt in [WavSampleFormat::Float32, WavSampleFormat::Int16] {
+            let b = encode(&refs, fmt);
+            // The same file with a 1.5 MB `LIST` chunk between fmt and data.
+            let layout = scan_chunks(&b, b.len()).unwrap().unwrap();
+            let fmt_end = layout.data.start - 8;
+            let mut long = b[..fmt_end].to_vec();
+            long.extend_from_slice(b"LIST");
+            long.extend_from_slice(&1_500_001u32.to_le_bytes());
+            long.extend(std::iter::repeat_n(7u8, 1_500_002)); // odd length + pad byte
+            long.extend_from_slice(&b[fmt_end..]);
+            let riff = (long.len() - 8) as u32;
+            long[4..8].copy_from_slice(&riff.to_le_bytes());
+            let (_, hound) = decode_hound(&b).unwrap();
+            for (name, bytes) in [("blocks.wav", &b), ("long_header.wav", &long)] {
+                let p = temp(name);
+                std::fs::write(&p, bytes).unwrap();
+                let r = read_wav(&p).unwrap();
+                assert_eq!(r.fs, Some(100.0), "{name}");
+                for (d, h) in r.channels.iter().zip(&hound) {
+                    assert_eq!(d.samples.len(), frames, "{name} {fmt:?}");
+                    assert!(
+                        d.samples.iter().zip(h).all(|(a, b)| a.to_bits() == b.to_bits()),
+                        "{name} {fmt:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// A file cut anywhere is a format error naming it, whether read from disk (in blocks)
+    /// or parsed from bytes.
+    #[test]
+    fn every_truncation_of_a_file_on_disk_is_a_format_error() {
+        let b = encode(
+            &[&[0.1, 0.2, 0.3], &[0.0, -0.5, 0.5]],
+            WavSampleFormat::Float32,
+        );
+        let p = temp("cut.wav");
+        for cut in 0..b.len() {
+            std::fs::write(&p, &b[..cut]).unwrap();
+            match read_wav(&p) {
+                Err(Error::Format { path, .. }) => assert_eq!(path, p),
+                other => panic!("cut at {cut}: {other:?}"),
+            }
+        }
+        std::fs::write(&p, &b).unwrap();
+        assert_eq!(read_wav(&p).unwrap().channels[1].samples, [0.0, -0.5, 0.5]);
     }
 
     #[test]
