@@ -527,6 +527,9 @@ const SEGMENT: usize = 1 << 18;
 struct Scores {
     /// ln⁺ terms of bins `b0..b0 + table.len()`.
     table: Vec<f64>,
+    /// `wide[j + 1]`: the largest term of bins `j − 1 ..= j + 1` (0 outside the band), for
+    /// `j = −1 ..= table.len()`: the coarse search's term in one lookup instead of three.
+    wide: Vec<f64>,
     b0: usize,
     f0: f64,
     res: f64,
@@ -546,12 +549,17 @@ impl Scores {
             .copied()
             .collect();
         let ln_min = (PROMINENCE * median(&mut sample)).ln();
-        let table = band
+        let table: Vec<f64> = band
             .iter()
             .map(|v| (v.max(f64::MIN_POSITIVE).ln() - ln_min).max(0.0))
             .collect();
+        let term = |i: usize| table.get(i.wrapping_sub(2)).copied().unwrap_or(0.0);
+        let wide = (0..table.len() + 2)
+            .map(|j| term(j).max(term(j + 1)).max(term(j + 2)))
+            .collect();
         Scores {
             table,
+            wide,
             b0,
             f0: spec.frequencies[0],
             res,
@@ -561,11 +569,15 @@ impl Scores {
     /// The term of the bin nearest `f` (with `wide`, the largest of it and its neighbours).
     fn at(&self, f: f64, wide: bool) -> f64 {
         let k = ((f - self.f0) / self.res).round() as i64 - self.b0 as i64;
-        let d = i64::from(wide);
-        (k - d..=k + d)
-            .filter(|&i| i >= 0 && (i as usize) < self.table.len())
-            .map(|i| self.table[i as usize])
-            .fold(0.0, f64::max)
+        let (t, j) = match wide {
+            true => (&self.wide, k + 1),
+            false => (&self.table, k),
+        };
+        usize::try_from(j)
+            .ok()
+            .and_then(|j| t.get(j))
+            .copied()
+            .unwrap_or(0.0)
     }
 
     /// The rate of `from + i·step`, i = 0…n, with the highest comb score.
