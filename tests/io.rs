@@ -380,7 +380,10 @@ fn csv_missing_fs_and_override() {
     }
     match rec.clone().into_signals(&[idx(0), name("b")]) {
         Err(Error::Unknown { kind, name, known }) => {
-            assert_eq!((kind.as_str(), name.as_str(), known.as_str()), ("channel", "b", "0:a"))
+            assert_eq!(
+                (kind.as_str(), name.as_str(), known.as_str()),
+                ("channel", "b", "0:a")
+            )
         }
         other => panic!("{other:?}"),
     }

@@ -412,7 +412,11 @@ fn long_record_window_streamed_reads_the_tone_and_names_a_nan() {
         let s = amplitude_spectrum(&x, fs, window, AmplitudeScaling::Peak).unwrap();
         assert!((s.values[k] - a).abs() < 1e-9, "{window}: {}", s.values[k]);
         // 100 bins away every window's leakage is far below 1e-6 of the tone.
-        assert!(s.values[k + 100] < 1e-6 * a, "{window}: {}", s.values[k + 100]);
+        assert!(
+            s.values[k + 100] < 1e-6 * a,
+            "{window}: {}",
+            s.values[k + 100]
+        );
     }
     let mut bad = x.clone();
     bad[1_500_001] = f64::NAN;

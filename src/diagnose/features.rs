@@ -13,7 +13,7 @@ use serde::Serialize;
 use super::fault_lattice::{fault_lattice, FaultLattice, Lattice, REGULAR_ORDER};
 use super::members::GearMember;
 use super::nonsync::{
-    healthy_lines, lines_at, mask_of, nonsync_of_mask, present_lines, HealthyLine,
+    healthy_lines, lines_at, mask_of, nonsync_of_mask, present_lines, Band, HealthyLine,
 };
 use super::ring_lattice::ring_comb;
 use crate::envelope::ln_chi2_sf_even;
@@ -274,6 +274,8 @@ fn features_band(
         None => x.samples_per_rev as f64 / 8.0,
     };
     let (lo, hi) = (2.0 * slowest, hi);
+    // The record's spectrum in the lattice band, its median floor taken once.
+    let band = Band::new(&spectrum, lo, hi);
     let mut out = Vec::with_capacity(members.len());
     // Per planetary stage, the amplitude spectrum of its carrier residual (None: too short).
     let mut residuals: Vec<(usize, Option<Spectrum>)> = Vec::new();
@@ -345,12 +347,12 @@ fn features_band(
                             // The healthy lines as the record has them, less the carrier's
                             // own multiples (the residual has none); their bearing side
                             // lines stay.
-                            let lines = healthy_lines(&spectrum, &others, side_orders, lo, hi);
+                            let lines = healthy_lines(&band, &others, side_orders);
                             let carrier = others.iter().position(|&k| (k - fc).abs() <= 1e-9 * k);
                             // Period-2 and period-3 motion of the mesh in its backlash
                             // (DIGEST §2) puts lines at multiples of fm/2 and fm/3, i.e. of
                             // fc/2 and fc/3 (fm = Zr·fc): masked where the residual has them.
-                            let sub = present_lines(rs, &[fc / 2.0, fc / 3.0], lo, hi);
+                            let sub = present_lines(&Band::new(rs, lo, hi), &[fc / 2.0, fc / 3.0]);
                             let mask = mask_of(
                                 rs,
                                 lines
@@ -384,7 +386,7 @@ fn features_band(
                     }
                 }
                 None => {
-                    let lines = healthy_lines(&spectrum, &others, side_orders, lo, hi);
+                    let lines = healthy_lines(&band, &others, side_orders);
                     let mask = mask_of(&spectrum, &lines);
                     // Off the other members' healthy lines, as the lattice (measured: a
                     // healthy dds at 35.6 dB, stage-1 pinion n = 3 about 2·fm on the
@@ -407,7 +409,7 @@ fn features_band(
             }));
             // The regular sidebands (eccentricity, misalignment) are the member's own
             // lines too, masked with the leakage their level on the record implies.
-            explained.extend(lines_at(&spectrum, &fl.regular, lo, hi));
+            explained.extend(lines_at(&band, &fl.regular));
         } else {
             // A fixed ring's fault comb m·N·fc far from the mesh harmonics, where a healthy
             // set has no planet-pass sidebands (`super::ring_lattice`). Its lines are
@@ -420,7 +422,7 @@ fn features_band(
                 .map(|o| o.period_order)
                 .chain([1.0])
                 .collect();
-            let comb = ring_comb(&spectrum, m, &others, side_orders, lo, hi);
+            let comb = ring_comb(&band, m, &others, side_orders);
             f.fault_lines_log10_p = comb.lattice.log10_p.max(-300.0);
             f.sideband_log10_p = comb.rank_log10_p.max(-300.0);
         }
@@ -455,7 +457,7 @@ fn features_band(
     // shafts for a parallel one) and the input shaft.
     // Off that lattice and off the fault lines already found: the non-synchronous excess is
     // what neither explains (a crack's lines are local-fault evidence, not rattle).
-    let healthy = healthy_lines(&spectrum, &known, side_orders, lo, hi);
+    let healthy = healthy_lines(&band, &known, side_orders);
     let ns = nonsync_of_mask(
         &spectrum,
         &mask_of(&spectrum, healthy.iter().chain(&explained)),

@@ -92,7 +92,10 @@ pub fn nonsync_excess(
     lo: f64,
     hi: f64,
 ) -> NonSync {
-    let masked = mask_of(spectrum, &healthy_lines(spectrum, lattice, side, lo, hi));
+    let masked = mask_of(
+        spectrum,
+        &healthy_lines(&Band::new(spectrum, lo, hi), lattice, side),
+    );
     nonsync_of_mask(spectrum, &masked, lo, hi)
 }
 
@@ -192,6 +195,33 @@ pub(crate) fn nonsync_of_mask(spectrum: &Spectrum, masked: &[bool], lo: f64, hi:
     }
 }
 
+/// A spectrum and the band [`lo`, `hi`] (its frequency unit) its line searches work in
+/// ([`healthy_lines`], [`present_lines`], [`lines_at`]), with the band's median floor taken
+/// once: a 60 s, 51.2 kHz record's order spectrum has 767 000 bins in that band, and the
+/// eight searches of one diagnosis on it each took that median before.
+pub(crate) struct Band<'a> {
+    /// The spectrum searched.
+    pub spectrum: &'a Spectrum,
+    /// Lower edge of the band the floor is the median of.
+    pub lo: f64,
+    /// Upper edge (the searches list lines up to it).
+    pub hi: f64,
+    /// [`band_floor`] of that band.
+    floor: Option<f64>,
+}
+
+impl<'a> Band<'a> {
+    /// `spectrum` searched in [`lo`, `hi`].
+    pub(crate) fn new(spectrum: &'a Spectrum, lo: f64, hi: f64) -> Band<'a> {
+        Band {
+            spectrum,
+            lo,
+            hi,
+            floor: band_floor(spectrum, lo, hi),
+        }
+    }
+}
+
 /// The median amplitude of the bins in [`lo`, `hi`] (at least the smallest positive value),
 /// or `None` for an empty band or a spectrum without a positive resolution.
 fn band_floor(spectrum: &Spectrum, lo: f64, hi: f64) -> Option<f64> {
@@ -230,11 +260,11 @@ fn line_level(spectrum: &Spectrum, floor: f64, f: f64) -> Option<f64> {
     Some(20.0 * (peak / floor).max(1e-300).log10())
 }
 
-/// The lines at the frequencies `at` of `spectrum`, present or not, with their levels over
-/// the median floor of the bins in [`lo`, `hi`] (for lines a lattice explains, such as a
+/// The lines at the frequencies `at` of `band`'s spectrum, present or not, with their levels
+/// over the band's median floor (for lines a lattice explains, such as a
 /// member's regular sidebands, [`super::fault_lattice`]), without parent.
-pub(crate) fn lines_at(spectrum: &Spectrum, at: &[f64], lo: f64, hi: f64) -> Vec<HealthyLine> {
-    let Some(floor) = band_floor(spectrum, lo, hi) else {
+pub(crate) fn lines_at(band: &Band, at: &[f64]) -> Vec<HealthyLine> {
+    let (spectrum, Some(floor)) = (band.spectrum, band.floor) else {
         return Vec::new();
     };
     at.iter()
@@ -248,22 +278,16 @@ pub(crate) fn lines_at(spectrum: &Spectrum, at: &[f64], lo: f64, hi: f64) -> Vec
         .collect()
 }
 
-/// The lines of the healthy lattice in `spectrum`: every multiple m·q (q ∈ `lattice`, m = 1,
-/// 2, … up to `hi` and a little beyond; always, present or not: a real machine has them),
-/// and the bearing side lines m·q ± b·r (r ∈ `side`, b = 1, 2) and lines b·r (b = 1…3)
-/// where they stand ≥ 12 dB over the median floor of the bins in [`lo`, `hi`]. A side line
+/// The lines of the healthy lattice in `band`'s spectrum: every multiple m·q (q ∈ `lattice`,
+/// m = 1, 2, … up to the band's top and a little beyond; always, present or not: a real
+/// machine has them), and the bearing side lines m·q ± b·r (r ∈ `side`, b = 1, 2) and lines
+/// b·r (b = 1…3) where they stand ≥ 12 dB over the band's median floor. A side line
 /// of a lattice line counts only when it is at least 6 dB under its parent: an amplitude
 /// modulation of index μ ≤ 1 puts its sidebands μ/2 of the carried line, ≤ −6 dB — a
 /// stronger line there is something else (a fault's own line), not the parent's modulation.
-pub(crate) fn healthy_lines(
-    spectrum: &Spectrum,
-    lattice: &[f64],
-    side: &[f64],
-    lo: f64,
-    hi: f64,
-) -> Vec<HealthyLine> {
+pub(crate) fn healthy_lines(band: &Band, lattice: &[f64], side: &[f64]) -> Vec<HealthyLine> {
     let mut out = Vec::new();
-    let Some(floor) = band_floor(spectrum, lo, hi) else {
+    let (spectrum, hi, Some(floor)) = (band.spectrum, band.hi, band.floor) else {
         return out;
     };
     let res = spectrum.resolution;
@@ -314,19 +338,14 @@ pub(crate) fn healthy_lines(
     out
 }
 
-/// The multiples m·q (q ∈ `rates`) that stand ≥ 12 dB over the median floor of the bins in
-/// [`lo`, `hi`] of `spectrum` and sit at m·q to their refined precision (a local maximum
+/// The multiples m·q (q ∈ `rates`, up to the band's top) that stand ≥ 12 dB over the median
+/// floor of `band` and sit at m·q to their refined precision (a local maximum
 /// whose window-kernel fit is within max(0.15, 1.5/√X) bins), as [`HealthyLine`]s with no
 /// parent: lines a healthy machine
 /// makes only in some operating states (the sub-harmonic motion of a mesh in its backlash,
 /// period 2 or 3 of the mesh, DIGEST §2), masked where present and only there.
-pub(crate) fn present_lines(
-    spectrum: &Spectrum,
-    rates: &[f64],
-    lo: f64,
-    hi: f64,
-) -> Vec<HealthyLine> {
-    let Some(floor) = band_floor(spectrum, lo, hi) else {
+pub(crate) fn present_lines(band: &Band, rates: &[f64]) -> Vec<HealthyLine> {
+    let (spectrum, hi, Some(floor)) = (band.spectrum, band.hi, band.floor) else {
         return Vec::new();
     };
     let (res, n, a, f0) = (
@@ -563,7 +582,7 @@ mod tests {
             })
             .collect();
         let s = spectrum_of(&x);
-        let lines = healthy_lines(&s, &[q], &[r], 0.01, 0.2);
+        let lines = healthy_lines(&Band::new(&s, 0.01, 0.2), &[q], &[r]);
         let has = |f: f64| lines.iter().any(|l| (l.at - f).abs() < 1e-9);
         assert!(has(q) && has(2.0 * q), "parents always");
         assert!(has(q + r), "a side line 20 dB under its parent is healthy");
@@ -575,7 +594,7 @@ mod tests {
         let y: Vec<f64> = (0..n)
             .map(|i| tone(3.0 * p, i) + tone(5.0 * p + half_bin, i) + 1e-3 * rng.normal())
             .collect();
-        let got = present_lines(&spectrum_of(&y), &[p], 0.01, 0.2);
+        let got = present_lines(&Band::new(&spectrum_of(&y), 0.01, 0.2), &[p]);
         let at: Vec<f64> = got.iter().map(|l| l.at / p).collect();
         assert_eq!(at.len(), 1, "{at:?}");
         assert!((at[0] - 3.0).abs() < 1e-9, "{at:?}");

@@ -63,7 +63,7 @@
 
 use super::fault_lattice::{fault_lattice, FaultLattice, Lattice};
 use super::members::GearMember;
-use super::nonsync::{healthy_lines, lines_at, mask_of, present_lines};
+use super::nonsync::{healthy_lines, lines_at, mask_of, present_lines, Band};
 use crate::spectral::Spectrum;
 
 /// Carrier orders beyond N about each mesh harmonic that belong to the healthy planet-pass
@@ -80,19 +80,13 @@ pub(crate) struct RingComb {
     pub rank_log10_p: f64,
 }
 
-/// The comb tests of a fixed planetary ring `m` on the record's order `spectrum` (input
-/// orders), between `lo` and `hi`; `others` are the healthy rates whose multiples are masked
+/// The comb tests of a fixed planetary ring `m` on the record's order spectrum (input
+/// orders) in `band`; `others` are the healthy rates whose multiples are masked
 /// (with their bearing side lines `side`). Nothing is tested (p = 1) for a member whose
 /// fault rate is not a whole multiple of its period (not a fixed ring of equally spaced
 /// planets).
-pub(crate) fn ring_comb(
-    spectrum: &Spectrum,
-    m: &GearMember,
-    others: &[f64],
-    side: &[f64],
-    lo: f64,
-    hi: f64,
-) -> RingComb {
+pub(crate) fn ring_comb(band: &Band, m: &GearMember, others: &[f64], side: &[f64]) -> RingComb {
+    let (spectrum, lo, hi) = (band.spectrum, band.lo, band.hi);
     let fc = m.period_order;
     let fm = m.mesh_order;
     let n = (m.fault_order / fc).round();
@@ -103,7 +97,7 @@ pub(crate) fn ring_comb(
         };
     }
     let reach = n as i64 + RING_WINDOW_REACH;
-    let mut lines = healthy_lines(spectrum, others, side, lo, hi);
+    let mut lines = healthy_lines(band, others, side);
     // Centres of the healthy sidebands: the mesh harmonics, and the multiples of fm/2 and
     // fm/3 the record has.
     let mut centres: Vec<f64> = (1..)
@@ -111,7 +105,7 @@ pub(crate) fn ring_comb(
         .take_while(|&c| c - reach as f64 * fc <= hi)
         .collect();
     centres.extend(
-        present_lines(spectrum, &[fm / 2.0, fm / 3.0], lo, hi)
+        present_lines(band, &[fm / 2.0, fm / 3.0])
             .iter()
             .map(|l| l.at),
     );
@@ -120,7 +114,7 @@ pub(crate) fn ring_comb(
         .flat_map(|&c| (-reach..=reach).map(move |b| c + b as f64 * fc))
         .filter(|&f| f > 0.0)
         .collect();
-    lines.extend(lines_at(spectrum, &near, lo, hi));
+    lines.extend(lines_at(band, &near));
     let mask = mask_of(spectrum, &lines);
     let lattice = Lattice {
         base: n * fc,
@@ -285,9 +279,11 @@ mod tests {
     fn the_comb_between_the_mesh_harmonics_is_found_and_the_healthy_sidebands_are_not() {
         let (lo, hi) = (2.0 * FC, 0.2);
         for seed in [1, 2, 3] {
-            let healthy = ring_comb(&record(false, seed), &ring(), &[], &[], lo, hi).lattice;
+            let healthy =
+                ring_comb(&Band::new(&record(false, seed), lo, hi), &ring(), &[], &[]).lattice;
             assert!(healthy.log10_p > -2.0, "healthy, seed {seed}: {healthy:?}");
-            let cracked = ring_comb(&record(true, seed), &ring(), &[], &[], lo, hi).lattice;
+            let cracked =
+                ring_comb(&Band::new(&record(true, seed), lo, hi), &ring(), &[], &[]).lattice;
             // ≈ 70 comb lines tested (95 multiples of N·fc below hi, less the masked bands):
             // most are strong and on their points (chance 0.1 each), p ≤ 2·0.1²⁰ at least.
             assert!(cracked.lines > 50, "{cracked:?}");
@@ -338,7 +334,7 @@ mod tests {
             let near: Vec<f64> = (1..10)
                 .flat_map(|a| (-6..=6).map(move |b| a as f64 * fm + b as f64 * FC))
                 .collect();
-            mask_of(s, &lines_at(s, &near, 0.0, 0.5))
+            mask_of(s, &lines_at(&Band::new(s, 0.0, 0.5), &near))
         };
         let (lo, hi) = (2.0 * FC, 0.45);
         // White noise only: 100 seeds, P(p < 0.05) ≤ 0.05 up to 3 sd of the binomial.
@@ -367,14 +363,14 @@ mod tests {
         };
         let r = fault_lattice(&s, &mask, &plain, lo, hi);
         assert!(r.log10_p > -2.0, "{r:?}");
-        assert!(ring_comb(&s, &ring, &[], &[], lo, hi).rank_log10_p < -5.0);
+        assert!(ring_comb(&Band::new(&s, lo, hi), &ring, &[], &[]).rank_log10_p < -5.0);
     }
 
     #[test]
     fn a_member_that_is_not_a_fixed_ring_is_not_tested() {
         let mut m = ring();
         m.fault_order = 2.5 * FC;
-        let r = ring_comb(&record(false, 1), &m, &[], &[], 2.0 * FC, 0.2);
+        let r = ring_comb(&Band::new(&record(false, 1), 2.0 * FC, 0.2), &m, &[], &[]);
         assert_eq!(
             (r.lattice.log10_p, r.lattice.lines, r.rank_log10_p),
             (0.0, 0, 0.0)

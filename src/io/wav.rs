@@ -303,10 +303,11 @@ pub(crate) fn parse_wav(path: &Path, bytes: &[u8]) -> Result<Recording> {
         .ok_or_else(|| Error::Internal("WAV scan of a whole file asked for more bytes".into()))?;
     let (rate, data) = if let Some(w) = direct_width(&layout) {
         let data = w.map(|w| {
-            let mut out = vec![
-                Vec::with_capacity(layout.data.len() / (w * layout.channels as usize));
-                layout.channels as usize
-            ];
+            let mut out =
+                vec![
+                    Vec::with_capacity(layout.data.len() / (w * layout.channels as usize));
+                    layout.channels as usize
+                ];
             decode_direct_into(&mut out, &bytes[layout.data.clone()], w);
             out
         });
@@ -575,7 +576,10 @@ mod tests {
                 for (d, h) in r.channels.iter().zip(&hound) {
                     assert_eq!(d.samples.len(), frames, "{name} {fmt:?}");
                     assert!(
-                        d.samples.iter().zip(h).all(|(a, b)| a.to_bits() == b.to_bits()),
+                        d.samples
+                            .iter()
+                            .zip(h)
+                            .all(|(a, b)| a.to_bits() == b.to_bits()),
                         "{name} {fmt:?}"
                     );
                 }
