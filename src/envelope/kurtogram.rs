@@ -149,11 +149,12 @@ impl ModFilter {
     {
         let period = self.rot.len();
         u.clear();
-        u.extend(
-            x.iter()
-                .zip(self.rot.iter().cycle())
-                .map(|(&v, r)| r.conj() * v),
-        );
+        u.reserve(x.len());
+        // One period of the rotation per chunk (a `cycle()` iterator branched per sample:
+        // 4.6 % of a 60 s diagnosis's instructions, callgrind); the same products.
+        for chunk in x.chunks(period) {
+            u.extend(chunk.iter().zip(&self.rot).map(|(&v, r)| r.conj() * v));
+        }
         filter_decimate::<f64, C, STEP>(&self.p, u, offset, out);
         let mut k = offset % period;
         for y in out.iter_mut() {
