@@ -261,6 +261,21 @@ fn decision_rule_flags_only_beyond_the_bonferroni_level() {
     let d = decide(&features(3.0, 1.0), &r);
     assert_eq!(d.label, "healthy");
     assert!((d.confidence - 1.0).abs() < 1e-12);
+    // The TSA features of both members unmeasured (fm4, na4, m6a, energy_ratio, fm0,
+    // sync_excess: 12 of the 20 tests): still healthy, but only 8/20 of the evidence was
+    // there to see.
+    let mut short = features(3.0, 1.0);
+    for m in &mut short.members {
+        (m.fm4, m.na4, m.m6a) = (f64::NAN, f64::NAN, f64::NAN);
+        (m.energy_ratio, m.fm0, m.sync_excess) = (f64::NAN, f64::NAN, f64::NAN);
+    }
+    let d = decide(&short, &r);
+    assert_eq!(d.label, "healthy");
+    assert!(
+        (d.confidence - 8.0 / 20.0).abs() < 1e-12,
+        "{}",
+        d.confidence
+    );
     // Planet FM4 at ln-distance 0.5 = 5 sd: P(Z > 5) = 2.87e-7 (normal tables; dof 9999);
     // Bonferroni over the local tests: 2.9e-6 < 0.01 → cracked, member planet.
     let d = decide(&features(3.0 * 0.5f64.exp(), 1.0), &r);

@@ -104,8 +104,10 @@ fn natural(feature: &str, transformed: f64) -> f64 {
 ///   member = the owner of the strongest wear evidence, or for a stage feature the stage's
 ///   member whose FM4 is lowest relative to its reference (wear smooths, it does not add
 ///   impulses) — reported, with low certainty; confidence 1 − wear_p;
-/// * else `healthy`, confidence = min(local_p, wear_p) clipped to [0, 1] (how unremarkable
-///   the strongest evidence is).
+/// * else `healthy`, confidence = min(local_p, wear_p) · coverage clipped to [0, 1]: how
+///   unremarkable the strongest evidence is, times the share of the tests counted above that
+///   were made (feature measured, reference present): 1 for a full record; 0.29 for a 0.1 s
+///   record, too short for any TSA; a third in blind mode without a baseline.
 pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
     let mut ev: Vec<Evidence> = Vec::new();
     let n_members = features.members.len();
@@ -201,9 +203,18 @@ pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
         };
         ("worn", 1.0 - wear_p, member)
     } else {
+        // How much could be looked at: the share of the tests counted above whose feature
+        // was measured (a record too short for a member's TSA, or for its floor bands, has
+        // those features NaN: p 1, nothing seen, nothing shown either way).
+        let measured = ev
+            .iter()
+            .filter(|e| e.points_to == "local fault" || e.points_to == "wear")
+            .filter(|e| e.value.is_finite())
+            .count() as f64;
+        let coverage = (measured / (n_local + n_wear)).min(1.0);
         (
             "healthy",
-            local_p.min(wear_p).clamp(0.0, 1.0),
+            (local_p.min(wear_p) * coverage).clamp(0.0, 1.0),
             String::new(),
         )
     };

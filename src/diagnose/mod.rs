@@ -85,7 +85,9 @@
 //!   precedence they were labelled cracked — while a severe local fault changes the meshing
 //!   pattern enough to raise FM0 and the energy ratio (Stewart 1977).
 //! * **`healthy`** otherwise; the confidence is then the adjusted p-value of the strongest
-//!   evidence (1 = nothing stands out).
+//!   evidence (1 = nothing stands out) times the share of the tests whose feature could be
+//!   measured (a record too short for the TSAs cannot show a crack's impulsiveness, and is
+//!   not called healthy with the confidence of one that could).
 //!
 //! ## What it does not know
 //! Thresholds from the calibration hold for machines like the simulated ones; real machines
