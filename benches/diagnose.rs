@@ -85,6 +85,33 @@
 //! 69 MB of FFT twiddles and 49 MB of window coefficients cached, ≈ 14 work buffers of
 //! 25 MB): earlier figures gave user time only, and the wall time of a single-file run is
 //! over the 0.5 s target.
+//!
+//! **Sixteenth session** (2026-12-14, old = 586df5e; all outputs byte-identical: the 60 s
+//! record's JSON, the fixtures, `validate --cases 300 --seed 1`'s matrix and AUCs):
+//! the recording's channels moved into their signals instead of copied
+//! (`Recording::into_signals`), windows of ≥ 2²⁰ samples computed while the record is copied
+//! instead of cached, WAV data read in 1 MiB blocks (no whole-file byte buffer), the speed
+//! check's ±1-bin maxima tabled, the record spectrum's lattice-band median taken once
+//! instead of eight times (`nonsync::Band`), the kurtogram's demodulation without a
+//! `cycle()` iterator. CLI on the 60 s record, `--jobs 1`, 10 runs each alternated:
+//!
+//! | sitting | old wall median (min) | new wall median (min) | page faults | peak RSS |
+//! |---|---|---|---|---|
+//! | 19:04 UTC, load 0.1 | 0.730 (0.690) s | 0.625 (0.610) s | 102 427 → 78 756 | 335 → 282 MB |
+//! | 18:54 UTC, disk busy | 0.895 (0.710) s | 0.760 (0.630) s | | |
+//!
+//! (user 0.52 → 0.455 s, sys 0.22 → 0.16 s in the first sitting.) Instructions (callgrind,
+//! deterministic): 4.92 G before the last two changes → 4.67 G. Criterion in one sitting,
+//! alternated: old 597, 539 ms; new 512, 563 ms — inside the VM's scatter (the bench does
+//! not read the WAV, and its windows were already cached across iterations). What is left
+//! (perf, callgrind): planning the two ≈ 3·10⁶-point real FFTs (the record's order spectrum
+//! and the carrier residual's, 40–50 ms each: one `sin_cos` per twiddle, 73 MB of twiddles)
+//! ≈ 15 %; page faults of the ≈ 280 MB the analysis touches ≈ 25 % (the two channels 49 MB,
+//! the angle-domain record and its spline coefficients 47 MB, FFT buffers 50 MB, two spectra
+//! with their frequency vectors 50 MB, the residual 25 MB); the TSAs' spline evaluation
+//! ≈ 15 %; the kurtogram ≈ 8 %. **A single-file run is still over the 0.5 s target** on this
+//! machine; a batch of four copies of the record (`--jobs 1`, plans shared), alternated:
+//! old 2.07, 2.07 s, new 1.84, 1.91 s — ≈ 0.47 s per file.
 
 use std::hint::black_box;
 
