@@ -89,7 +89,6 @@ pub(crate) fn amplitude_spectrum_offset_with(
 /// the data, correction by its Σw): bins `k · fs / nfft`, `nperseg = len(x)`, the amplitude
 /// form of `periodogram(x, nfft, Spectrum scaling)`. `nfft` below `len(x)` is raised to it.
 /// `offset` is subtracted from every sample before windowing (`(x − offset)·w`).
-#[allow(clippy::eq_op)] // `v − v`: 0 for finite v, NaN for NaN/Inf (the finite check)
 pub(crate) fn amplitude_spectrum_padded_with(
     planner: &mut Planner,
     x: &[f64],
@@ -296,6 +295,7 @@ const STREAMED_WINDOW_MIN: usize = 1 << 20;
 /// `d[i] = (x[i] − offset)·w[i]`; `false` when `x` holds a NaN or infinity. The finite check
 /// rides along (`v − v` is 0 for finite v, else NaN; 8 independent lanes so the loop
 /// vectorises).
+#[allow(clippy::eq_op)] // `v − v`: 0 for finite v, NaN for NaN/Inf (the finite check)
 fn windowed_copy(d: &mut [f64], x: &[f64], w: &[f64], offset: f64) -> bool {
     let mut acc = [0.0f64; 8];
     let mut tail = 0.0;
@@ -319,6 +319,7 @@ fn windowed_copy(d: &mut [f64], x: &[f64], w: &[f64], offset: f64) -> bool {
 /// [`windowed_copy`] with the window's coefficients `w` computed on the way (the values
 /// [`Planner::window`] would cache), returning also `(Σw, Σw²)` summed in index order as
 /// [`Planner::window_sums`] does: the same numbers, bit for bit.
+#[allow(clippy::eq_op)] // as in `windowed_copy`
 fn windowed_copy_streamed(
     d: &mut [f64],
     x: &[f64],
