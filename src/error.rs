@@ -137,3 +137,37 @@ impl Error {
         !matches!(self, Error::Internal(_))
     }
 }
+
+/// The most elements (2²⁸, 2 GiB of f64) an analysis allocates for one array sized by a
+/// count the caller gives (samples per revolution, points, samples per mesh): a mistyped
+/// count is refused naming it, instead of aborting on a failed allocation or being killed
+/// for memory (measured before this bound: `order --max-order 1e12` aborted on a
+/// 844 TB allocation, `tsa --samples-per-rev 1000000000` was killed).
+pub const MAX_ELEMENTS: usize = 1 << 28;
+
+/// `Ok` when `n` elements (of `what`, computed in f64 so that it cannot overflow) fit in
+/// [`MAX_ELEMENTS`].
+///
+/// # Errors
+/// [`Error::InvalidParameter`] naming `name`, saying how many elements it would make.
+///
+/// ```
+/// use gearscope::error::{check_elements, MAX_ELEMENTS};
+/// assert!(check_elements("points", 1e6, "the frequency grid").is_ok());
+/// let e = check_elements("points", 1e12, "the frequency grid").unwrap_err().to_string();
+/// assert!(e.contains("points") && e.contains("1e12"), "{e}");
+/// assert!(check_elements("points", f64::NAN, "the grid").is_err());
+/// # let _ = MAX_ELEMENTS;
+/// ```
+pub fn check_elements(name: &str, n: f64, what: &str) -> Result<()> {
+    if n.is_finite() && n >= 0.0 && n <= MAX_ELEMENTS as f64 {
+        return Ok(());
+    }
+    Err(Error::invalid(
+        name,
+        format!(
+            "would make {what} of {n:e} elements; at most 2^28 ({MAX_ELEMENTS}) are allocated \
+             for one array"
+        ),
+    ))
+}

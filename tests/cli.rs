@@ -362,3 +362,155 @@ fn sidebands_from_tach_channel_in_orders_and_from_rpm_in_hz() {
     assert!(expected);
     assert_bad_input(&["sidebands", wav, "-g", "xiao2020"], "--rpm");
 }
+
+/// A count that would size an array beyond 2²⁸ elements, or a loop beyond reason, is refused
+/// naming the flag (exit 2, one line). Each of these aborted on a failed allocation, was
+/// killed for memory, or ran without end before (`order --max-order 1e12` asked for 844 TB).
+#[test]
+fn absurd_counts_are_refused_naming_the_flag() {
+    let dir = std::env::temp_dir().join(format!("gearscope-cli-counts-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let wav = dir.join("s.wav");
+    let w = wav.to_str().unwrap();
+    let o = run(&[
+        "simulate",
+        "--gearbox",
+        "xiao2020",
+        "--rpm",
+        "1500",
+        "--duration",
+        "0.5",
+        "--seed",
+        "1",
+        "--out",
+        w,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let io = format!("{w}:1");
+    let oo = format!("{w}:0");
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &[
+                "order",
+                w,
+                "-c",
+                "0",
+                "--tach-channel",
+                "1",
+                "--max-order",
+                "1e12",
+            ],
+            "--max-order",
+        ),
+        (
+            &[
+                "order",
+                w,
+                "-c",
+                "0",
+                "--tach-channel",
+                "1",
+                "--samples-per-rev",
+                "1000000000",
+            ],
+            "--samples-per-rev",
+        ),
+        (
+            &[
+                "tsa",
+                w,
+                "-c",
+                "0",
+                "--tach-channel",
+                "1",
+                "--samples-per-rev",
+                "1000000000",
+            ],
+            "--samples-per-rev",
+        ),
+        (
+            &[
+                "tsa",
+                w,
+                "-c",
+                "0",
+                "--tach-channel",
+                "1",
+                "--resample-per-rev",
+                "1000000000",
+            ],
+            "--resample-per-rev",
+        ),
+        (
+            &[
+                "indicators",
+                w,
+                "-c",
+                "0",
+                "--tach-channel",
+                "1",
+                "--teeth",
+                "28",
+                "--records",
+                "1000000000",
+            ],
+            "--records",
+        ),
+        (
+            &[
+                "arx",
+                "--input",
+                &io,
+                "--output",
+                &oo,
+                "--orders",
+                "2,2,1",
+                "--points",
+                "1000000000000",
+            ],
+            "--points",
+        ),
+        (
+            &[
+                "arx",
+                "--input",
+                &io,
+                "--output",
+                &oo,
+                "--orders",
+                "2,2,1",
+                "--decimate",
+                "1000000000",
+            ],
+            "--decimate",
+        ),
+        (
+            &[
+                "stiffness",
+                "--gearbox",
+                "xiao2020",
+                "--samples-per-mesh",
+                "1000000000000",
+            ],
+            "samples per mesh",
+        ),
+        (
+            &[
+                "bearing-stiffness",
+                "--gearbox",
+                "6205",
+                "--load",
+                "100",
+                "--rpm",
+                "1500",
+                "--samples",
+                "1000000000000",
+            ],
+            "samples",
+        ),
+    ];
+    for (args, needle) in cases {
+        assert_bad_input(args, needle);
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -229,6 +229,7 @@ pub fn run(a: ArxArgs, format: Format, out: &mut dyn Write) -> anyhow::Result<()
     if a.points < 2 {
         return Err(bad("--points", format!("must be ≥ 2, got {}", a.points)));
     }
+    gearscope::error::check_elements("--points", a.points as f64, "the frequency grid")?;
     let orders = a
         .orders
         .as_deref()
@@ -293,7 +294,8 @@ pub fn run(a: ArxArgs, format: Format, out: &mut dyn Write) -> anyhow::Result<()
                 decimation: a.decimate,
                 ..SelectionGrid::ranges(gna, gnb, gnk)
             };
-            let table = select_order(&g, &ue, ye, Some((&uv, yv)))?;
+            let table = select_order(&g, &ue, ye, Some((&uv, yv)))
+                .map_err(|e| super::common::flag_named(e, "decimation", "--decimate"))?;
             let best = table
                 .best(criterion)
                 .ok_or_else(|| bad("--grid", "no model of the grid could be ranked".into()))?;
@@ -309,7 +311,8 @@ pub fn run(a: ArxArgs, format: Format, out: &mut dyn Write) -> anyhow::Result<()
         decimation: a.decimate,
         ..params
     };
-    let model = fit(&params, &ue, ye)?;
+    let model = fit(&params, &ue, ye)
+        .map_err(|e| super::common::flag_named(e, "decimation", "--decimate"))?;
     let val = validate(&model, &uv, yv, a.max_lag)?;
     let model_fs = model.model_fs(fs);
     let se = model.std_errors();

@@ -154,6 +154,18 @@ pub fn parse_range(name: &str, s: &str) -> anyhow::Result<(f64, f64)> {
 }
 
 /// Parses `--rpm` into the input-shaft frequency in Hz.
+/// `e` with an [`Error::InvalidParameter`] named `from` (a library parameter) renamed `to`
+/// (the command-line flag that set it), so the one-line cause names what the user typed.
+pub fn flag_named(e: Error, from: &str, to: &str) -> Error {
+    match e {
+        Error::InvalidParameter { name, reason } if name == from => Error::InvalidParameter {
+            name: to.into(),
+            reason,
+        },
+        other => other,
+    }
+}
+
 pub fn rpm_to_hz(rpm: f64) -> anyhow::Result<f64> {
     if rpm.is_finite() && rpm > 0.0 {
         Ok(rpm / 60.0)

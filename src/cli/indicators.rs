@@ -52,6 +52,21 @@ pub fn run(a: IndicatorsArgs, format: Format, out: &mut dyn Write) -> anyhow::Re
         },
         nb4_half_width: None,
     };
+    // Each record needs two whole revolutions of the shaft for its TSA (`--records 10⁹`
+    // reserved 88 GB before this check).
+    let most = (x.revolutions() * ratio / 2.0).floor().max(0.0) as usize;
+    if a.records > most {
+        return Err(Error::invalid(
+            "--records",
+            format!(
+                "{} records of {:.1} shaft revolutions leave fewer than the 2 each TSA needs: \
+                 at most {most}",
+                a.records,
+                x.revolutions() * ratio
+            ),
+        )
+        .into());
+    }
     let per = x.samples.len() / a.records;
     let mut run = RunEnsemble::new();
     let mut rows: Vec<Indicators> = Vec::with_capacity(a.records);
@@ -62,7 +77,8 @@ pub fn run(a: IndicatorsArgs, format: Format, out: &mut dyn Write) -> anyhow::Re
             start_rev: x.start_rev + (k * per) as f64 / x.samples_per_rev as f64,
             unit: x.unit,
         };
-        let t = time_synchronous_average(&part, ratio, a.samples_per_rev)?;
+        let t = time_synchronous_average(&part, ratio, a.samples_per_rev)
+            .map_err(|e| super::common::flag_named(e, "samples_per_rev", "--samples-per-rev"))?;
         rows.push(run.record(&t.average, &p)?);
     }
     match format {

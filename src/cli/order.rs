@@ -135,8 +135,12 @@ pub fn run(a: OrderArgs, format: Format, out: &mut dyn Write) -> anyhow::Result<
         }
     };
     let mut planner = Planner::new();
-    let asig =
-        resample_to_angle_with(&mut planner, &sig, &angle, spr, &ResampleOptions::default())?;
+    let flag = match a.max_order {
+        Some(_) => "--max-order",
+        None => "--samples-per-rev",
+    };
+    let asig = resample_to_angle_with(&mut planner, &sig, &angle, spr, &ResampleOptions::default())
+        .map_err(|e| super::common::flag_named(e, "samples_per_rev", flag))?;
     let (t0, t1) = angle.span();
     let mut centred = asig.clone();
     centred.samples = detrend(&asig.samples, Detrend::Constant);

@@ -104,7 +104,10 @@ pub fn run(args: SidebandsArgs, format: Format, out: &mut dyn Write) -> anyhow::
                 None => default_samples_per_rev(&k, &params)?,
             };
             let demeaned = Signal::new(x, sig.fs(), sig.unit())?;
-            let a = resample_to_angle(&demeaned, &angle, spr, &ResampleOptions::default())?;
+            let a = resample_to_angle(&demeaned, &angle, spr, &ResampleOptions::default())
+                .map_err(|e| {
+                    super::common::flag_named(e, "samples_per_rev", "--resample-per-rev")
+                })?;
             let s = order_spectrum(&a, Window::Hann, AmplitudeScaling::Peak)?;
             let (t0, t1) = angle.span();
             let rpm = 60.0 * (angle.revolutions_at(t1) - angle.revolutions_at(t0)) / (t1 - t0);

@@ -81,7 +81,8 @@ impl AngleArgs {
             &angle,
             self.resample_per_rev,
             &ResampleOptions::default(),
-        )?;
+        )
+        .map_err(|e| super::common::flag_named(e, "samples_per_rev", "--resample-per-rev"))?;
         Ok((x, ratio))
     }
 }
@@ -119,7 +120,8 @@ struct Report<'a> {
 /// Runs `gearscope tsa`.
 pub fn run(a: TsaArgs, format: Format, out: &mut dyn Write) -> anyhow::Result<()> {
     let (x, ratio) = a.angle.angle_signal(&a.input)?;
-    let t = time_synchronous_average(&x, ratio, a.samples_per_rev)?;
+    let t = time_synchronous_average(&x, ratio, a.samples_per_rev)
+        .map_err(|e| super::common::flag_named(e, "samples_per_rev", "--samples-per-rev"))?;
     let g = a
         .teeth
         .map(|z| {

@@ -431,6 +431,11 @@ pub fn resample_to_angle_with(
     if th_b - start_rev < 1.0 {
         return Err(no_overlap());
     }
+    crate::error::check_elements(
+        "samples_per_rev",
+        (th_b - start_rev) * spr + 1.0,
+        "the angle-domain signal",
+    )?;
     let n_out = ((th_b - start_rev) * spr + 1e-9).floor() as usize + 1;
 
     let (y, fs_y, t0) = if filter {

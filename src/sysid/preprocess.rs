@@ -45,7 +45,8 @@ fn antialias_fir(q: usize) -> Vec<f64> {
 /// fs/(2q), ≈ 53 dB attenuation). `q = 1` returns a copy.
 ///
 /// # Errors
-/// [`Error::InvalidParameter`] (`decimation`) if `q = 0`; [`Error::NonFinite`] for NaN/∞.
+/// [`Error::InvalidParameter`] (`decimation`) if `q = 0` or `q` leaves fewer than 2 samples
+/// (q > N/2); [`Error::NonFinite`] for NaN/∞.
 ///
 /// # Example
 /// ```
@@ -63,6 +64,16 @@ pub fn decimate(x: &[f64], q: usize) -> Result<Vec<f64>> {
     crate::signal::check_finite("x", x)?;
     if q == 1 || x.is_empty() {
         return Ok(x.to_vec());
+    }
+    if q > x.len() / 2 {
+        // (its anti-alias filter has 20q + 1 taps: q = 10⁹ asked for 160 GB)
+        return Err(Error::invalid(
+            "decimation",
+            format!(
+                "factor {q} leaves fewer than 2 of the record's {} samples",
+                x.len()
+            ),
+        ));
     }
     let h = antialias_fir(q);
     let half = 10 * q;

@@ -314,12 +314,25 @@ fn tsa_pass(
             format!("need at least 4 output samples per revolution, got {samples_per_rev_out}"),
         ));
     }
+    crate::error::check_elements(
+        "samples_per_rev",
+        samples_per_rev_out as f64,
+        "the averaged revolution",
+    )?;
     let (first, revs) = whole_revolutions(x, ratio)?;
     cache.check_finite()?;
     let spr_in = x.samples_per_rev as f64;
     let density = spr_in / ratio;
     let m = samples_per_rev_out;
     let factor = ((density / m as f64) - 1e-9).ceil().max(1.0) as usize;
+    if keep {
+        // The residual keeps every revolution's row.
+        crate::error::check_elements(
+            "samples_per_rev",
+            revs as f64 * (m * factor) as f64,
+            "the synchronous residual",
+        )?;
+    }
     let mi = m * factor;
     let step = spr_in / (ratio * mi as f64);
     // On-grid fast path: when the target grid falls on input samples (step 1, integer offset),

@@ -118,7 +118,8 @@ impl BearingStiffness {
 /// period (module docs).
 ///
 /// # Errors
-/// [`Error::InvalidParameter`] (`samples`) if `samples < 2`; otherwise as
+/// [`Error::InvalidParameter`] (`samples`) if `samples < 2` or above
+/// [`crate::error::MAX_ELEMENTS`]; otherwise as
 /// [`super::load_distribution`].
 ///
 /// ```
@@ -140,6 +141,7 @@ pub fn bearing_stiffness(
             format!("need at least 2 cage angles per ball-pass period, got {samples}"),
         ));
     }
+    crate::error::check_elements("samples", samples as f64, "each stiffness curve")?;
     let model = Model::new(bearing)?;
     let z = bearing.balls;
     let period = 2.0 * PI / z as f64;

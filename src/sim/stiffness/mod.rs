@@ -27,5 +27,5 @@ pub use crack::RootCrack;
 pub use fault_spec::ToothFault;
 pub use geometry::{Gear, GearKind, GearPair, Material, MeshKind, Side, DEFAULT_FACE_WIDTH_M};
 pub use series::{FourierStiffness, RectangularWave};
-pub use tvms::{mesh_stiffness, MeshStiffness, StiffnessReduction};
+pub use tvms::{mesh_stiffness, MeshStiffness, StiffnessReduction, MAX_SAMPLES_PER_MESH};
 pub use wear::WearProfile;

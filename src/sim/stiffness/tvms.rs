@@ -314,6 +314,12 @@ fn side_of(pair: &GearPair, member: &str) -> Result<Side> {
     }
 }
 
+/// Most samples per mesh cycle [`mesh_stiffness`] computes (2¹⁶): the stiffness changes on
+/// the scale of a tooth pair's entry and exit, which 2¹⁶ samples resolve to 1.5·10⁻⁵ of a
+/// cycle; each sample is a quadrature over the tooth, so a mistyped count would run without
+/// end.
+pub const MAX_SAMPLES_PER_MESH: usize = 1 << 16;
+
 /// Mesh stiffness of `pair` with `faults`, `samples_per_mesh` samples per mesh cycle.
 ///
 /// Cost: tooth compliances are tabulated once per contact position (healthy/worn teeth per
@@ -321,7 +327,8 @@ fn side_of(pair: &GearPair, member: &str) -> Result<Side> {
 /// O(εα · samples_per_mesh · quadrature) + O(span · samples_per_mesh).
 ///
 /// # Errors
-/// [`Error::InvalidParameter`] for `samples_per_mesh < 4`, an invalid pair, a crack tooth index
+/// [`Error::InvalidParameter`] for `samples_per_mesh` < 4 or > [`MAX_SAMPLES_PER_MESH`] (or a
+/// curve over its span longer than [`crate::error::MAX_ELEMENTS`]), an invalid pair, a crack tooth index
 /// ≥ z, two wear faults on one member, a crack out of model or wear removing a section;
 /// [`Error::Unknown`] for a member that is not in the pair.
 ///
@@ -347,6 +354,16 @@ pub fn mesh_stiffness(
         return Err(Error::invalid(
             "samples per mesh",
             format!("need at least 4, got {samples_per_mesh}"),
+        ));
+    }
+    if samples_per_mesh > MAX_SAMPLES_PER_MESH {
+        // (each sample is a quadrature over the contact: 10¹² samples ran without end)
+        return Err(Error::invalid(
+            "samples per mesh",
+            format!(
+                "at most {MAX_SAMPLES_PER_MESH} (2^16), which resolve the curve to 10⁻⁵ of a \
+                 mesh cycle, got {samples_per_mesh}"
+            ),
         ));
     }
     pair.validate()?;
@@ -392,6 +409,11 @@ pub fn mesh_stiffness(
         [false, true] => z[1],
         _ => z[0],
     };
+    crate::error::check_elements(
+        "samples per mesh",
+        span as f64 * samples_per_mesh as f64,
+        "the stiffness curve over its span",
+    )?;
     let loa = pair.line_of_action();
     let eps = pair.contact_ratio();
     let spm = samples_per_mesh;
