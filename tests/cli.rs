@@ -508,9 +508,83 @@ fn absurd_counts_are_refused_naming_the_flag() {
             ],
             "samples",
         ),
+        (
+            &[
+                "spectrum",
+                w,
+                "-c",
+                "0",
+                "--zoom",
+                "1:2",
+                "--points",
+                "1000000000000",
+            ],
+            "--points",
+        ),
+        (
+            &[
+                "spectrum",
+                w,
+                "-c",
+                "0",
+                "--scaling",
+                "psd",
+                "--nperseg",
+                "256",
+                "--nfft",
+                "1000000000000",
+            ],
+            "nfft",
+        ),
+        (
+            &[
+                "simulate",
+                "--gearbox",
+                "xiao2020",
+                "--rpm",
+                "1500",
+                "--duration",
+                "0.1",
+                "--max-omega-h",
+                "1e-12",
+                "--out",
+                w,
+            ],
+            "max_omega_h",
+        ),
     ];
     for (args, needle) in cases {
         assert_bad_input(args, needle);
+    }
+    // Counts that only bound a loop or a list are taken as "all there are": 10¹² peaks, or
+    // sidebands, mean every one (each of these aborted or looped without end before).
+    for args in [
+        &["spectrum", w, "-c", "0", "--peaks", "1000000000000"][..],
+        &[
+            "order",
+            w,
+            "-c",
+            "0",
+            "--tach-channel",
+            "1",
+            "--peaks",
+            "1000000000000",
+        ],
+        &[
+            "tsa",
+            w,
+            "-c",
+            "0",
+            "--tach-channel",
+            "1",
+            "--teeth",
+            "28",
+            "--sidebands",
+            "1000000000000",
+        ],
+    ] {
+        let o = run(args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
     }
     std::fs::remove_dir_all(&dir).ok();
 }

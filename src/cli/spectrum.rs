@@ -162,7 +162,9 @@ pub fn run(a: SpectrumArgs, format: Format, out: &mut dyn Write) -> anyhow::Resu
             )
             .into());
         }
-        zoom_spectrum_with(&mut planner, x, fs, lo, hi, a.points, window)?.to_spectrum()
+        zoom_spectrum_with(&mut planner, x, fs, lo, hi, a.points, window)
+            .map_err(|e| super::common::flag_named(e, "n_points", "--points"))?
+            .to_spectrum()
     } else {
         match (a.scaling, a.nperseg) {
             (ScalingArg::Peak | ScalingArg::Rms, None) => {

@@ -354,6 +354,24 @@ pub const SNR_LIMIT_DB: f64 = 300.0;
 /// aborted on a failed 2.9 GB allocation instead of an error.
 pub const MAX_INTERNAL_SAMPLES: usize = 1 << 26;
 
+/// Most RK4 sub-steps per recorded interval (2¹²): the default `max_omega_h` = 2 needs 1–2;
+/// a bound of 10⁻¹² asked for 10¹² per interval and ran without end.
+pub const MAX_SUBSTEPS: usize = 1 << 12;
+
+/// `Ok` when `sub` sub-steps per interval are within [`MAX_SUBSTEPS`].
+fn check_substeps(sub: usize, max_omega_h: f64) -> Result<()> {
+    if sub <= MAX_SUBSTEPS {
+        return Ok(());
+    }
+    Err(Error::invalid(
+        "max_omega_h",
+        format!(
+            "{max_omega_h} needs {sub} RK4 sub-steps per sample interval, more than \
+             {MAX_SUBSTEPS}: raise it (2 is stable and the default)"
+        ),
+    ))
+}
+
 /// Runs a simulation. `progress` is called with the completed fraction (0…1).
 ///
 /// The model is recorded at 2·fs, then every channel but the tach is low-pass filtered and
@@ -727,6 +745,7 @@ fn simulate_sampled(
     // decimated output can show (the dense output is O(h⁴), as RK4 itself).
     let dt_out = 1.0 / cfg.fs;
     let (h, sub) = model.stable_step(2.0 * dt_out, cfg.max_omega_h);
+    check_substeps(sub, cfg.max_omega_h)?;
     let dof = model.dof();
     let mut y = model.static_equilibrium()?;
     let mut rk = Rk4::new(2 * dof);
@@ -960,6 +979,7 @@ fn simulate_pair(
     let dt_out = 1.0 / cfg.fs;
     let big_h = 2.0 * dt_out;
     let sub = ((big_h * model.omega_max() / cfg.max_omega_h).ceil() as usize).max(1);
+    check_substeps(sub, cfg.max_omega_h)?;
     let h = big_h / sub as f64;
     let mut y = model.static_equilibrium();
     let mut rk = Rk4::new(8);

@@ -93,7 +93,7 @@ pub fn find_peaks(spectrum: &Spectrum, n: usize, band: Option<(f64, f64)>) -> Ve
 
     let scale = bins_per_window_bin(spectrum);
     let exclusion = spectrum.window.main_lobe_half_width() as f64 * scale;
-    let mut accepted: Vec<usize> = Vec::with_capacity(n);
+    let mut accepted: Vec<usize> = Vec::with_capacity(n.min(maxima.len()));
     for k in maxima {
         if accepted.len() == n {
             break;

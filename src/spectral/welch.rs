@@ -111,6 +111,7 @@ impl WelchParams {
                 format!("must be ≥ nperseg = {}, got {nfft}", self.nperseg),
             ));
         }
+        crate::error::check_elements("nfft", nfft as f64, "each segment's spectrum")?;
         Ok(SegmentLayout::new(len, self.nperseg, noverlap, nfft))
     }
 }

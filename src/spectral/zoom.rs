@@ -157,6 +157,11 @@ pub fn zoom_spectrum_with(
     };
     let r = df / fs;
     let r0 = lo / fs;
+    crate::error::check_elements(
+        "n_points",
+        2.0 * (n as f64 + m as f64),
+        "the chirp-z transform",
+    )?;
     let l = (n + m - 1).next_power_of_two();
     let w = planner.window(window, n);
 

@@ -127,7 +127,8 @@ fn classify(m: usize, p: &GearSignalParams) -> Vec<OrderClass> {
     let mut class = vec![OrderClass::Other; half + 1];
     class[0] = OrderClass::Mean;
     for l in 1..=half / z {
-        for s in 1..=p.sidebands {
+        // (orders beyond `half` are off the spectrum: `--sidebands 10¹²` looped without end)
+        for s in 1..=p.sidebands.min(half) {
             for k in [z * l + s, (z * l).wrapping_sub(s)] {
                 if (1..=half).contains(&k) {
                     class[k] = OrderClass::Sideband;

@@ -141,7 +141,7 @@ pub fn bearing_stiffness(
             format!("need at least 2 cage angles per ball-pass period, got {samples}"),
         ));
     }
-    crate::error::check_elements("samples", samples as f64, "each stiffness curve")?;
+    crate::error::check_elements("samples", 6.0 * samples as f64, "the six curves")?;
     let model = Model::new(bearing)?;
     let z = bearing.balls;
     let period = 2.0 * PI / z as f64;
