@@ -386,205 +386,76 @@ fn absurd_counts_are_refused_naming_the_flag() {
         w,
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let io = format!("{w}:1");
-    let oo = format!("{w}:0");
-    let cases: &[(&[&str], &str)] = &[
+    // (the temporary path has no spaces: each case is split at whitespace)
+    let cases = [
         (
-            &[
-                "order",
-                w,
-                "-c",
-                "0",
-                "--tach-channel",
-                "1",
-                "--max-order",
-                "1e12",
-            ],
+            "order {w} -c 0 --tach-channel 1 --max-order 1e12",
             "--max-order",
         ),
         (
-            &[
-                "order",
-                w,
-                "-c",
-                "0",
-                "--tach-channel",
-                "1",
-                "--samples-per-rev",
-                "1000000000",
-            ],
+            "order {w} -c 0 --tach-channel 1 --samples-per-rev 1000000000",
             "--samples-per-rev",
         ),
         (
-            &[
-                "tsa",
-                w,
-                "-c",
-                "0",
-                "--tach-channel",
-                "1",
-                "--samples-per-rev",
-                "1000000000",
-            ],
+            "tsa {w} -c 0 --tach-channel 1 --samples-per-rev 1000000000",
             "--samples-per-rev",
         ),
         (
-            &[
-                "tsa",
-                w,
-                "-c",
-                "0",
-                "--tach-channel",
-                "1",
-                "--resample-per-rev",
-                "1000000000",
-            ],
+            "tsa {w} -c 0 --tach-channel 1 --resample-per-rev 1000000000",
             "--resample-per-rev",
         ),
         (
-            &[
-                "indicators",
-                w,
-                "-c",
-                "0",
-                "--tach-channel",
-                "1",
-                "--teeth",
-                "28",
-                "--records",
-                "1000000000",
-            ],
+            "indicators {w} -c 0 --tach-channel 1 --teeth 28 --records 1000000000",
             "--records",
         ),
         (
-            &[
-                "arx",
-                "--input",
-                &io,
-                "--output",
-                &oo,
-                "--orders",
-                "2,2,1",
-                "--points",
-                "1000000000000",
-            ],
+            "arx --input {w}:1 --output {w}:0 --orders 2,2,1 --points 1000000000000",
             "--points",
         ),
         (
-            &[
-                "arx",
-                "--input",
-                &io,
-                "--output",
-                &oo,
-                "--orders",
-                "2,2,1",
-                "--decimate",
-                "1000000000",
-            ],
+            "arx --input {w}:1 --output {w}:0 --orders 2,2,1 --decimate 1000000000",
             "--decimate",
         ),
         (
-            &[
-                "stiffness",
-                "--gearbox",
-                "xiao2020",
-                "--samples-per-mesh",
-                "1000000000000",
-            ],
+            "stiffness --gearbox xiao2020 --samples-per-mesh 1000000000000",
             "samples per mesh",
         ),
         (
-            &[
-                "bearing-stiffness",
-                "--gearbox",
-                "6205",
-                "--load",
-                "100",
-                "--rpm",
-                "1500",
-                "--samples",
-                "1000000000000",
-            ],
+            "bearing-stiffness --gearbox 6205 --load 100 --rpm 1500 --samples 1000000000000",
             "samples",
         ),
         (
-            &[
-                "spectrum",
-                w,
-                "-c",
-                "0",
-                "--zoom",
-                "1:2",
-                "--points",
-                "1000000000000",
-            ],
+            "spectrum {w} -c 0 --zoom 1:2 --points 1000000000000",
             "--points",
         ),
         (
-            &[
-                "spectrum",
-                w,
-                "-c",
-                "0",
-                "--scaling",
-                "psd",
-                "--nperseg",
-                "256",
-                "--nfft",
-                "1000000000000",
-            ],
+            "spectrum {w} -c 0 --scaling psd --nperseg 256 --nfft 1000000000000",
             "nfft",
         ),
         (
-            &[
-                "simulate",
-                "--gearbox",
-                "xiao2020",
-                "--rpm",
-                "1500",
-                "--duration",
-                "0.1",
-                "--max-omega-h",
-                "1e-12",
-                "--out",
-                w,
-            ],
+            "simulate -g xiao2020 --rpm 1500 --duration 0.1 --max-omega-h 1e-12 --out {w}",
             "max_omega_h",
         ),
     ];
-    for (args, needle) in cases {
-        assert_bad_input(args, needle);
+    let args = |c: &str| -> Vec<String> {
+        c.replace("{w}", w)
+            .split_whitespace()
+            .map(String::from)
+            .collect()
+    };
+    for (c, needle) in cases {
+        let a = args(c);
+        assert_bad_input(&a.iter().map(String::as_str).collect::<Vec<_>>(), needle);
     }
     // Counts that only bound a loop or a list are taken as "all there are": 10¹² peaks, or
     // sidebands, mean every one (each of these aborted or looped without end before).
-    for args in [
-        &["spectrum", w, "-c", "0", "--peaks", "1000000000000"][..],
-        &[
-            "order",
-            w,
-            "-c",
-            "0",
-            "--tach-channel",
-            "1",
-            "--peaks",
-            "1000000000000",
-        ],
-        &[
-            "tsa",
-            w,
-            "-c",
-            "0",
-            "--tach-channel",
-            "1",
-            "--teeth",
-            "28",
-            "--sidebands",
-            "1000000000000",
-        ],
+    for c in [
+        "spectrum {w} -c 0 --peaks 1000000000000",
+        "order {w} -c 0 --tach-channel 1 --peaks 1000000000000",
+        "tsa {w} -c 0 --tach-channel 1 --teeth 28 --sidebands 1000000000000",
     ] {
-        let o = run(args);
-        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        let o = bin().args(args(c)).output().expect("binary runs");
+        assert!(o.status.success(), "{c}: {}", stderr(&o));
     }
     std::fs::remove_dir_all(&dir).ok();
 }
