@@ -80,13 +80,10 @@ fn le32(b: &[u8], at: usize) -> u32 {
 /// A reason string for a missing RIFF/WAVE tag, a short or missing fmt chunk, a missing data
 /// chunk, or a data chunk longer than the rest of the file (truncation).
 fn scan_chunks(b: &[u8], file_len: usize) -> std::result::Result<Option<Layout>, String> {
-    if file_len < 12 || b.len() < 12 {
-        return match file_len < 12 {
-            true => Err("not a WAV file (no RIFF/WAVE header)".into()),
-            false => Ok(None),
-        };
+    if b.len() < 12 && file_len >= 12 {
+        return Ok(None);
     }
-    if &b[0..4] != b"RIFF" || &b[8..12] != b"WAVE" {
+    if b.len() < 12 || &b[0..4] != b"RIFF" || &b[8..12] != b"WAVE" {
         return Err("not a WAV file (no RIFF/WAVE header)".into());
     }
     let mut fmt: Option<(u16, u16, u16, u32, u16, u16)> = None;
@@ -211,6 +208,12 @@ fn decode_direct_into(out: &mut [Vec<f64>], data: &[u8], bytes: usize) {
     }
 }
 
+/// One empty vector per channel of `layout`, each with room for its samples of `width` bytes.
+fn empty_channels(layout: &Layout, width: usize) -> Vec<Vec<f64>> {
+    let n = layout.channels as usize;
+    vec![Vec::with_capacity(layout.data.len() / (width * n)); n]
+}
+
 /// Splits interleaved frames of `out.len()` samples of `bytes` bytes each onto one vector per
 /// channel, each sample converted by `value` (one loop per layout, no per-sample dispatch).
 fn demux(out: &mut [Vec<f64>], data: &[u8], bytes: usize, value: impl Fn(&[u8]) -> f64) {
@@ -279,9 +282,8 @@ pub(crate) fn read_wav(path: &Path) -> Result<Recording> {
     if layout.sample_rate == 0 {
         return Err(Error::format(path, "sample rate is 0 in the WAV header"));
     }
-    let n = layout.channels as usize;
-    let frame = width * n;
-    let mut out = vec![Vec::with_capacity(layout.data.len() / frame); n];
+    let frame = width * layout.channels as usize;
+    let mut out = empty_channels(&layout, width);
     // Whole frames block by block (the data length is a whole number of frames).
     file.seek(SeekFrom::Start(layout.data.start as u64))
         .map_err(io)?;
@@ -303,11 +305,7 @@ pub(crate) fn parse_wav(path: &Path, bytes: &[u8]) -> Result<Recording> {
         .ok_or_else(|| Error::Internal("WAV scan of a whole file asked for more bytes".into()))?;
     let (rate, data) = if let Some(w) = direct_width(&layout) {
         let data = w.map(|w| {
-            let mut out =
-                vec![
-                    Vec::with_capacity(layout.data.len() / (w * layout.channels as usize));
-                    layout.channels as usize
-                ];
+            let mut out = empty_channels(&layout, w);
             decode_direct_into(&mut out, &bytes[layout.data.clone()], w);
             out
         });
