@@ -153,7 +153,6 @@ pub fn parse_range(name: &str, s: &str) -> anyhow::Result<(f64, f64)> {
     parse_pair(name, s, "LO:HI with LO <= HI", |lo, hi| lo <= hi)
 }
 
-/// Parses `--rpm` into the input-shaft frequency in Hz.
 /// `e` with an [`Error::InvalidParameter`] named `from` (a library parameter) renamed `to`
 /// (the command-line flag that set it), so the one-line cause names what the user typed.
 pub fn flag_named(e: Error, from: &str, to: &str) -> Error {
@@ -166,6 +165,7 @@ pub fn flag_named(e: Error, from: &str, to: &str) -> Error {
     }
 }
 
+/// Parses `--rpm` into the input-shaft frequency in Hz.
 pub fn rpm_to_hz(rpm: f64) -> anyhow::Result<f64> {
     if rpm.is_finite() && rpm > 0.0 {
         Ok(rpm / 60.0)
