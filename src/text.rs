@@ -10,8 +10,13 @@
 /// assert_eq!(decimal(1.8000000000000003), "1.8");
 /// assert_eq!(decimal(-31.500579833984375), "-31.50058");
 /// assert_eq!(decimal(8.0 / 32768.0), "0.000244");
+/// // Beyond 10¹⁵ the digits say nothing: exponent form (a mistyped `--rpm 1e300`).
+/// assert_eq!(decimal(6e301), "6e301");
 /// ```
 pub fn decimal(x: f64) -> String {
+    if x.abs() >= 1e15 {
+        return format!("{x:e}");
+    }
     let s = format!("{x:.6}");
     s.trim_end_matches('0').trim_end_matches('.').to_string()
 }

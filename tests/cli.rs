@@ -436,6 +436,10 @@ fn absurd_counts_are_refused_naming_the_flag() {
             "simulate -g xiao2020 --rpm 1500 --duration 0.1 --max-omega-h 1e-12 --out {w}",
             "max_omega_h",
         ),
+        // A speed that puts the mesh at DC (or beyond the spectrum): every family of the
+        // 0 Hz "mesh" was significant at p 0 before.
+        ("sidebands {w} -c 0 -g xiao2020 --rpm 1e-300", "--rpm"),
+        ("sidebands {w} -c 0 -g xiao2020 --rpm 1e300", "--rpm"),
     ];
     let args = |c: &str| -> Vec<String> {
         c.replace("{w}", w)

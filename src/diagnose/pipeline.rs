@@ -529,12 +529,13 @@ fn require_a_mesh_in_band(members: &[GearMember], mean_hz: f64, fs: f64) -> Resu
     Err(Error::invalid(
         "speed",
         format!(
-            "at the mean input speed {:.1} r/min every stage's mesh is above fs/2 = {} Hz \
-             (the lowest at {lowest:.0} Hz): the record holds no mesh of this gearbox; the \
+            "at the mean input speed {} r/min every stage's mesh is above fs/2 = {} Hz \
+             (the lowest at {} Hz): the record holds no mesh of this gearbox; the \
              speed (or the tach channel, or the sample rate) is wrong, or the record is \
              sampled too slowly for it",
-            60.0 * mean_hz,
-            crate::text::decimal(fs / 2.0)
+            crate::text::decimal((600.0 * mean_hz).round() / 10.0),
+            crate::text::decimal(fs / 2.0),
+            crate::text::decimal(lowest.round()),
         ),
     ))
 }

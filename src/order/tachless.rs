@@ -184,8 +184,9 @@ pub fn estimate_speed(signal: &Signal, params: &TachlessParams) -> Result<Tachle
         return Err(Error::invalid(
             "order",
             format!(
-                "order {order} at the lowest searched speed {s_lo:.3} Hz is above fs/2 = {} Hz",
-                0.5 * fs
+                "order {order} at the lowest searched speed {} Hz is above fs/2 = {} Hz",
+                crate::text::decimal(s_lo),
+                crate::text::decimal(0.5 * fs)
             ),
         ));
     }
