@@ -440,6 +440,12 @@ fn absurd_counts_are_refused_naming_the_flag() {
         // 0 Hz "mesh" was significant at p 0 before.
         ("sidebands {w} -c 0 -g xiao2020 --rpm 1e-300", "--rpm"),
         ("sidebands {w} -c 0 -g xiao2020 --rpm 1e300", "--rpm"),
+        // Outside 10⁻³…10⁶ r/min (`envelope --rpm 1e-300` ran without end).
+        (
+            "envelope {w} -c 0 --kurtogram -g 6205 --rpm 1e-300",
+            "--rpm",
+        ),
+        ("kinematics -g xiao2020 --rpm 1e308", "--rpm"),
     ];
     let args = |c: &str| -> Vec<String> {
         c.replace("{w}", w)

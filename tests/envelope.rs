@@ -486,3 +486,36 @@ fn the_flank_of_a_line_outside_the_window_is_not_evidence() {
     assert!((e.found_hz - 98.8).abs() < 0.1, "{e:?}");
     assert!(e.ln_p < (1e-6f64).ln(), "{e:?}");
 }
+
+/// `line_mask` of a line closer than 4 bins masks what the union of its harmonics' windows
+/// masks (a brute-force loop over every harmonic, each ±max(2 bins, rel·h·f)), and a line of
+/// 10⁻³⁰² Hz (a mistyped speed) masks every bin at once instead of looping over 10³⁰⁵
+/// harmonics.
+#[test]
+fn line_mask_of_a_line_under_four_bins_is_its_harmonics_union() {
+    let s = amplitude_spectrum(
+        &vec![0.0; 2000],
+        1000.0,
+        Window::Hann,
+        AmplitudeScaling::Peak,
+    )
+    .unwrap();
+    let (res, fmax) = (s.resolution, *s.frequencies.last().unwrap());
+    for (f, rel) in [(1.3, 0.0), (0.7, 0.01), (1.9, 0.002)] {
+        assert!(f < 4.0 * res);
+        let mut want = vec![false; s.len()];
+        let mut h = 1.0;
+        while h * f <= fmax + 2.0 * res {
+            let w = (2.0 * res).max(rel * h * f);
+            for (k, m) in want.iter_mut().enumerate() {
+                let fk = s.frequencies[k];
+                if fk >= h * f - w && fk <= h * f + w {
+                    *m = true;
+                }
+            }
+            h += 1.0;
+        }
+        assert_eq!(line_mask(&s, &[f], rel), want, "f {f} rel {rel}");
+    }
+    assert!(line_mask(&s, &[1e-302], 0.0).iter().all(|&m| m));
+}

@@ -165,12 +165,26 @@ pub fn flag_named(e: Error, from: &str, to: &str) -> Error {
     }
 }
 
+/// Slowest and fastest input speeds `--rpm` accepts, r/min: one revolution in 17 hours, and
+/// 10⁶ r/min, beyond any gearbox shaft (turbochargers reach 3·10⁵). Outside, a speed is a
+/// typing error, and the analyses derived from it either loop over ~10³⁰⁰ harmonics or find
+/// every line at DC (measured: `envelope --rpm 1e-300` ran without end).
+pub const RPM_RANGE: (f64, f64) = (1e-3, 1e6);
+
 /// Parses `--rpm` into the input-shaft frequency in Hz.
 pub fn rpm_to_hz(rpm: f64) -> anyhow::Result<f64> {
-    if rpm.is_finite() && rpm > 0.0 {
+    let (lo, hi) = RPM_RANGE;
+    if rpm.is_finite() && (lo..=hi).contains(&rpm) {
         Ok(rpm / 60.0)
     } else {
-        Err(Error::invalid("--rpm", format!("must be finite and > 0, got {rpm}")).into())
+        Err(Error::invalid(
+            "--rpm",
+            format!(
+                "must be between {lo} and {hi} r/min, got {}",
+                gearscope::text::decimal(rpm)
+            ),
+        )
+        .into())
     }
 }
 

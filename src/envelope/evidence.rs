@@ -359,6 +359,14 @@ pub fn line_mask(spectrum: &Spectrum, lines_hz: &[f64], rel: f64) -> Vec<bool> {
         if !(f.is_finite() && f > 0.0) {
             continue;
         }
+        if f < 4.0 * spectrum.resolution {
+            // Consecutive harmonics' windows (each ≥ ±2 bins) overlap: their union is every
+            // bin from the first window on (a 10⁻³⁰² Hz line looped 10³⁰⁵ times before).
+            let w = (2.0 * spectrum.resolution).max(rel * f);
+            let (a, _) = spectrum.band_indices(f - w, f + w);
+            mask[a..].iter_mut().for_each(|m| *m = true);
+            continue;
+        }
         let mut h = 1.0;
         while h * f <= fmax + 2.0 * spectrum.resolution {
             let c = h * f;
