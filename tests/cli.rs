@@ -446,6 +446,13 @@ fn absurd_counts_are_refused_naming_the_flag() {
             "--rpm",
         ),
         ("kinematics -g xiao2020 --rpm 1e308", "--rpm"),
+        // A sample rate outside 10⁻⁶…10⁹ Hz (`order --fs 1e300` overflowed its angle span,
+        // `arx --fs 1e300` its Tustin polynomial, named `p`).
+        ("order {w} -c 0 --tach-channel 1 --fs 1e300", "--fs"),
+        (
+            "arx --input {w}:1 --output {w}:0 --orders 2,2,1 --fs 1e-300",
+            "--fs",
+        ),
     ];
     let args = |c: &str| -> Vec<String> {
         c.replace("{w}", w)

@@ -17,6 +17,13 @@ pub enum Format {
     Json,
 }
 
+/// The sample rates `--fs` accepts, Hz: from one sample in 11.6 days to 1 GHz, beyond any
+/// vibration or acoustic-emission acquisition (`--fs 1` is the cycles-per-sample convention).
+/// Outside, a rate is a typing error whose derived times and speeds overflow (measured:
+/// `order --fs 1e300` made an angle span of `inf` samples, `arx --fs 1e300` a non-finite
+/// Tustin polynomial).
+pub const FS_RANGE: (f64, f64) = (1e-6, 1e9);
+
 /// How to read a recording (shared by `info`, `spectrum`, …).
 #[derive(Debug, Args)]
 pub struct ReadArgs {
@@ -57,9 +64,17 @@ impl ReadArgs {
             }
         };
         if let Some(fs) = self.fs {
-            gearscope::signal::check_fs(fs).map_err(|_| {
-                Error::invalid("--fs", format!("must be finite and > 0 Hz, got {fs}"))
-            })?;
+            let (lo, hi) = FS_RANGE;
+            if !(fs.is_finite() && (lo..=hi).contains(&fs)) {
+                return Err(Error::invalid(
+                    "--fs",
+                    format!(
+                        "must be between {lo} and {hi} Hz, got {}",
+                        gearscope::text::decimal(fs)
+                    ),
+                )
+                .into());
+            }
         }
         Ok(ReadOptions {
             delimiter,

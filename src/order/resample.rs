@@ -414,11 +414,18 @@ pub fn resample_to_angle_with(
     let ta = s0.max(0.0) + guard;
     let tb = s1.min((signal.len() - 1) as f64 / fs) - guard;
     let no_overlap = || {
+        // (6 decimals, or exponent form for the overflowed spans of an absurd rate)
+        let t = |x: f64| match x.abs() < 1e15 {
+            true => format!("{x:.6}"),
+            false => format!("{x:e}"),
+        };
         Error::invalid(
             "angle",
             format!(
-                "the angle span {s0:.6}–{s1:.6} s and the signal 0–{:.6} s share less than one revolution",
-                (signal.len() - 1) as f64 / fs
+                "the angle span {}–{} s and the signal 0–{} s share less than one revolution",
+                t(s0),
+                t(s1),
+                t((signal.len() - 1) as f64 / fs)
             ),
         )
     };
