@@ -305,3 +305,35 @@ fn ser_without_a_mesh_line_uses_the_strongest_sideband() {
         "{e:?}"
     );
 }
+
+/// A mesh within 4 bins of DC cannot carry a family told apart from it (the Hann main lobe is
+/// ±2 bins): nothing is reported, where before every family of a 0 Hz "mesh" was significant
+/// at p 0. At 4 bins and above the harmonic is measured.
+#[test]
+fn a_mesh_within_four_bins_of_dc_reports_no_harmonic() {
+    use gearscope::sideband::{sideband_families, Family, SidebandParams};
+    use gearscope::spectral::{amplitude_spectrum, AmplitudeScaling, Window};
+    let fs = 1000.0;
+    let x: Vec<f64> = (0..1000)
+        .map(|i| (0.3 * i as f64).sin() + (2.0 * std::f64::consts::PI * 0.004 * i as f64).cos())
+        .collect();
+    let s = amplitude_spectrum(&x, fs, Window::Hann, AmplitudeScaling::Peak).unwrap();
+    let fam = [Family {
+        name: "carrier".into(),
+        spacing_hz: 0.5,
+    }];
+    let p = SidebandParams {
+        harmonics: 3,
+        ..Default::default()
+    };
+    for mesh in [1e-300, 0.5, 3.9] {
+        let r = sideband_families(&s, mesh, &fam, None, &p).unwrap();
+        assert!(
+            r.harmonics.is_empty(),
+            "mesh {mesh} Hz: {:?}",
+            r.harmonics.len()
+        );
+    }
+    let r = sideband_families(&s, 4.0, &fam, None, &p).unwrap();
+    assert_eq!(r.harmonics.len(), 3);
+}

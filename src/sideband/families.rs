@@ -223,7 +223,8 @@ the median of the floor bins; p = 1 − (1 − 2^{−(A/m)²})^{#bins searched}"
 /// With `model`, each line is classified by its nominal frequency: k = round((f − l·fm)/|fc|),
 /// expected iff f lies within half a bin of l·fm + k·|fc| and N | (l·Zr + k)
 /// ([`PlanetaryLineModel`]). Works on any amplitude spectrum, time (Hz) or order axis (pass
-/// `mesh_hz` and spacings in orders). Noise model and floor:
+/// `mesh_hz` and spacings in orders). Harmonics above the spectrum are left out, and all of
+/// them for a mesh within 4 bins of DC (unresolvable from it). Noise model and floor:
 /// [`line_evidence`](crate::envelope::line_evidence).
 ///
 /// # Errors
@@ -297,7 +298,11 @@ pub fn sideband_families_refined_on(
     let min_tol = params.tolerance_bins * res;
     let fmax = spectrum.frequencies.last().copied().unwrap_or(0.0);
     let mut harmonics = Vec::new();
-    for l in 1..=params.harmonics {
+    // A mesh within 4 bins of DC (the Hann main lobe is ±2 bins) carries no family that
+    // could be told apart: no harmonic is reported, as for one above the spectrum (measured
+    // before: every family of a 0 Hz "mesh" was significant at p 0).
+    let resolvable = mesh_hz >= 4.0 * res;
+    for l in (1..=params.harmonics).filter(|_| resolvable) {
         let nominal = l as f64 * mesh_hz;
         if nominal > fmax {
             break;
