@@ -55,7 +55,8 @@ pub fn run(a: IndicatorsArgs, format: Format, out: &mut dyn Write) -> anyhow::Re
     // Each record needs two whole revolutions of the shaft for its TSA (`--records 10⁹`
     // reserved 88 GB before this check).
     let most = (x.revolutions() * ratio / 2.0).floor().max(0.0) as usize;
-    if a.records > most {
+    // (one record too short for a TSA is the TSA's error, naming the record)
+    if a.records > most.max(1) {
         return Err(Error::invalid(
             "--records",
             format!(
