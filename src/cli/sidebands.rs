@@ -117,35 +117,6 @@ pub fn run(args: SidebandsArgs, format: Format, out: &mut dyn Write) -> anyhow::
             return Err(Error::invalid("--rpm", "give --rpm or --tach-channel").into());
         }
     };
-    // A mesh within 4 bins of DC (Hann main lobe ±2 bins, and room for its first sidebands)
-    // or above the spectrum's top cannot carry a sideband family: measured on a 1 s record
-    // given `--rpm 1e-300`, every family of the 0 Hz "mesh" was "significant" at p 0.
-    let (res, top) = (s.resolution, s.frequencies.last().copied().unwrap_or(0.0));
-    let meshes: Vec<f64> = (0..k.stages.len())
-        .map(|i| families_for_stage(&k, i).map(|(fm, _, _)| fm))
-        .collect::<gearscope::Result<_>>()?;
-    if meshes.iter().all(|&fm| !(fm >= 4.0 * res && fm <= top)) {
-        let flag = if args.tach_channel.is_some() {
-            "--tach-channel"
-        } else {
-            "--rpm"
-        };
-        return Err(Error::invalid(
-            flag,
-            format!(
-                "no stage's mesh ({} {axis}) lies between 4 bins ({} {axis}) and the \
-                 spectrum's top ({} {axis}): the speed is wrong for this gearbox or record",
-                meshes
-                    .iter()
-                    .map(|&f| gearscope::text::decimal(f))
-                    .collect::<Vec<_>>()
-                    .join(", "),
-                gearscope::text::decimal(4.0 * res),
-                gearscope::text::decimal(top)
-            ),
-        )
-        .into());
-    }
     let mut stages = Vec::new();
     for i in 0..k.stages.len() {
         let (fm, fams, model) = families_for_stage(&k, i)?;
@@ -162,6 +133,32 @@ pub fn run(args: SidebandsArgs, format: Format, out: &mut dyn Write) -> anyhow::
             ser_carrier,
             report,
         });
+    }
+    // No stage with a mesh harmonic in the spectrum (`sideband_families` leaves out a mesh
+    // within 4 bins of DC and harmonics above the top): the speed cannot be this record's
+    // (measured before: `--rpm 1e-300` reported every family of a 0 Hz "mesh" significant).
+    if stages.iter().all(|st| st.report.harmonics.is_empty()) {
+        let flag = if args.tach_channel.is_some() {
+            "--tach-channel"
+        } else {
+            "--rpm"
+        };
+        let list = |v: &mut dyn Iterator<Item = f64>| {
+            v.map(gearscope::text::decimal)
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        return Err(Error::invalid(
+            flag,
+            format!(
+                "no stage's mesh ({} {axis}) lies between 4 bins ({} {axis}) and the \
+                 spectrum's top ({} {axis}): the speed is wrong for this gearbox or record",
+                list(&mut stages.iter().map(|st| st.mesh_hz)),
+                gearscope::text::decimal(4.0 * s.resolution),
+                gearscope::text::decimal(s.frequencies.last().copied().unwrap_or(0.0))
+            ),
+        )
+        .into());
     }
     let unit = axis;
     match format {
