@@ -118,8 +118,8 @@ impl BearingStiffness {
 /// period (module docs).
 ///
 /// # Errors
-/// [`Error::InvalidParameter`] (`samples`) if `samples < 2` or above
-/// [`crate::error::MAX_ELEMENTS`]; otherwise as
+/// [`Error::InvalidParameter`] (`samples`) if `samples < 2` or the six curves together would
+/// hold more than [`crate::error::MAX_ELEMENTS`] values; otherwise as
 /// [`super::load_distribution`].
 ///
 /// ```
