@@ -180,11 +180,11 @@ pub fn flag_named(e: Error, from: &str, to: &str) -> Error {
     }
 }
 
-/// Slowest and fastest input speeds `--rpm` accepts, r/min: one revolution in 17 hours, and
-/// 10⁶ r/min, beyond any gearbox shaft (turbochargers reach 3·10⁵). Outside, a speed is a
-/// typing error, and the analyses derived from it either loop over ~10³⁰⁰ harmonics or find
-/// every line at DC (measured: `envelope --rpm 1e-300` ran without end).
-pub const RPM_RANGE: (f64, f64) = (1e-3, 1e6);
+/// Slowest and fastest input speeds `--rpm` accepts, r/min: the library's
+/// [`gearscope::order::SHAFT_RPM_RANGE`], which a tach's speed must also lie in. Outside, a
+/// speed is a typing error, and the analyses derived from it either loop over ~10³⁰⁰
+/// harmonics or find every line at DC (measured: `envelope --rpm 1e-300` ran without end).
+pub const RPM_RANGE: (f64, f64) = gearscope::order::SHAFT_RPM_RANGE;
 
 /// Parses `--rpm` into the input-shaft frequency in Hz.
 pub fn rpm_to_hz(rpm: f64) -> anyhow::Result<f64> {

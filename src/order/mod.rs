@@ -62,3 +62,11 @@ pub use tach::{
     SpeedProfile, StateLevels, TachParams, MAX_INSERTED_FRACTION,
 };
 pub use tachless::{estimate_speed, TachlessEstimate, TachlessParams};
+
+/// Slowest and fastest shaft speeds a tach may give, r/min: one revolution in 17 hours, and
+/// 10⁶ r/min, beyond any gearbox shaft (turbochargers reach 3·10⁵). Outside, the tach's
+/// pulses were read at a wrong sample rate or pulses-per-revolution, or the channel is not a
+/// tach (measured before this bound: the xiao2020 fixture, 51.2 kHz, read with `fs` = 10⁻³,
+/// gave a "mean 0.0 r/min" tach and was labelled healthy). The CLI's `--rpm` has the same
+/// range.
+pub const SHAFT_RPM_RANGE: (f64, f64) = (1e-3, 1e6);

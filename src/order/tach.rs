@@ -699,7 +699,9 @@ fn det3(m: &[[f64; 3]; 3]) -> f64 {
 /// the first sample.
 ///
 /// # Errors
-/// As [`state_levels`] and [`repair_pulses`]; [`Error::TooShort`] for fewer than 5 pulses.
+/// As [`state_levels`] and [`repair_pulses`]; [`Error::TooShort`] for fewer than 5 pulses;
+/// [`Error::InvalidParameter`] naming `tach` when the mean speed lies outside
+/// [`super::SHAFT_RPM_RANGE`] (a wrong `fs` or pulses per revolution, or not a tach).
 ///
 /// # Example
 /// ```
@@ -734,14 +736,46 @@ pub fn process_tach(tach: &Signal, params: &TachParams) -> Result<PulseTrain> {
         falling
     };
     let mut train = repair_pulses(&edges, params)?;
+    require_shaft_speed(&train.times_s, params.pulses_per_rev, tach.fs())?;
     train.levels = Some(levels);
     train.polarity = polarity;
     Ok(train)
 }
 
+/// Refuses repaired pulse times `t` (s) whose mean speed, at `ppr` pulses per revolution,
+/// lies outside [`super::SHAFT_RPM_RANGE`]; `fs` (Hz) is only quoted in the message.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] naming `tach`.
+fn require_shaft_speed(t: &[f64], ppr: usize, fs: f64) -> Result<()> {
+    let (Some(&first), Some(&last)) = (t.first(), t.last()) else {
+        return Ok(());
+    };
+    let revs = (t.len() - 1) as f64 / ppr as f64;
+    let rpm = 60.0 * revs / (last - first);
+    let (lo, hi) = super::SHAFT_RPM_RANGE;
+    if rpm.is_finite() && (lo..=hi).contains(&rpm) {
+        return Ok(());
+    }
+    let d = crate::text::decimal;
+    Err(Error::invalid(
+        "tach",
+        format!(
+            "its {} pulses ({ppr} per revolution) over {} s at fs = {} Hz give a mean speed \
+             of {} r/min, outside {lo}…{hi} r/min: the sample rate, the pulses per \
+             revolution or the channel is wrong",
+            t.len(),
+            d(last - first),
+            d(fs),
+            d(rpm),
+        ),
+    ))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Unit;
 
     #[test]
     fn edge_time_is_the_interpolated_mid_crossing() {
@@ -762,6 +796,34 @@ mod tests {
         // falling: 1.0 (33) → 0.6 (34) → 0.2 (35): crossing at 34 + 0.1/0.4 = 34.25
         assert_eq!(f.len(), 1);
         assert!((f[0] - 34.25).abs() < 1e-12, "{f:?}");
+    }
+
+    /// A 1200 r/min tach (20 Hz pulses at 10 kHz) read at a sample rate 10⁷ times too low
+    /// is 1.2·10⁻⁴ r/min, 10⁴ times too high 1.2·10⁷ r/min: both outside 10⁻³…10⁶ r/min and
+    /// refused naming the tach; read right it is accepted.
+    #[test]
+    fn a_tach_read_at_an_absurd_sample_rate_is_refused() {
+        let fs = 10_000.0;
+        let x: Vec<f64> = (0..20_000)
+            .map(|i| {
+                if (i as f64 / fs * 20.0).fract() < 0.02 {
+                    0.0
+                } else {
+                    5.0
+                }
+            })
+            .collect();
+        let read = |fs: f64| {
+            process_tach(
+                &Signal::new(x.clone(), fs, Unit::Volt).unwrap(),
+                &TachParams::default(),
+            )
+        };
+        assert!(read(fs).is_ok());
+        for (wrong, rpm) in [(1e-3, "0.00012"), (1e8, "12000000")] {
+            let e = read(wrong).unwrap_err().to_string();
+            assert!(e.starts_with("invalid tach:") && e.contains(rpm), "{e}");
+        }
     }
 
     #[test]
