@@ -1008,6 +1008,98 @@ fn a_misaligned_sun_is_a_finding_not_a_crack() {
     assert!(t["findings"].as_array().unwrap().is_empty(), "{t}");
 }
 
+/// A parallel 25/67 pair (pinion at 30 Hz, fs 25.6 kHz, 20 s, 20 dB): mesh harmonics
+/// 1, 0.45, 0.2, 0.1, 0.05 amplitude-modulated by ordinary run-out — 5 %, 1 % and 0.5 % at
+/// 1×, 2× and 3× the pinion's rate, 4 % at the gear's. That is a narrow sideband family, the
+/// signature of an eccentric or misaligned shaft (Randall 1982), and no tooth fault: the
+/// record must be healthy with a misalignment finding on the pinion, its 3rd-order
+/// sidebands shown but not judged. Before the narrow-family rule it was labelled cracked at
+/// confidence 1.000 (sideband p 2e-15, fault lines p 5e-4) against the simulator's
+/// calibration, whose gears have no run-out. The same record with one pinion tooth's mesh
+/// dipping by 25 % for about a tooth's passage (a local fault: a wide, flat family) must
+/// still be cracked on the pinion.
+#[test]
+fn run_out_is_a_finding_and_a_local_fault_beside_it_is_still_a_crack() {
+    use gearscope::io::{write_wav, WavSampleFormat};
+    let dir = std::env::temp_dir().join(format!("gearscope-runout-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let toml = dir.join("pair.toml");
+    std::fs::write(
+        &toml,
+        "name = \"pair25x67\"\nsource = \"test\"\n[[stage]]\nkind = \"parallel\"\n\
+         driver = 25\ndriven = 67\nmodule_mm = 2.0\nface_width_mm = 20.0\n",
+    )
+    .unwrap();
+    let (fs, f1, z1, z2) = (25_600.0, 30.0, 25.0, 67.0);
+    let record = |local: bool, seed: u64| -> Vec<f64> {
+        let mut rng = Rng::new(seed);
+        let x: Vec<f64> = (0..(20.0 * fs) as usize)
+            .map(|i| {
+                let t = i as f64 / fs;
+                let (p1, p2) = (2.0 * PI * f1 * t, 2.0 * PI * f1 * z1 / z2 * t);
+                let am = 1.0
+                    + 0.05 * (p1 + 0.3).cos()
+                    + 0.01 * (2.0 * p1).cos()
+                    + 0.005 * (3.0 * p1 + 1.0).cos()
+                    + 0.04 * (p2 + 1.1).cos();
+                let mesh: f64 = [1.0, 0.45, 0.2, 0.1, 0.05]
+                    .iter()
+                    .enumerate()
+                    .map(|(l, a)| {
+                        let k = (l + 1) as f64;
+                        a * (k * z1 * p1 + 0.4 * k).cos()
+                    })
+                    .sum();
+                let dip = if local {
+                    let ph = (f1 * t).fract();
+                    1.0 - 0.25 * (-0.5 * ((ph - 0.5) / (0.6 / z1)).powi(2)).exp()
+                } else {
+                    1.0
+                };
+                am * dip * mesh
+            })
+            .collect();
+        let power = x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64;
+        let sd = (power / 100.0).sqrt();
+        x.iter().map(|v| v + sd * rng.normal()).collect()
+    };
+    let (healthy, local) = (dir.join("runout.wav"), dir.join("runout_tooth.wav"));
+    for (path, is_local) in [(&healthy, false), (&local, true)] {
+        let x = record(is_local, 11);
+        write_wav(path, &[x.as_slice()], fs, WavSampleFormat::Float32).unwrap();
+    }
+    let o = diagnose_json(
+        &[&healthy, &local],
+        &["--gearbox", toml.to_str().unwrap(), "--rpm", "1800"],
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = json(&o);
+    let (h, c) = (&v[0], &v[1]);
+    assert_eq!(h["label"], "healthy", "{h}");
+    assert!(
+        h["findings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|f| f["kind"] == "misalignment" && f["member"] == "pinion"),
+        "{h}"
+    );
+    assert!(
+        h["evidence"].as_array().unwrap().iter().any(|e| e["owner"]
+            .as_str()
+            .is_some_and(|o| o.ends_with("pinion"))
+            && e["feature"] == "sideband"
+            && e["points_to"] == gearscope::diagnose::NARROW_FAMILY),
+        "{h}"
+    );
+    assert_eq!(
+        (c["label"].as_str(), c["member"].as_str()),
+        (Some("cracked"), Some("pinion")),
+        "{c}"
+    );
+}
+
 /// Noise-free simulations (`simulate` without `--snr`, as a CI pipeline may run it) are
 /// cleaner than every calibration record: the healthy ones must be healthy, the cracked one
 /// cracked. Before the dither rule (`diagnose::dither_to`) the healthy xiao2020 and dds

@@ -91,7 +91,8 @@ fn natural(feature: &str, transformed: f64) -> f64 {
 ///
 /// Every feature gets a one-sided p-value against its healthy reference
 /// ([`super::reference::Stat::p_upper`]). Local-fault features (`fm4`, `na4`, `m6a`,
-/// `sideband`, `fault_lines`) are Bonferroni-combined over members × features into `local_p`;
+/// `sideband` — except a member's with a misalignment finding, [`NARROW_FAMILY`] —,
+/// `fault_lines`) are Bonferroni-combined over members × features into `local_p`;
 /// wear features (per member `energy_ratio`, `fm0`, `sync_excess`; per stage
 /// `harmonic_ratio`, `floor_ratio`, `subharmonic`, `floor_colour`, and `nonsync` where a
 /// baseline judges it) over members × 3 + stages × features into `wear_p`. Then, at
@@ -164,6 +165,24 @@ pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
             }
         }
     }
+    let (owners, findings): (Vec<String>, Vec<Finding>) =
+        misalignment_findings(features, reference, &mut ev)
+            .into_iter()
+            .unzip();
+    // A member with a misalignment finding has a narrow sideband family: its orders 3–6
+    // carry a tenth or less of the power per line of orders 1–2. Those orders are the
+    // smooth once- or twice-per-turn modulation's own harmonics (and a misaligned shaft's
+    // contact-loss impacts), not the wide, flat family of a local fault (Randall 1982), so
+    // its `sideband` evidence is shown but not judged. Measured before this rule: a
+    // synthetic healthy 25/67 pair with 5 %, 1 % and 0.5 % amplitude modulation at 1×, 2×
+    // and 3× the pinion's rate (ordinary run-out), 20 dB, 20 s, was labelled cracked at
+    // confidence 1.000 from its 3rd-order sidebands (p 2e-15; dominance 169), judged against
+    // the simulator's calibration, whose gears have no run-out at all.
+    for e in &mut ev {
+        if e.feature == "sideband" && e.points_to == "local fault" && owners.contains(&e.owner) {
+            e.points_to = NARROW_FAMILY.to_string();
+        }
+    }
     ev.sort_by(|a, b| a.p_value.total_cmp(&b.p_value));
     let best = |to: &str, m: f64| {
         ev.iter()
@@ -225,7 +244,6 @@ pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
         _ => None,
     };
     notes.extend(group.and_then(|g| unresolved_member_note(&ev, g, &member)));
-    let findings = misalignment_findings(features, reference, &mut ev);
     Diagnosis {
         label: label.into(),
         confidence,
@@ -301,6 +319,11 @@ pub const DOMINANCE: f64 = 10.0;
 /// What a misalignment finding's evidence points to (not a label).
 pub const MISALIGNMENT: &str = "misalignment (finding)";
 
+/// `points_to` of a member's `sideband` evidence when the member has a misalignment finding:
+/// its family is narrow ([`DOMINANCE`]), so the orders beyond the regular ones are the
+/// misalignment's, not a local fault's, and are not judged.
+pub const NARROW_FAMILY: &str = "misalignment (narrow family; not judged)";
+
 /// Misalignment findings: a member whose regular sidebands (orders 1 and 2 of its fault
 /// rate about the mesh harmonics, [`super::MemberFeatures::regular_sideband_log10_p`]) stand
 /// above its healthy reference, Bonferroni over the members at [`ALPHA`], and dominate the
@@ -314,7 +337,7 @@ fn misalignment_findings(
     features: &Features,
     reference: &Reference,
     ev: &mut Vec<Evidence>,
-) -> Vec<Finding> {
+) -> Vec<(String, Finding)> {
     let name = MEMBER_FINDING_FEATURES[0];
     let m = features.members.len().max(1) as f64;
     let mut out = Vec::new();
@@ -333,20 +356,23 @@ fn misalignment_findings(
         };
         let p_adj = (e.p_value * m).min(1.0);
         if p_adj < ALPHA && f.regular_dominance >= DOMINANCE {
-            out.push(Finding {
-                kind: "misalignment".into(),
-                member: short_member(&f.member),
-                unit: "orders".into(),
-                what: format!(
-                    "{}: 1st- and 2nd-order sidebands of its rate about the mesh harmonics, \
+            out.push((
+                f.member.clone(),
+                Finding {
+                    kind: "misalignment".into(),
+                    member: short_member(&f.member),
+                    unit: "orders".into(),
+                    what: format!(
+                        "{}: 1st- and 2nd-order sidebands of its rate about the mesh harmonics, \
                      {:.0} × the power of orders 3–6 (an eccentric or misaligned shaft; \
                      −log₁₀ p {:.1} against the reference's {:.1})",
-                    f.member, f.regular_dominance, e.value, e.reference
-                ),
-                expected: f.fault_order,
-                found: None,
-                p_value: p_adj,
-            });
+                        f.member, f.regular_dominance, e.value, e.reference
+                    ),
+                    expected: f.fault_order,
+                    found: None,
+                    p_value: p_adj,
+                },
+            ));
         }
         ev.push(e);
     }

@@ -120,6 +120,11 @@ pub struct Lattice {
     /// and second-order sidebands, which eccentricity and misalignment raise (module docs),
     /// so they are not tested (nor counted in the floor); `None` tests every a.
     pub teeth: Option<u32>,
+    /// How many sideband orders about each mesh harmonic count as regular:
+    /// [`REGULAR_ORDER`], or [`NARROW_REGULAR_ORDER`] for a member whose sideband family is
+    /// narrow (a run-out or misalignment; see that constant). Used only with `teeth`; a
+    /// member with too few teeth for it (Z ≤ 2·order) falls back to [`REGULAR_ORDER`].
+    pub regular_order: u32,
 }
 
 /// Sideband orders about each mesh harmonic, in the member's rate, that belong to its
@@ -130,11 +135,25 @@ pub struct Lattice {
 /// every order.
 pub const REGULAR_ORDER: u32 = 2;
 
-/// Whether a·P is within [`REGULAR_ORDER`] of a multiple of `teeth`·P (a mesh harmonic).
-fn regular(a: u64, teeth: Option<u32>) -> bool {
-    teeth.filter(|&z| z > 2 * REGULAR_ORDER).is_some_and(|z| {
+/// Sideband orders about each mesh harmonic that count as regular for a member whose
+/// sideband family is narrow: orders 1–2 carry ≥ [`super::decide::DOMINANCE`] × the power
+/// per line of orders 3–6 and stand out of the noise (p < [`super::decide::ALPHA`] on the
+/// family's own noise null). Such a family is a smooth once- or twice-per-turn modulation
+/// (run-out, eccentricity, misalignment: a narrow group of low orders), whose own harmonics
+/// are its orders 3–6; a local fault's family is wide and flat over every order (Randall
+/// 1982), so it still shows beyond them. Measured before this reach: a synthetic healthy
+/// 25/67 pair with 5 %, 1 % and 0.5 % amplitude modulation at 1×, 2× and 3× the pinion's
+/// rate, 20 dB, 20 s, had its pinion's fault lines flagged (p 5e-4) from the 3rd-order
+/// sidebands.
+pub const NARROW_REGULAR_ORDER: u32 = 6;
+
+/// Whether a·P is within `order` (else, for too few teeth, [`REGULAR_ORDER`]) of a multiple
+/// of `teeth`·P (a mesh harmonic).
+fn regular(a: u64, teeth: Option<u32>, order: u32) -> bool {
+    teeth.is_some_and(|z| {
+        let order = if z > 2 * order { order } else { REGULAR_ORDER };
         let r = a % u64::from(z);
-        r.min(u64::from(z) - r) <= u64::from(REGULAR_ORDER)
+        z > 2 * order && r.min(u64::from(z) - r) <= u64::from(order)
     })
 }
 
@@ -145,7 +164,7 @@ fn regular(a: u64, teeth: Option<u32>) -> bool {
 /// or when no candidate line has a floor.
 ///
 /// ```
-/// use gearscope::diagnose::{fault_lattice, Lattice};
+/// use gearscope::diagnose::{fault_lattice, Lattice, REGULAR_ORDER};
 /// use gearscope::random::Rng;
 /// use gearscope::spectral::{amplitude_spectrum, AmplitudeScaling, Window};
 /// // White noise (σ = 1) and six lines a·P ± fc (a = 10, 11, 12) of amplitude 0.25: each
@@ -162,7 +181,13 @@ fn regular(a: u64, teeth: Option<u32>) -> bool {
 ///         .sum()
 /// };
 /// let x: Vec<f64> = noise.iter().enumerate().map(|(i, v)| v + lines(i)).collect();
-/// let lat = Lattice { base: p, modulation: Some(fc), notch: None, teeth: None };
+/// let lat = Lattice {
+///     base: p,
+///     modulation: Some(fc),
+///     notch: None,
+///     teeth: None,
+///     regular_order: REGULAR_ORDER,
+/// };
 /// for (sig, found) in [(&x, true), (&noise, false)] {
 ///     let s = amplitude_spectrum(sig, 1.0, Window::Hann, AmplitudeScaling::Peak).unwrap();
 ///     let r = fault_lattice(&s, &vec![false; s.len()], &lat, 0.01, 0.45);
@@ -201,7 +226,7 @@ pub fn fault_lattice(
     let mut centres: Vec<(usize, f64, bool)> = Vec::new();
     let mut a = 1u64;
     while a as f64 * base - MAX_B as f64 * fm <= hi {
-        let reg = regular(a, lattice.teeth);
+        let reg = regular(a, lattice.teeth, lattice.regular_order);
         for &b in &bs {
             let f = a as f64 * base + b as f64 * fm;
             if f < lo || f > hi {
@@ -367,6 +392,7 @@ mod tests {
         modulation: Some(FC),
         notch: None,
         teeth: None,
+        regular_order: REGULAR_ORDER,
     };
 
     #[test]
@@ -458,6 +484,7 @@ mod tests {
         let y: Vec<f64> = (0..n).map(|i| x[i] + tone(15.0, i)).collect();
         let ten = Lattice {
             teeth: Some(10),
+            regular_order: REGULAR_ORDER,
             ..LAT
         };
         let mask = vec![false; n / 2 + 1];

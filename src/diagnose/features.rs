@@ -10,7 +10,10 @@
 
 use serde::Serialize;
 
-use super::fault_lattice::{fault_lattice, FaultLattice, Lattice, REGULAR_ORDER};
+use super::decide::{ALPHA, DOMINANCE};
+use super::fault_lattice::{
+    fault_lattice, FaultLattice, Lattice, NARROW_REGULAR_ORDER, REGULAR_ORDER,
+};
 use super::members::GearMember;
 use super::nonsync::{
     healthy_lines, lines_at, mask_of, nonsync_of_mask, present_lines, Band, HealthyLine,
@@ -365,6 +368,7 @@ fn features_band(
                                 modulation: Some(fc),
                                 notch: Some(fc),
                                 teeth: mesh_multiple(m),
+                                regular_order: regular_order(&f),
                             };
                             // The sideband family is measured where the healthy
                             // planet-pass lattice is removed, about the centres the record
@@ -397,6 +401,7 @@ fn features_band(
                         modulation: None,
                         notch: None,
                         teeth: mesh_multiple(m),
+                        regular_order: regular_order(&f),
                     };
                     fault_lattice(&spectrum, &mask, &lattice, lo, hi)
                 }
@@ -693,6 +698,20 @@ fn member_family(
         ..SidebandParams::default()
     };
     family_evidence(spectrum, centres, m, &fam, &params, masked)
+}
+
+/// The regular sideband reach of `f`'s fault lattice, once its family is set: orders 1–2
+/// ([`REGULAR_ORDER`]), or 1–6 ([`NARROW_REGULAR_ORDER`]) when the family is narrow — its
+/// regular orders stand out of the noise (p < [`ALPHA`]) with ≥ [`DOMINANCE`] × the power
+/// per line of orders 3–6, the signature of run-out or misalignment, whose own harmonics
+/// orders 3–6 then are.
+fn regular_order(f: &MemberFeatures) -> u32 {
+    let narrow = f.regular_dominance >= DOMINANCE && f.regular_sideband_log10_p < ALPHA.log10();
+    if narrow {
+        NARROW_REGULAR_ORDER
+    } else {
+        REGULAR_ORDER
+    }
 }
 
 /// Sets the sideband fields of `f` from `ev`.

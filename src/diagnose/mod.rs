@@ -60,11 +60,19 @@
 //!   cracked (p 1.4e-13) from those sidebands; now it is healthy with a finding.
 //! * **Misalignment → a finding** (not a label): a member whose regular sidebands stand
 //!   above its healthy reference (Bonferroni over the members at [`ALPHA`]) and carry
-//!   ≥ [`DOMINANCE`] × the power per line of its orders 3–6. A shaft misaligned far beyond
-//!   the mesh deflection loses contact once per turn and impacts; those impacts put lines
-//!   on every order, so such a record can be labelled `cracked` as well as carry the
-//!   finding (measured: xiao2020 at 30 N·m with a 0.1 mm sun offset, and a 0.3° helicopter
-//!   sun tilt).
+//!   ≥ [`DOMINANCE`] × the power per line of its orders 3–6. Such a narrow family is a
+//!   smooth once- or twice-per-turn modulation (run-out, eccentricity, misalignment), whose
+//!   own harmonics are its orders 3–6: that member's `sideband` evidence is then shown but
+//!   not judged ([`NARROW_FAMILY`]), and its fault lattice leaves out the sidebands within
+//!   [`NARROW_REGULAR_ORDER`] orders of each mesh harmonic; a local fault's wide, flat
+//!   family still shows beyond them and in the TSA indicators (measured: a synthetic 25/67
+//!   pair with ordinary run-out, 5 %, 1 %, 0.5 % at 1×, 2×, 3× the pinion's rate, was
+//!   cracked at confidence 1.000 before, healthy with the finding now; with one pinion
+//!   tooth's mesh dipping by 25 % it stays cracked). A shaft misaligned far beyond the mesh
+//!   deflection loses contact once per turn and impacts; those impacts put lines on every
+//!   order, so such a record can be labelled `cracked` as well as carry the finding
+//!   (measured: xiao2020 at 30 N·m with a 0.1 mm sun offset, and a 0.3° helicopter sun
+//!   tilt: sun fault lines on the carrier residual, p 5e-23 and 4e-20).
 //! * **Distributed wear → `worn`.** Wear changes every tooth's profile alike: it adds no
 //!   once-per-turn impulse (low impulsiveness) but changes the mesh waveform — synchronous
 //!   content outside the regular meshing components grows (each member's energy ratio,
@@ -151,10 +159,12 @@ pub use calibration::{calibrate, calibration, simulate_features};
 pub use cases::{draw_case, CaseTruth, GeometryPool};
 pub use decide::{
     decide, Diagnosis, Evidence, Finding, ALPHA, DOMINANCE, MEMBER_RESOLUTION, MISALIGNMENT,
-    NOT_JUDGED,
+    NARROW_FAMILY, NOT_JUDGED,
 };
 pub use dither::{dither_to, estimate_snr, SnrEstimate, DITHER_SEED, SNR_MAX_SAMPLES};
-pub use fault_lattice::{fault_lattice, FaultLattice, Lattice, REGULAR_ORDER};
+pub use fault_lattice::{
+    fault_lattice, FaultLattice, Lattice, NARROW_REGULAR_ORDER, REGULAR_ORDER,
+};
 pub use features::{
     compute_features, compute_features_with, features_of_angle_signal,
     features_of_angle_signal_with, samples_per_rev, Features, MemberFeatures, StageFeatures,

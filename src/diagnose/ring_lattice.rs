@@ -61,7 +61,7 @@
 //! with unequal spacing the comb would hold every multiple of fc, and the test as written
 //! would see only its m ≡ 0 (mod N) part.
 
-use super::fault_lattice::{fault_lattice, FaultLattice, Lattice};
+use super::fault_lattice::{fault_lattice, FaultLattice, Lattice, REGULAR_ORDER};
 use super::members::GearMember;
 use super::nonsync::{healthy_lines, lines_at, mask_of, present_lines, Band};
 use crate::spectral::Spectrum;
@@ -121,6 +121,7 @@ pub(crate) fn ring_comb(band: &Band, m: &GearMember, others: &[f64], side: &[f64
         modulation: None,
         notch: None,
         teeth: None,
+        regular_order: REGULAR_ORDER,
     };
     RingComb {
         lattice: fault_lattice(spectrum, &mask, &lattice, lo, hi),
@@ -297,6 +298,7 @@ mod tests {
             modulation: None,
             notch: None,
             teeth: None,
+            regular_order: REGULAR_ORDER,
         };
         let unmasked = fault_lattice(&s, &vec![false; s.len()], &plain, 2.0 * FC, 0.2);
         assert!(unmasked.log10_p < -5.0, "{unmasked:?}");
@@ -360,6 +362,7 @@ mod tests {
             modulation: None,
             notch: None,
             teeth: None,
+            regular_order: REGULAR_ORDER,
         };
         let r = fault_lattice(&s, &mask, &plain, lo, hi);
         assert!(r.log10_p > -2.0, "{r:?}");
