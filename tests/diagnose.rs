@@ -391,6 +391,9 @@ fn a_worn_sun_is_flagged_against_its_own_machine_baseline() {
     let d = diagnose_against_baseline(&mut planner, &cfg).unwrap();
     assert_ne!(d.label, "healthy", "{:?}", &d.evidence[..4]);
     assert!(d.wear_p < ALPHA, "{:?}", &d.evidence[..4]);
+    // Judged against its own machine, the label needs no caution about the calibration.
+    let caution = gearscope::diagnose::CALIBRATION_CAUTION;
+    assert!(!d.notes.iter().any(|n| n == caution), "{:?}", d.notes);
     cfg.faults.clear();
     let h = diagnose_against_baseline(&mut planner, &cfg).unwrap();
     assert_eq!(h.label, "healthy", "{:?}", &h.evidence[..4]);
@@ -469,6 +472,12 @@ fn readme_fixtures_are_labelled_with_their_evidence() {
         (Some("cracked"), Some("sun"))
     );
     assert_eq!(by("xiao2020_healthy.wav")["label"], "healthy");
+    // A fault label judged against the simulator's calibration says to confirm it against
+    // a baseline; a healthy label does not.
+    let caution = serde_json::json!(gearscope::diagnose::CALIBRATION_CAUTION);
+    let has_caution = |r: &serde_json::Value| r["notes"].as_array().unwrap().contains(&caution);
+    assert!(has_caution(&c), "{c}");
+    assert!(!has_caution(&by("xiao2020_healthy.wav")));
     // CWRU IR007: inner race, BPFI = 5.4152 × 1797/60 = 162.19 Hz (data README).
     let b = by("cwru_ir007_excerpt.wav");
     let f = &b["findings"][0];

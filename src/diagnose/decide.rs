@@ -74,6 +74,20 @@ pub struct Diagnosis {
 /// `points_to` of evidence that is shown but does not enter the decision.
 pub const NOT_JUDGED: &str = "wear (noise model only; judged against a baseline)";
 
+/// The note a `cracked` or `worn` label judged against the simulator's calibration (not a
+/// machine baseline) carries. The calibration's gears are ideal; a measured gearbox's
+/// manufacturing errors put lines and levels on it that no calibration record has, and the
+/// line tests judge significance, not size. Measured: the five healthy SpectraQuest
+/// records (channel a1), given a 32/80 parallel pair at an assumed 20 kHz (`--fs 20000
+/// --rpm 2783.74`: the mesh line 0.074233 cycles/sample on the 32-tooth input), are all
+/// labelled cracked at confidence 1.000 from their strongest fault-line or sideband family
+/// (−log₁₀ p 115–300), as are the five broken-tooth ones. Simulated records (the
+/// calibration's own kind) carry the note too: the label cannot tell them apart.
+pub const CALIBRATION_CAUTION: &str = "caution: judged against the simulator's calibration, \
+    whose gears are ideal (no run-out, tooth-spacing or profile errors); a measured gearbox's \
+    own errors add lines and levels no calibration record has, so confirm this label against \
+    a baseline of the machine";
+
 /// Family-wise significance level of the decision.
 pub const ALPHA: f64 = 0.01;
 
@@ -244,6 +258,9 @@ pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
         _ => None,
     };
     notes.extend(group.and_then(|g| unresolved_member_note(&ev, g, &member)));
+    if group.is_some() && reference.sample_rate.is_none() {
+        notes.push(CALIBRATION_CAUTION.to_string());
+    }
     Diagnosis {
         label: label.into(),
         confidence,

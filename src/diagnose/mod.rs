@@ -158,8 +158,8 @@ pub use blind::{discover, mesh_line, BlindStructure, MIN_SHAFT_HARMONICS};
 pub use calibration::{calibrate, calibration, simulate_features};
 pub use cases::{draw_case, CaseTruth, GeometryPool};
 pub use decide::{
-    decide, Diagnosis, Evidence, Finding, ALPHA, DOMINANCE, MEMBER_RESOLUTION, MISALIGNMENT,
-    NARROW_FAMILY, NOT_JUDGED,
+    decide, Diagnosis, Evidence, Finding, ALPHA, CALIBRATION_CAUTION, DOMINANCE, MEMBER_RESOLUTION,
+    MISALIGNMENT, NARROW_FAMILY, NOT_JUDGED,
 };
 pub use dither::{dither_to, estimate_snr, SnrEstimate, DITHER_SEED, SNR_MAX_SAMPLES};
 pub use fault_lattice::{
