@@ -168,7 +168,7 @@ pub use fault_lattice::{
 pub use features::{
     compute_features, compute_features_with, features_of_angle_signal,
     features_of_angle_signal_with, samples_per_rev, Features, MemberFeatures, StageFeatures,
-    BAND_TOP,
+    BAND_TOP, SUB_FLOOR_BINS,
 };
 pub use gear_envelope::GearEnvelopeLattice;
 pub use members::{bearing_orders, gear_members, GearMember};
