@@ -112,6 +112,21 @@
 //! ≈ 15 %; the kurtogram ≈ 8 %. **A single-file run is still over the 0.5 s target** on this
 //! machine; a batch of four copies of the record (`--jobs 1`, plans shared), alternated:
 //! old 2.07, 2.07 s, new 1.84, 1.91 s — ≈ 0.47 s per file.
+//!
+//! **Tried and not kept (2026-12-14, 0e01de9):** on one core (`taskset -c 0`) the same run
+//! took 0.57–0.59 s wall, 78 760 page faults, 289 MB. Asking for transparent huge pages on
+//! blocks ≥ 4 MiB (a global allocator calling `madvise(MADV_HUGEPAGE)`; THP is `madvise` on
+//! this kernel) cut the faults to 33 000, and runs started right after another run took
+//! 0.49–0.51 s. But a run started after 3 s idle took 0.65–0.76 s (sys 0.24–0.33 s), against
+//! 0.57–0.63 s without the advice: the VM hands free 2 MiB blocks back to its host (free
+//! page reporting), so a huge page is faulted twice, once in the guest and once in the host.
+//! A one-off diagnosis, the usual case, got slower; the allocator was dropped. glibc's own
+//! `GLIBC_TUNABLES=glibc.malloc.hugetlb=1` behaves the same. Keeping freed memory in the
+//! heap (`mmap_threshold` and `trim_threshold` at their maximum) saved only 6 000 faults
+//! (0.58 → 0.55 s): almost every fault is a first touch of the 290 MB peak (massif: FFT work
+//! buffers 132 MB, two plans' twiddles 52 MB, the channel 25 MB, two spectra 50 MB, the
+//! angle-domain record 25 MB). Planning is 15 % of the run (`sin_cos` for 6·10⁶ twiddles,
+//! half of it glibc's rounding-mode save and restore), inside rustfft.
 
 use std::hint::black_box;
 
