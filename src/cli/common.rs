@@ -189,7 +189,7 @@ pub const RPM_RANGE: (f64, f64) = gearscope::order::SHAFT_RPM_RANGE;
 /// Parses `--rpm` into the input-shaft frequency in Hz.
 pub fn rpm_to_hz(rpm: f64) -> anyhow::Result<f64> {
     let (lo, hi) = RPM_RANGE;
-    if rpm.is_finite() && (lo..=hi).contains(&rpm) {
+    if gearscope::order::is_shaft_rpm(rpm) {
         Ok(rpm / 60.0)
     } else {
         Err(Error::invalid(

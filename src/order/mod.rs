@@ -70,3 +70,15 @@ pub use tachless::{estimate_speed, TachlessEstimate, TachlessParams};
 /// gave a "mean 0.0 r/min" tach and was labelled healthy). The CLI's `--rpm` has the same
 /// range.
 pub const SHAFT_RPM_RANGE: (f64, f64) = (1e-3, 1e6);
+
+/// Whether `rpm` (r/min) is a finite speed inside [`SHAFT_RPM_RANGE`].
+///
+/// ```
+/// use gearscope::order::is_shaft_rpm;
+/// assert!(is_shaft_rpm(1500.0) && is_shaft_rpm(1e-3) && is_shaft_rpm(1e6));
+/// assert!(!is_shaft_rpm(2.9e-5) && !is_shaft_rpm(f64::NAN) && !is_shaft_rpm(f64::INFINITY));
+/// ```
+pub fn is_shaft_rpm(rpm: f64) -> bool {
+    let (lo, hi) = SHAFT_RPM_RANGE;
+    rpm.is_finite() && (lo..=hi).contains(&rpm)
+}

@@ -753,10 +753,10 @@ fn require_shaft_speed(t: &[f64], ppr: usize, fs: f64) -> Result<()> {
     };
     let revs = (t.len() - 1) as f64 / ppr as f64;
     let rpm = 60.0 * revs / (last - first);
-    let (lo, hi) = super::SHAFT_RPM_RANGE;
-    if rpm.is_finite() && (lo..=hi).contains(&rpm) {
+    if super::is_shaft_rpm(rpm) {
         return Ok(());
     }
+    let (lo, hi) = super::SHAFT_RPM_RANGE;
     let d = crate::text::decimal;
     Err(Error::invalid(
         "tach",
