@@ -349,7 +349,8 @@ pub const NARROW_FAMILY: &str = "misalignment (narrow family; not judged)";
 /// turn, which puts its power in those orders (DIGEST §3: a shaft offset gives strong 1× and
 /// 2× components); the local-fault sideband and lattice features leave them out
 /// ([`super::REGULAR_ORDER`]), so a misalignment is not read as a crack. The evidence is
-/// added to `ev` (pointing to [`MISALIGNMENT`], outside the label's groups).
+/// added to `ev` (pointing to [`MISALIGNMENT`], outside the label's groups), unsorted:
+/// [`decide`] sorts all of it once.
 fn misalignment_findings(
     features: &Features,
     reference: &Reference,
@@ -393,7 +394,6 @@ fn misalignment_findings(
         }
         ev.push(e);
     }
-    ev.sort_by(|a, b| a.p_value.total_cmp(&b.p_value));
     out
 }
 
