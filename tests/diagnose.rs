@@ -597,6 +597,91 @@ fn a_tach_read_with_the_wrong_pulses_per_revolution_is_refused() {
     }
 }
 
+/// Once-per-turn tach pulses (5 % of a turn high) of a shaft at angle `theta(t)` revolutions.
+fn tach_of(theta: impl Fn(f64) -> f64, n: usize, fs: f64) -> Signal {
+    let x: Vec<f64> = (0..n)
+        .map(|i| f64::from(u8::from(theta(i as f64 / fs).fract() < 0.05)))
+        .collect();
+    Signal::new(x, fs, Unit::Volt).unwrap()
+}
+
+/// A record that does not show the gearbox — here 3 s of white noise, how a disconnected or
+/// misplaced accelerometer reads — holds none of the xiao2020 set's healthy lines, and so no
+/// fault's lines either: its healthy label gets confidence 0 and the note says why, with a
+/// nominal speed and with a right tach alike. Before, both were healthy at confidence 1.000
+/// (the tach case without any note). Theory: a comb line 20 dB over its median floor comes
+/// from noise with p = 2^−100 per bin, so no four of them do. The healthy fixture, its comb
+/// there, keeps its confidence.
+#[test]
+fn a_record_that_does_not_show_the_gearbox_is_not_called_healthy_with_confidence() {
+    use gearscope::diagnose::{calibration, diagnose_with, setup, Speed, UNSEEN_NOTE};
+    let g = gearscope::gearbox::preset("xiao2020").unwrap();
+    let fs = 25_600.0;
+    let n = 3 * 25_600;
+    let mut rng = Rng::new(3);
+    let noise: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
+    let noise = Signal::new(noise, fs, Unit::MetrePerSecondSquared).unwrap();
+    let cal = calibration().unwrap();
+    let mut p = Planner::new();
+    let tach = Speed::Tach {
+        signal: tach_of(|t| 25.0 * t, n, fs),
+        pulses_per_rev: 1,
+    };
+    for speed in [Speed::Rpm(1500.0), tach] {
+        let st = setup(&mut p, &noise, Some(&g), Some(&speed), None).unwrap();
+        assert!(st.lines_unconfirmed, "{:?}", st.notes);
+        let d = diagnose_with(&mut p, &noise, &st, &cal, None).unwrap();
+        assert_eq!(
+            (d.label.as_str(), d.confidence),
+            ("healthy", 0.0),
+            "{:?}",
+            d.notes
+        );
+        assert!(d.notes.iter().any(|n| n == UNSEEN_NOTE), "{:?}", d.notes);
+    }
+    let good = util::fixture("diagnose/xiao2020_healthy.wav");
+    let o = diagnose_json(&[&good], &["--tach-channel", "1"]);
+    let r = &json(&o)[0];
+    assert_eq!(r["label"], "healthy", "{r}");
+    assert!(r["confidence"].as_f64().unwrap() > 0.9, "{r}");
+    assert!(!r.to_string().contains("confidence 0:"), "{r}");
+}
+
+/// A run-up smears the healthy lines in a spectrum in Hz, not in orders: a tach record of a
+/// xiao2020 set running from 20 to 30 r/s over 4 s (its first four mesh harmonics, orders
+/// l·28·71/99, plus noise 20 dB under) is not confirmed in Hz at the tach's mean rate, and
+/// is in the order spectrum, so the record counts as showing its gearbox.
+#[test]
+fn a_run_up_with_a_tach_shows_its_gearbox_in_orders() {
+    use gearscope::diagnose::{check_speed, healthy_comb, setup, Speed};
+    let g = gearscope::gearbox::preset("xiao2020").unwrap();
+    let fs = 25_600.0;
+    let n = 4 * 25_600;
+    let theta = |t: f64| 20.0 * t + 1.25 * t * t; // 20 → 30 r/s
+    let mesh = 28.0 * 71.0 / 99.0;
+    let mut rng = Rng::new(5);
+    let x: Vec<f64> = (0..n)
+        .map(|i| {
+            let th = theta(i as f64 / fs);
+            (1..=4)
+                .map(|l| (2.0 * PI * mesh * l as f64 * th).cos())
+                .sum::<f64>()
+                + 0.2 * rng.normal()
+        })
+        .collect();
+    let x = Signal::new(x, fs, Unit::MetrePerSecondSquared).unwrap();
+    let mut p = Planner::new();
+    let fc = 28.0 / 99.0;
+    let in_hz = check_speed(&mut p, &x, 25.0, &healthy_comb(mesh, Some(fc))).unwrap();
+    assert!(in_hz.unconfirmed, "{in_hz:?}");
+    let speed = Speed::Tach {
+        signal: tach_of(theta, n, fs),
+        pulses_per_rev: 1,
+    };
+    let st = setup(&mut p, &x, Some(&g), Some(&speed), None).unwrap();
+    assert!(!st.lines_unconfirmed, "{:?}", st.notes);
+}
+
 /// A speed that puts every mesh above fs/2 is refused, not analysed: the healthy fixture
 /// (xiao2020, fs 20 480 Hz) given 100 000 r/min has its mesh at 100 000/60 · 28·71/99 =
 /// 33 468 Hz (fm = Zr·fc, fc = fs·Zs/(Zs + Zr); oracles.md F1), over fs/2 = 10 240 Hz. Before, it was labelled

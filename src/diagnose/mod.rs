@@ -176,7 +176,7 @@ pub use nonsync::{nonsync_excess, NonSync};
 pub use parallel::parallel_map;
 pub use pipeline::{
     baseline_matches, baseline_reference, diagnose_with, median_features, segment_features, setup,
-    Setup, Speed, BASELINE_SPEED_TOLERANCE,
+    Setup, Speed, BASELINE_SPEED_TOLERANCE, UNSEEN_NOTE,
 };
 pub use quality::{
     band_note, clipping, few_periods_note, mesh_harmonics, require_vibration, Clipping,
@@ -191,8 +191,8 @@ pub use ring_lattice::RING_WINDOW_REACH;
 pub use sidecar::{self_description, SelfDescription};
 pub use signature::{fault_signature, Signature, LOAD_STEP};
 pub use speed::{
-    check_speed, healthy_comb, SpeedCheck, ALIAS_RATIO, HARMONICS, MIN_LINES, PROMINENCE, SEARCH,
-    SEPARATION, SIDEBANDS, WIDE_MIN_LINES, WIDE_SEARCH,
+    check_speed, healthy_comb, order_comb_lines, SpeedCheck, ALIAS_RATIO, HARMONICS, MIN_LINES,
+    PROMINENCE, SEARCH, SEPARATION, SIDEBANDS, WIDE_MIN_LINES, WIDE_SEARCH,
 };
 pub use validate::{
     roc_auc, validate, CaseReference, CaseResult, SignatureSummary, SnrBand, ValidationReport,

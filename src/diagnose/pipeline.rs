@@ -16,7 +16,7 @@ use super::quality::{
     require_vibration, MESH_NORMALISED, MIN_MESH_HARMONICS, TSA_INDICATORS,
 };
 use super::reference::Reference;
-use super::speed::{check_speed, healthy_comb, WIDE_MIN_LINES};
+use super::speed::{check_speed, healthy_comb, order_comb_lines, MIN_LINES, WIDE_MIN_LINES};
 use crate::gearbox::{Gearbox, Kinematics};
 use crate::order::{process_tach, ShaftAngle, TachParams};
 use crate::spectral::Planner;
@@ -48,6 +48,12 @@ pub struct Setup {
     pub kinematics: Option<Kinematics>,
     /// Teeth of the blind-mode member (to match a baseline's structure).
     pub blind_teeth: Option<u32>,
+    /// Whether the record fails to show the gearbox's healthy lines at the speed used: a
+    /// nominal speed [`SpeedCheck::unconfirmed`](super::SpeedCheck::unconfirmed), or a tach
+    /// whose rate fewer than [`MIN_LINES`](super::MIN_LINES) comb lines confirm, in Hz or in
+    /// orders ([`super::order_comb_lines`]). A healthy label then rests on tests that could
+    /// not have seen a fault either, and [`diagnose_with`] gives it confidence 0.
+    pub lines_unconfirmed: bool,
     /// How the setup was obtained.
     pub notes: Vec<String>,
 }
@@ -76,7 +82,7 @@ pub fn setup(
     match gearbox {
         Some(g) => {
             let members = gear_members(g)?;
-            let (angle, note) =
+            let (angle, note, lines_unconfirmed) =
                 match speed {
                     Some(Speed::Rpm(rpm)) => {
                         if !(rpm.is_finite() && *rpm > 0.0) {
@@ -88,6 +94,7 @@ pub fn setup(
                         (
                             ShaftAngle::constant(c.hz, duration)?,
                             format!("speed: constant {rpm:.1} r/min given; {}", c.note),
+                            c.unconfirmed,
                         )
                     }
                     Some(Speed::Tach {
@@ -101,14 +108,22 @@ pub fn setup(
                         let a = process_tach(tach, &params)?.angle()?;
                         let (t0, t1) = a.span();
                         let mean = (a.revolutions_at(t1) - a.revolutions_at(t0)) / (t1 - t0);
-                        require_tach_not_a_multiple(
+                        let seen = check_tach_against_comb(
                             planner,
                             signal,
                             &a,
                             &stage_combs(&members),
                             *pulses_per_rev,
                         )?;
-                        (a, format!("speed: tach, mean {:.1} r/min", mean * 60.0))
+                        let mut note = format!("speed: tach, mean {:.1} r/min", mean * 60.0);
+                        if !seen {
+                            note.push_str(&format!(
+                                "; NOT CONFIRMED by the record: fewer than {MIN_LINES} of the \
+                                 gearbox's healthy lines stand 20 dB over their floor at the \
+                                 tach's rate, in its spectrum or its order spectrum"
+                            ));
+                        }
+                        (a, note, !seen)
                     }
                     None => return Err(Error::invalid(
                         "speed",
@@ -130,6 +145,7 @@ pub fn setup(
                 angle,
                 kinematics: Some(kin),
                 blind_teeth: None,
+                lines_unconfirmed,
                 notes: vec![format!("gearbox: {}", g.name), note],
             })
         }
@@ -165,6 +181,7 @@ pub fn setup(
                 angle: ShaftAngle::constant(shaft, duration)?,
                 kinematics: None,
                 blind_teeth: Some(teeth),
+                lines_unconfirmed: false,
                 notes,
             })
         }
@@ -403,6 +420,11 @@ pub fn diagnose_with(
         d.findings.extend(findings);
         d.notes.extend(notes);
     }
+    // Nothing of the gearbox seen, nothing of a fault either: healthy says no more than that.
+    if setup.lines_unconfirmed && d.label == "healthy" {
+        d.confidence = 0.0;
+        d.notes.push(UNSEEN_NOTE.to_string());
+    }
     // A healthy label names the member of the first finding beyond it, if any.
     if d.label == "healthy" {
         if let Some(f) = d.findings.first() {
@@ -411,6 +433,17 @@ pub fn diagnose_with(
     }
     Ok(d)
 }
+
+/// The note of a healthy label given confidence 0 because the record does not show the
+/// gearbox's healthy lines at the speed used ([`Setup::lines_unconfirmed`]). A local
+/// fault's lines and impulses are weaker than the healthy mesh lines they modulate, so a
+/// record in which no four of those stand 20 dB over their floor would not show a fault
+/// either. Measured before this rule: 3 s of white noise diagnosed as xiao2020 at 1500 r/min
+/// was healthy at confidence 1.000 with `--rpm` (beside a NOT CONFIRMED speed note) and with
+/// a right tach (with no note at all) — how a disconnected accelerometer reads.
+pub const UNSEEN_NOTE: &str = "healthy at confidence 0: the record does not show this \
+    gearbox's healthy lines at the speed used, so it could not show a fault either; check the \
+    sensor (connected, on this machine, over its noise), the channel and the speed";
 
 /// The envelope lattice of the member labelled `label` (as the diagnosis names it).
 fn faulty_member_lattice(
@@ -450,18 +483,24 @@ fn stage_combs(members: &[GearMember]) -> Vec<f64> {
 /// pulses per revolution given are too many (measured before this check: the healthy
 /// xiao2020 fixture, its once-per-turn tach read with `--ppr 2` or `3`, was labelled cracked
 /// at confidence 1).
-/// A tach the comb neither confirms nor contradicts (a run-up, a noisy record) is used as it
-/// is: only its integer ratios are tried, each only after the tach's own rate failed.
+/// A tach the comb neither confirms nor contradicts is used as it is: only its integer
+/// ratios are tried, each only after the tach's own rate failed. Then the comb is read in
+/// the order spectrum ([`order_comb_lines`]), where a run-up's lines stay lines.
+///
+/// Returns whether the record shows the gearbox at the tach's rate: `false` when fewer than
+/// [`MIN_LINES`] comb lines stand out both in Hz and in orders (white noise on the vibration
+/// channel, a sensor off the machine), `true` when they do or when the record is too short
+/// to tell.
 ///
 /// # Errors
-/// [`Error::InvalidParameter`] naming `ppr`; those of the spectrum.
-fn require_tach_not_a_multiple(
+/// [`Error::InvalidParameter`] naming `ppr`; those of the spectrum and the order tracking.
+fn check_tach_against_comb(
     planner: &mut Planner,
     signal: &Signal,
     angle: &ShaftAngle,
     comb: &[f64],
     ppr: usize,
-) -> Result<()> {
+) -> Result<bool> {
     let n = signal.len().min(1 << 18);
     let head = Signal::named(
         signal.name(),
@@ -472,12 +511,12 @@ fn require_tach_not_a_multiple(
     let (s0, s1) = angle.span();
     let (t0, t1) = (s0.max(0.0), s1.min(head.duration()));
     if t1 <= t0 {
-        return Ok(());
+        return Ok(true);
     }
     let hz = (angle.revolutions_at(t1) - angle.revolutions_at(t0)) / (t1 - t0);
     let own = check_speed(planner, &head, hz, comb)?;
     if !own.unconfirmed {
-        return Ok(());
+        return Ok(true);
     }
     // Only a tach too slow (pulses per revolution given too high) is recognised: a comb at
     // a fraction of the true rate holds the true comb, and a cracked planet of even tooth
@@ -504,7 +543,8 @@ fn require_tach_not_a_multiple(
             ));
         }
     }
-    Ok(())
+    // A run-up smears the lines in Hz: read the comb in orders before calling it unseen.
+    Ok(order_comb_lines(planner, &head, angle, comb)?.is_none_or(|n| n >= MIN_LINES))
 }
 
 /// Refuses a setup in which every stage's mesh frequency, at the mean input rate `mean_hz`

@@ -50,6 +50,8 @@
 //!
 //! The speed is assumed constant over the record (a varying one needs a tach).
 
+use super::features::{fastest_input_hz, samples_per_rev};
+use crate::order::{order_spectrum_with, resample_to_angle_with, ResampleOptions, ShaftAngle};
 use crate::spectral::peaks::{is_local_max, peak_at};
 use crate::spectral::{amplitude_spectrum_with, AmplitudeScaling, Planner, Spectrum, Window};
 use crate::{Result, Signal};
@@ -509,6 +511,96 @@ fn comb_lines(spec: &Spectrum, orders: &[f64], rate: f64) -> Vec<(f64, f64, f64)
     let first = weighted_rate(&cand);
     cand.retain(|(o, f, _)| (f - o * first).abs() <= CONSISTENT * res);
     cand
+}
+
+/// The healthy comb lines standing out in the order spectrum of the first 2¹⁸ samples of
+/// `signal` resampled on `angle` (the shaft angle of a tach): step 2 of [`check_speed`] in
+/// orders of the input shaft, where a run-up's lines stay lines (in a spectrum in Hz a speed
+/// varying by more than a bin smears them). `comb` in input orders ([`healthy_comb`]); the
+/// orders used lie below 0.45·fs at the record's fastest speed and [`SEPARATION`] bins apart.
+///
+/// Returns `None` when fewer than [`MIN_LINES`] comb orders can be tested (a record too short
+/// for the ±60-bin floors), else the count of consistent lines standing [`PROMINENCE`]
+/// (20 dB) over their floor: [`MIN_LINES`] or more confirm that the record shows the gearbox
+/// turning at the tach's speed; white noise holds none (a line 20 dB over the median of a
+/// Rayleigh floor comes by chance with p = 2^−100).
+///
+/// # Errors
+/// Errors of the order tracking and the spectrum (e.g. NaN samples).
+///
+/// # Example
+/// ```
+/// use gearscope::diagnose::{healthy_comb, order_comb_lines};
+/// use gearscope::order::ShaftAngle;
+/// use gearscope::spectral::Planner;
+/// use gearscope::{Signal, Unit};
+/// // A 30-tooth gear run up from 20 to 30 r/s over 8 s: θ(t) = 20t + 0.625t² revolutions.
+/// let fs = 8192.0;
+/// let theta = |t: f64| 20.0 * t + 0.625 * t * t;
+/// let x: Vec<f64> = (0..8 * 8192)
+///     .map(|i| {
+///         let th = theta(i as f64 / fs);
+///         (1..=4).map(|h| (std::f64::consts::TAU * 30.0 * h as f64 * th).sin()).sum()
+///     })
+///     .collect();
+/// let s = Signal::new(x, fs, Unit::MetrePerSecondSquared).unwrap();
+/// // Its speed profile, 20 + 1.25t r/s (the trapezoid rule integrates it exactly).
+/// let times: Vec<f64> = (0..=8 * 64).map(|i| i as f64 / 64.0).collect();
+/// let hz: Vec<f64> = times.iter().map(|&t| 20.0 + 1.25 * t).collect();
+/// let angle = ShaftAngle::from_speed_profile(&times, &hz).unwrap();
+/// let n = order_comb_lines(&mut Planner::new(), &s, &angle, &healthy_comb(30.0, None));
+/// assert_eq!(n.unwrap(), Some(4)); // the four mesh harmonics, 30…120 orders
+/// ```
+pub fn order_comb_lines(
+    planner: &mut Planner,
+    signal: &Signal,
+    angle: &ShaftAngle,
+    comb: &[f64],
+) -> Result<Option<usize>> {
+    let owned;
+    let head = if signal.len() <= SEGMENT {
+        signal
+    } else {
+        owned = Signal::named(
+            signal.name(),
+            signal.samples()[..SEGMENT].to_vec(),
+            signal.fs(),
+            signal.unit(),
+        )?;
+        &owned
+    };
+    let max_hz = fastest_input_hz(head, angle);
+    if !(max_hz.is_finite() && max_hz > 0.0) {
+        return Ok(None);
+    }
+    let spr = samples_per_rev(head.fs(), max_hz);
+    let x = resample_to_angle_with(planner, head, angle, spr, &ResampleOptions::default())?;
+    if x.samples.len() < 2 * spr {
+        return Ok(None);
+    }
+    let spec = order_spectrum_with(planner, &x, Window::Hann, AmplitudeScaling::Peak)?;
+    let res = spec.resolution;
+    let top = (0.45 * head.fs() / max_hz).min(0.45 * spr as f64);
+    let mut orders: Vec<f64> = comb
+        .iter()
+        .copied()
+        .filter(|o| o.is_finite() && *o > 0.0 && *o < top)
+        .collect();
+    orders.sort_by(f64::total_cmp);
+    orders.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * *b);
+    let apart = |i: usize, j: usize| (orders[i] - orders[j]).abs() >= SEPARATION * res;
+    let testable: Vec<f64> = (0..orders.len())
+        .filter(|&i| (i == 0 || apart(i, i - 1)) && (i + 1 == orders.len() || apart(i, i + 1)))
+        .map(|i| orders[i])
+        .filter(|o| {
+            let c = ((o - spec.frequencies[0]) / res).round();
+            c >= 61.0 && (c as usize) + 61 < spec.len()
+        })
+        .collect();
+    if testable.len() < MIN_LINES {
+        return Ok(None);
+    }
+    Ok(Some(comb_lines(&spec, &testable, 1.0).len()))
 }
 
 /// Σ w·f/o / Σ w over comb lines (order o, frequency f, weight w): the rate they give, Hz.
