@@ -682,6 +682,29 @@ fn a_run_up_with_a_tach_shows_its_gearbox_in_orders() {
     assert!(!st.lines_unconfirmed, "{:?}", st.notes);
 }
 
+/// A healthy gearbox has no bearing finding, also in a short record: 1 s healthy xiao2020
+/// records (1500 r/min, 10 dB, 25.6 kHz, the simulator's bearings sound), noise seeds 1–8.
+/// The bearing families are judged at α = 0.01 per record, so more than one finding in 8 is
+/// unlikely (p < 0.003). Before the two-sided floor, 4 of these 8 had a cage-frequency
+/// finding at 10 Hz: the envelope spectrum of the kurtogram's 100 Hz band falls from DC to
+/// 100 Hz, and the floor beside a 10 Hz line was taken from bins 1–9 and 11–111.
+#[test]
+fn a_short_healthy_record_has_no_bearing_finding() {
+    let mut with = Vec::new();
+    for seed in 1..=8 {
+        let mut cfg = xiao2020_at_1200_rpm(1.0);
+        cfg.rpm = 1500.0;
+        cfg.snr_db = Some(10.0);
+        cfg.seed = seed;
+        let d = diagnose_simulated(&cfg);
+        assert_eq!(d.label, "healthy", "seed {seed}");
+        if !d.findings.is_empty() {
+            with.push((seed, d.findings));
+        }
+    }
+    assert!(with.len() <= 1, "{with:?}");
+}
+
 /// A speed that puts every mesh above fs/2 is refused, not analysed: the healthy fixture
 /// (xiao2020, fs 20 480 Hz) given 100 000 r/min has its mesh at 100 000/60 · 28·71/99 =
 /// 33 468 Hz (fm = Zr·fc, fc = fs·Zs/(Zs + Zr); oracles.md F1), over fs/2 = 10 240 Hz. Before, it was labelled

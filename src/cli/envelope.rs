@@ -217,7 +217,7 @@ fn write_text(r: &Report, out: &mut dyn Write) -> anyhow::Result<()> {
     if !r.faults.is_empty() {
         writeln!(
             out,
-            "\nbearing faults (best evidence first; flagged: p < {} / {} families)",
+            "\nbearing faults (flagged first, strongest lines first; flagged: p < {} / {} families)",
             r.alpha,
             r.faults.len()
         )?;

@@ -114,6 +114,37 @@ pub struct LineEvidence {
     pub ln_p: f64,
 }
 
+/// ln P(|X|² > t·m²) for one bin X of Gaussian noise against m, the median of `n` floor
+/// bins of the same noise: the exact small-sample null of [`line_evidence`].
+///
+/// ```text
+/// |X|² = σ²E₀ and the floor powers σ²E_j, E ~ Exp(1) independent; m² = σ²M with M the k-th
+/// smallest of n (k = ⌈n/2⌉ for odd n; n/2 for even n, whose median of two is ≥ it: the
+/// p-value is then an upper bound). Rényi: M = Σ_{i=1..k} E'_i/(n − i + 1), so
+/// P(E₀ > tM) = E[e^{−tM}] = Π_{c=n−k+1..n} c/(c + t)
+///         = Γ(n + 1) Γ(n − k + 1 + t) / (Γ(n − k + 1) Γ(n + 1 + t))
+/// ```
+///
+/// As n → ∞, M → ln 2 and the p-value → 2^{−t}, the large-floor form; for finite n it is
+/// larger, as the floor's own noise makes a high ratio likelier (n = 18, t = 20: 3·10⁻⁴
+/// against 2^{−20} = 10⁻⁶; n = 200: 2.5·10⁻⁶).
+fn ln_p_over_median(t: f64, n: usize) -> f64 {
+    use statrs::function::gamma::ln_gamma;
+    if t <= 0.0 || n == 0 {
+        return 0.0;
+    }
+    if t.is_infinite() {
+        return f64::NEG_INFINITY;
+    }
+    let lo = n - (n + 1) / 2 + 1;
+    if t > 1e8 {
+        // Γ(lo + t)/Γ(n + 1 + t) would cancel to nothing in floating point: the k terms.
+        return (lo..=n).map(|c| -(t / c as f64).ln_1p()).sum();
+    }
+    let (n, lo) = (n as f64, lo as f64);
+    (ln_gamma(n + 1.0) - ln_gamma(lo) + ln_gamma(lo + t) - ln_gamma(n + 1.0 + t)).min(0.0)
+}
+
 /// Natural log of `1 − (1 − p)^n`, accurate for tiny `p`.
 fn ln_max_of_n(ln_p1: f64, n: usize) -> f64 {
     let n = n.max(1) as f64;
@@ -132,9 +163,14 @@ fn ln_max_of_n(ln_p1: f64, n: usize) -> f64 {
 /// ```text
 /// window W = bins with |f − f_e| ≤ tol;     A = max_W |X|,  m = median(bins beside W)
 /// noise model: a bin of Gaussian noise has |X|² ~ σ²·χ²₂/2, so P(|X| > a) = e^{−a²/σ²}
-///              and median |X| = σ√ln2, hence
-/// p₁ = P(|X| > A) = 2^{−(A/m)²};    p = 1 − (1 − p₁)^{#W}   (strongest of #W bins, Šidák)
+///              and median |X| = σ√ln2; with m the median of n floor bins of that noise
+/// p₁ = P(|X|² > A²·m²/m²) = Π_{c=n−k+1..n} c/(c + (A/m)²)   (k = ⌈n/2⌉; → 2^{−(A/m)²})
+/// p = 1 − (1 − p₁)^{#W}   (strongest of #W bins, Šidák)
 /// ```
+///
+/// p₁ is exact for a floor of n independent bins ([`ln_p_over_median`]): the floor's own
+/// noise makes a high ratio likelier than the large-floor limit 2^{−(A/m)²} says, a factor
+/// 300 at n = 18 and (A/m)² = 20.
 ///
 /// When the strongest window bin is not a local maximum but the flank of a stronger line
 /// outside the window (its uphill neighbours lead out of the window), that line's leakage is
@@ -142,8 +178,8 @@ fn ln_max_of_n(ln_p1: f64, n: usize) -> f64 {
 /// none, `ln_p` = 0 (p = 1; `amplitude` and `ratio` still describe the flank bin).
 ///
 /// Window bins are treated as independent (conservative for a windowed spectrum, whose
-/// neighbouring bins are correlated); the floor is a sample median (about ±7 % for 200
-/// bins). Bins with `mask[k]` true (lines explained by something else, see [`line_mask`])
+/// neighbouring bins are correlated); the floor is the median of as many bins on each side
+/// of the window (up to `floor_bins`), so that a sloping floor biases it neither way. Bins with `mask[k]` true (lines explained by something else, see [`line_mask`])
 /// are left out of both the window and the floor. `None` when the window lies outside the
 /// spectrum, is wholly masked, or fewer than 10 floor bins exist.
 /// For any amplitude spectrum ([`crate::spectral::SpectrumKind::AmplitudePeak`] or `Rms`)
@@ -208,8 +244,15 @@ pub(crate) fn line_evidence_peak(
         return None;
     }
     let a = a.max(1);
-    let lo = a.saturating_sub(floor_bins).max(1);
-    let hi = (b + floor_bins).min(len);
+    // As many floor bins on each side (up to `floor_bins`): a floor that slopes — the
+    // envelope spectrum of band-limited noise falls from DC to the band's width, in a 100 Hz
+    // band of a 1 s record over the 100 bins beside a 10 Hz line — then biases the median
+    // neither way. Measured with one-sided floors: 13 of 24 simulated healthy 1 s xiao2020
+    // records (tach, 0–30 dB) had a cage-frequency finding at 10 Hz, the floor beside the
+    // 1-bin search window taken from bins 1–9 and 11–111 (its median 0.10 against 0.27 beside
+    // the line, numpy).
+    let w = floor_bins.min(a - 1).min(len - b.min(len));
+    let (lo, hi) = (a - w, b + w);
     let median = FLOOR_SCRATCH.with_borrow_mut(|floor| {
         floor.clear();
         match mask {
@@ -231,13 +274,15 @@ pub(crate) fn line_evidence_peak(
         // of the lower half.
         let m = floor.len();
         let (lower, &mut upper, _) = floor.select_nth_unstable_by(m / 2, |x, y| x.total_cmp(y));
-        Some(if m % 2 == 1 {
+        let median = if m % 2 == 1 {
             upper
         } else {
             let below = lower.iter().copied().fold(f64::NEG_INFINITY, f64::max);
             0.5 * (below + upper)
-        })
+        };
+        Some((median, m))
     })?;
+    let (median, n_floor) = median;
     let searched = (a..b).filter(|&k| free(k)).count();
     if searched == 0 {
         return None;
@@ -293,7 +338,7 @@ pub(crate) fn line_evidence_peak(
     } else {
         0.0
     };
-    let ln_p1 = -std::f64::consts::LN_2 * ratio * ratio;
+    let ln_p1 = ln_p_over_median(ratio * ratio, n_floor);
     let e = LineEvidence {
         label: label.to_string(),
         expected_hz,
@@ -379,11 +424,26 @@ pub fn line_mask(spectrum: &Spectrum, lines_hz: &[f64], rel: f64) -> Vec<bool> {
     mask
 }
 
-/// The order of [`fault_evidence`]'s output: greater evidence first, then greater score.
+/// The order of [`fault_evidence`]'s output: flagged families first, greater score first
+/// among them; then the others, greater evidence first (then greater score).
+///
+/// Significance decides what is flagged; among flagged families the strength of their lines
+/// says which fault it is. A strong defect's harmonics flag the families that share them
+/// (3·BPFO = 322.1 Hz lies within 1 % of 2·BPFI = 324.4 Hz), and once several families lie
+/// far beyond any noise their p-values only count their lines: against the exact null of a
+/// floor of n bins ([`line_evidence`]) a line's −ln p grows as (n/2)·ln(ratio²), not as
+/// ratio². Measured on CWRU OR007@6 (outer race): BPFO score 1710 and BPFI 409, both
+/// p < 10⁻³⁰⁰, BPFI's more lines (its shaft-rate sidebands) giving it the greater evidence.
 pub(crate) fn strongest_first(a: &FaultEvidence, b: &FaultEvidence) -> std::cmp::Ordering {
-    b.evidence
-        .total_cmp(&a.evidence)
-        .then(b.score.total_cmp(&a.score))
+    b.flagged.cmp(&a.flagged).then_with(|| {
+        if a.flagged {
+            b.score.total_cmp(&a.score)
+        } else {
+            b.evidence
+                .total_cmp(&a.evidence)
+                .then(b.score.total_cmp(&a.score))
+        }
+    })
 }
 
 /// Natural log of the survival function of χ² with `2L` degrees of freedom at `x`:
@@ -423,7 +483,8 @@ pub struct FaultEvidence {
     pub score: f64,
     /// Family p-value (Fisher's combination of the line p-values).
     pub p_value: f64,
-    /// `−log₁₀ p` (finite even when `p` underflows); the ranking key.
+    /// `−log₁₀ p` (finite even when `p` underflows); the ranking key of families not
+    /// flagged ([`fault_evidence`]).
     pub evidence: f64,
     /// `p_value < alpha / families tested` (Bonferroni).
     pub flagged: bool,
@@ -431,7 +492,8 @@ pub struct FaultEvidence {
     pub lines: Vec<LineEvidence>,
 }
 
-/// Scores every fault family against an envelope amplitude spectrum; best evidence first.
+/// Scores every fault family against an envelope amplitude spectrum; flagged families first,
+/// strongest first (the order below).
 /// `known_hz` are lines explained otherwise — pass the shaft rates (see
 /// [`shaft_rates`]); their harmonics are masked ([`line_mask`]).
 ///
@@ -441,7 +503,7 @@ pub struct FaultEvidence {
 /// Fisher:        X = −2 Σ_j ln p_j ~ χ²_{2L} under H0 (L lines, independent p_j)
 ///                p_family = P(χ²_{2L} > X) = e^{−X/2} Σ_{i<L} (X/2)^i / i!
 /// flagged        p_family < alpha / M,   M = families with at least one line in the spectrum
-/// order          by p_family ascending (−log₁₀ p descending), then score
+/// order          flagged first, by score descending; then by p_family ascending
 /// ```
 ///
 /// One rule for every recording: the noise model (χ²₂ bins, median floor) and `alpha` are
@@ -586,12 +648,59 @@ mod tests {
         let e = line_evidence(&zero, "none", 100.0, 1.0, 100, None).unwrap();
         assert_eq!((e.ratio, e.ln_p), (0.0, 0.0), "{e:?}");
         // 100 Hz exactly on a bin of a 1000-sample rectangular record: every other bin is 0
-        // to rounding, so compare with the floor being (near) zero rather than exactly.
+        // to rounding, so compare with the floor being (near) zero rather than exactly. Its
+        // p-value is finite: against a floor of n = 200 bins the exact null is
+        // Π_{c=101..200} c/(c + t), with t = ratio² ≈ 3.5·10³⁰ each factor ≈ e^−64.
         let tone: Vec<f64> = (0..1000)
             .map(|i| (2.0 * std::f64::consts::PI * 100.0 * i as f64 / 1000.0).cos())
             .collect();
         let e = line_evidence(&spectrum(&tone), "tone", 100.0, 1.0, 100, None).unwrap();
-        assert!(e.ratio > 1e10 && e.ln_p < -1e10, "{e:?}");
+        assert!(e.ratio > 1e10 && e.ln_p < -5000.0, "{e:?}");
+    }
+
+    /// Under the null the p-value is uniform, also on a sloping floor: the envelope spectrum
+    /// of white noise band-passed to 4000–4100 Hz (1 s at 25.6 kHz, 1 Hz bins) falls from DC
+    /// to the band's 100 Hz width, and the 10 Hz line's one-sided floor (bins 1–9 and
+    /// 12–111) put its median at about a third of the level beside the line. Over 300 noise
+    /// seeds, p < 0.01 must come about 3 times (binomial: ≤ 9 with probability > 0.999).
+    /// Measured: 95 times with the one-sided floor; 8 with the two-sided floor and the
+    /// large-floor p-value 2^{−(A/m)²} (its 18 bins' own noise ignored); 1 with both fixes.
+    /// The closed form against the product Π c/(c + t) summed term by term, and the
+    /// large-floor limit 2^{−t}.
+    #[test]
+    fn small_floor_p_value_is_the_renyi_product() {
+        for n in [10usize, 11, 18, 19, 200, 201] {
+            let k = (n + 1) / 2;
+            for t in [0.5, 3.0, 20.0, 400.0, 1e7, 1e12, 1e30] {
+                let brute: f64 = (n - k + 1..=n).map(|c| -(t / c as f64).ln_1p()).sum();
+                let got = ln_p_over_median(t, n);
+                assert!((got - brute).abs() < 1e-9 * brute.abs().max(1.0), "{n} {t}");
+            }
+        }
+        let t = 20.0;
+        let limit = -t * std::f64::consts::LN_2;
+        assert!((ln_p_over_median(t, 1_000_001) - limit).abs() < 1e-3 * limit.abs());
+        assert_eq!(ln_p_over_median(0.0, 18), 0.0);
+    }
+
+    #[test]
+    fn p_values_are_uniform_on_the_sloping_floor_of_a_narrow_band_envelope() {
+        use crate::envelope::{envelope_spectrum_with, EnvelopeParams};
+        let fs = 25_600.0;
+        let params = EnvelopeParams {
+            band: Some((4000.0, 4100.0)),
+            ..EnvelopeParams::default()
+        };
+        let mut planner = crate::spectral::Planner::new();
+        let mut hits = 0;
+        for seed in 0..300 {
+            let mut rng = crate::random::Rng::new(seed);
+            let x: Vec<f64> = (0..25_600).map(|_| rng.normal()).collect();
+            let s = envelope_spectrum_with(&mut planner, &x, fs, &params).unwrap();
+            let e = line_evidence(&s, "cage", 10.0, 1.0, 100, None).unwrap();
+            hits += usize::from(e.ln_p < 0.01f64.ln());
+        }
+        assert!(hits <= 9, "{hits} of 300 below p = 0.01");
     }
 
     #[test]
