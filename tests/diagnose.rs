@@ -1646,6 +1646,31 @@ fn validate_accounts_for_every_case_and_is_deterministic() {
     }
 }
 
+/// The bearing analysis's false-finding rate on white noise is its nominal α = 0.01 per
+/// record: 200 records of 3 s at 12 kHz, judged for a 6205 bearing at 1797 r/min (CWRU's),
+/// may have 2 findings on average and more than 6 with probability < 0.005 (binomial).
+/// Measured before the two-sided floor and the exact small-floor p-value: 30 of 200 (and 21
+/// of 200 numpy draws through the CLI, all at the cage rate, 11.9 Hz, low in the envelope
+/// spectrum of the kurtogram's narrow bands; 2 of those 200 now).
+#[test]
+fn white_noise_has_bearing_findings_at_the_nominal_rate() {
+    use gearscope::diagnose::bearing_findings;
+    let g = gearscope::gearbox::preset("6205").unwrap();
+    let kin = gearscope::gearbox::Kinematics::compute(&g, 1797.0 / 60.0).unwrap();
+    let mut p = Planner::new();
+    let mut found = Vec::new();
+    for seed in 0..200 {
+        let mut rng = Rng::new(1000 + seed);
+        let x: Vec<f64> = (0..36_000).map(|_| rng.normal()).collect();
+        let s = Signal::new(x, 12_000.0, Unit::MetrePerSecondSquared).unwrap();
+        let (f, _) = bearing_findings(&mut p, &s, &kin, None).unwrap();
+        if !f.is_empty() {
+            found.push((seed, f[0].what.clone()));
+        }
+    }
+    assert!(found.len() <= 6, "{} of 200: {found:?}", found.len());
+}
+
 #[test]
 fn cwru_bearing_findings_on_the_right_race() {
     let Some(d) = util::shared_data() else { return };
