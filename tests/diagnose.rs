@@ -1646,6 +1646,57 @@ fn validate_accounts_for_every_case_and_is_deterministic() {
     }
 }
 
+/// Discrete tones are no bearing fault: healthy xiao2020 records (1500 r/min, 4 s, 20 dB,
+/// seeds 1–3) with a tone comb added — 37.3 Hz and 6 harmonics (a neighbouring machine) at
+/// 30 % of the record's RMS, or 50 Hz and 9 harmonics (mains) at 100 % — have no bearing
+/// finding. The envelope of a band holding several tones holds their difference
+/// frequencies; before the pre-whitening and the band rule the tone records had a
+/// rolling-element finding (2·BSF = 120 Hz expected, 119.45 Hz found, p 4·10⁻¹¹ for seed 1,
+/// in the band 133–267 Hz) and the mains records an inner-race one (band 267–533 Hz).
+#[test]
+fn tones_added_to_a_healthy_record_are_no_bearing_finding() {
+    let comb = |f0: f64, harmonics: usize, level: f64| {
+        move |x: &mut [f64]| {
+            let fs = 25_600.0;
+            let rms = (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt();
+            let tone: Vec<f64> = (0..x.len())
+                .map(|i| {
+                    let t = i as f64 / fs;
+                    (1..=harmonics)
+                        .map(|h| (2.0 * PI * f0 * h as f64 * t + h as f64).sin() / h as f64)
+                        .sum()
+                })
+                .collect();
+            let trms = (tone.iter().map(|v| v * v).sum::<f64>() / tone.len() as f64).sqrt();
+            for (v, t) in x.iter_mut().zip(&tone) {
+                *v += level * rms / trms * t;
+            }
+        }
+    };
+    for seed in 1..=3 {
+        let mut cfg = xiao2020_at_1200_rpm(4.0);
+        cfg.rpm = 1500.0;
+        cfg.snr_db = Some(20.0);
+        cfg.seed = seed;
+        for (what, d) in [
+            (
+                "37.3 Hz comb",
+                diagnose_simulated_plus(&cfg, comb(37.3, 7, 0.3)),
+            ),
+            (
+                "mains comb",
+                diagnose_simulated_plus(&cfg, comb(50.0, 10, 1.0)),
+            ),
+        ] {
+            assert!(
+                d.findings.is_empty(),
+                "seed {seed}, {what}: {:?}",
+                d.findings
+            );
+        }
+    }
+}
+
 /// The bearing analysis's false-finding rate on white noise is its nominal α = 0.01 per
 /// record: 200 records of 3 s at 12 kHz, judged for a 6205 bearing at 1797 r/min (CWRU's),
 /// may have 2 findings on average and more than 6 with probability < 0.005 (binomial).

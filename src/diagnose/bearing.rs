@@ -2,11 +2,32 @@
 //! bearing fault families of the gearbox's `[[bearing]]` entries.
 //!
 //! Rule (Randall & Antoni, "Rolling element bearing diagnostics — a tutorial", MSSP 25, 2011,
-//! §4–5; Smith & Randall 2015 on the CWRU data): fast kurtogram (Antoni 2007) with
-//! nlevel = min(log₂ N − 7, 7) → 4th-order Butterworth band-pass of its best band → envelope
-//! spectrum (Hann) → [`crate::envelope::fault_evidence`] with its defaults (±1 % search,
-//! median floor of 100 bins each side, shaft harmonics masked, α = 0.01 Bonferroni over the
-//! families). The strongest flagged family of each bearing is the finding on that race.
+//! §3–5; Smith & Randall 2015 on the CWRU data): cepstrum pre-whitening
+//! ([`crate::envelope::cepstral_prewhitening`]) → fast kurtogram (Antoni 2007) with
+//! nlevel = min(log₂ N − 7, 7) → its best band among those that can carry the fault
+//! modulation → 4th-order Butterworth band-pass → envelope spectrum (Hann) →
+//! [`crate::envelope::fault_evidence`] with its defaults (±1 % search, median floor of up to
+//! 100 bins each side, shaft harmonics masked, α = 0.01 Bonferroni over the families). The
+//! strongest flagged family of each bearing is the finding on that race.
+//!
+//! * **Pre-whitening.** A gearbox record is full of discrete lines (meshes, shafts, mains,
+//!   other machines); the envelope of a band holding several of them holds their difference
+//!   frequencies, which a bearing family can pick up. Whitening the spectrum (phase kept)
+//!   takes their dominance away and keeps an impact train's impulsiveness.
+//! * **Bands that can carry the modulation.** A band is used only when it is at least
+//!   [`MIN_BAND_FUNDAMENTALS`] times as wide as the highest fault fundamental f_top searched
+//!   (the envelope of a band of width B holds modulation frequencies below B only) and lies
+//!   above f_top (a band holding the fault lines themselves demodulates nothing), or is the
+//!   whole band 0–fs/2 (the envelope of the whole whitened record, Borghesani et al. 2013).
+//!   After whitening the kurtogram's maximum is often a band at the bottom of the spectrum
+//!   (CWRU IR007: 0–125 Hz, kurtosis 15.6), where the whitening lifted what the sensor's
+//!   roll-off had left.
+//!
+//! Measured before these two rules: a healthy simulated xiao2020 record with a tone comb at
+//! 37.3 Hz added at 30 % of its RMS had a rolling-element finding (band 133–267 Hz), with a
+//! mains comb at 100 % an inner-race one (267–533 Hz). With them the CWRU findings are the
+//! same (IR007 inner race, OR007@6 outer race, B007 outer race, normal_0 none), and 200
+//! white-noise records give 2 findings (α = 0.01 per record).
 //!
 //! When the gear analysis has found a faulty member, the bins of its fault's envelope
 //! lattice are masked too ([`super::gear_envelope`]); a finding that only the unmasked
@@ -22,12 +43,20 @@
 use super::decide::Finding;
 use super::gear_envelope::GearEnvelopeLattice;
 use crate::envelope::{
-    bearing_fault_families, envelope_spectrum_with, fast_kurtogram, fault_evidence_masked,
-    line_mask, shaft_rates, strongest_first, EnvelopeParams, EvidenceParams, FaultEvidence,
+    bearing_fault_families, cepstral_prewhitening_with, envelope_spectrum_with, fast_kurtogram,
+    fault_evidence_masked, line_mask, shaft_rates, strongest_first, EnvelopeParams, EvidenceParams,
+    FaultEvidence,
 };
 use crate::gearbox::Kinematics;
 use crate::spectral::{Planner, Spectrum};
 use crate::{Result, Signal};
+
+/// Narrowest kurtogram band the envelope analysis uses, in units of the highest fault
+/// fundamental searched (BPFI, BPFO, 2·BSF or FTF of any bearing): the envelope of a band
+/// of width B holds modulation frequencies below B only, so a narrower band cannot carry
+/// the fundamental with its first harmonic, and what its envelope spectrum shows there is
+/// the difference frequencies of the lines inside it.
+pub const MIN_BAND_FUNDAMENTALS: f64 = 2.0;
 
 /// Longest excerpt the bearing analysis uses, samples (2¹⁸).
 pub const MAX_SAMPLES: usize = 1 << 18;
@@ -55,14 +84,31 @@ pub fn bearing_findings(
     // BPFO ≥ 20 Hz still spans ≥ 2 bins) — the kurtogram of a 60 s record would cost more
     // than the whole gear analysis.
     let all = signal.samples();
-    let x = &all[..all.len().min(MAX_SAMPLES)];
     let fs = signal.fs();
+    // Pre-whitened (module docs): the gear's lines and any other tones lose their dominance,
+    // an impact train keeps its impulsiveness.
+    let x = &cepstral_prewhitening_with(planner, &all[..all.len().min(MAX_SAMPLES)])?;
     let max_level = ((x.len().max(2) as f64).log2().floor() as usize).saturating_sub(7);
     if max_level < 1 {
         return Ok((Vec::new(), Vec::new()));
     }
     let kg = fast_kurtogram(x, fs, max_level.min(7))?;
-    let best = kg.best_band();
+    // Only bands wide enough to carry the modulation searched (module docs).
+    let f_top = families
+        .iter()
+        .map(|f| f.fundamental_hz)
+        .fold(0.0, f64::max);
+    let nyq = fs / 2.0;
+    let wide = |a: f64, z: f64| {
+        z - a >= MIN_BAND_FUNDAMENTALS * f_top && (a >= f_top || (a <= 0.0 && z >= nyq))
+    };
+    let best = match kg.best_band() {
+        (a, z) if wide(a, z) => (a, z),
+        _ => match kg.best_band_where(wide) {
+            Some((a, z, _)) => (a, z),
+            None => return Ok((Vec::new(), Vec::new())),
+        },
+    };
     let params = EvidenceParams::default();
     let shafts = shaft_rates(kin);
     let spec = envelope_of(planner, x, fs, best)?;
@@ -75,7 +121,8 @@ pub fn bearing_findings(
     // bearing's resonance another band: the best band disjoint from it is searched too, each
     // at α/2 (Bonferroni over the two), both with the gear's envelope lattice masked.
     let mut bands = vec![(best, spec, shaft_mask)];
-    if let Some((lo, hi, _)) = kg.best_band_outside(best.0, best.1) {
+    if let Some((lo, hi, _)) = kg.best_band_where(|a, z| wide(a, z) && !(z > best.0 && a < best.1))
+    {
         let s = envelope_of(planner, x, fs, (lo, hi))?;
         let m = line_mask(&s, &shafts, params.mask_rel);
         bands.push(((lo, hi), s, m));

@@ -136,7 +136,7 @@ fn ln_p_over_median(t: f64, n: usize) -> f64 {
     if t.is_infinite() {
         return f64::NEG_INFINITY;
     }
-    let lo = n - (n + 1) / 2 + 1;
+    let lo = n - n.div_ceil(2) + 1;
     if t > 1e8 {
         // Γ(lo + t)/Γ(n + 1 + t) would cancel to nothing in floating point: the k terms.
         return (lo..=n).map(|c| -(t / c as f64).ln_1p()).sum();
@@ -168,9 +168,9 @@ fn ln_max_of_n(ln_p1: f64, n: usize) -> f64 {
 /// p = 1 − (1 − p₁)^{#W}   (strongest of #W bins, Šidák)
 /// ```
 ///
-/// p₁ is exact for a floor of n independent bins ([`ln_p_over_median`]): the floor's own
-/// noise makes a high ratio likelier than the large-floor limit 2^{−(A/m)²} says, a factor
-/// 300 at n = 18 and (A/m)² = 20.
+/// p₁ is exact for a floor of n independent bins (Rényi's representation of their median
+/// as a sum of exponentials): the floor's own noise makes a high ratio likelier than the
+/// large-floor limit 2^{−(A/m)²} says, a factor 300 at n = 18 and (A/m)² = 20.
 ///
 /// When the strongest window bin is not a local maximum but the flank of a stronger line
 /// outside the window (its uphill neighbours lead out of the window), that line's leakage is
@@ -670,7 +670,7 @@ mod tests {
     #[test]
     fn small_floor_p_value_is_the_renyi_product() {
         for n in [10usize, 11, 18, 19, 200, 201] {
-            let k = (n + 1) / 2;
+            let k = n.div_ceil(2);
             for t in [0.5, 3.0, 20.0, 400.0, 1e7, 1e12, 1e30] {
                 let brute: f64 = (n - k + 1..=n).map(|c| -(t / c as f64).ln_1p()).sum();
                 let got = ln_p_over_median(t, n);

@@ -77,6 +77,25 @@ impl Kurtogram {
     /// assert!(lo2 <= 3500.0 && hi2 >= 3500.0, "{lo2}–{hi2}");
     /// ```
     pub fn best_band_outside(&self, lo: f64, hi: f64) -> Option<(f64, f64, f64)> {
+        self.best_band_where(|a, z| !(z > lo && a < hi))
+    }
+
+    /// The band of greatest kurtosis, over every level, whose edges `(a, z)` (Hz) satisfy
+    /// `keep`: `(a, z, kurtosis)`, or `None` when none does. E.g. bands at least as wide as
+    /// a modulation they must carry: the envelope of a band of width B holds modulation
+    /// frequencies below B only.
+    ///
+    /// ```
+    /// use gearscope::envelope::fast_kurtogram;
+    /// use gearscope::random::Rng;
+    /// let mut rng = Rng::new(2);
+    /// let x: Vec<f64> = (0..16_384).map(|_| rng.normal()).collect();
+    /// let kg = fast_kurtogram(&x, 8192.0, 5).unwrap();
+    /// let (a, z, _) = kg.best_band_where(|a, z| z - a >= 1000.0).unwrap();
+    /// assert!(z - a >= 1000.0);
+    /// assert!(kg.best_band_where(|a, z| z - a > 8192.0).is_none());
+    /// ```
+    pub fn best_band_where(&self, keep: impl Fn(f64, f64) -> bool) -> Option<(f64, f64, f64)> {
         let nyq = self.fs / 2.0;
         let mut best: Option<(f64, f64, f64)> = None;
         for (row, &level) in self.levels.iter().enumerate() {
@@ -85,7 +104,7 @@ impl Kurtogram {
             let per = (self.kurtosis[row].len() / bands).max(1);
             for b in 0..bands {
                 let (a, z) = (b as f64 * width, ((b + 1) as f64 * width).min(nyq));
-                if z > lo && a < hi {
+                if !keep(a, z) {
                     continue;
                 }
                 let k = self.kurtosis[row].get(b * per).copied().unwrap_or(0.0);

@@ -11,12 +11,14 @@
 //! | `fault_bands.rs` | [`FaultKind`], [`FaultFamily`], [`bearing_fault_families`] |
 //! | `evidence.rs` | [`EvidenceParams`], [`line_evidence`] (reusable for any line family), [`line_mask`], [`shaft_rates`], [`fault_evidence`] |
 //! | `kurtogram.rs` | [`fast_kurtogram`], [`Kurtogram`] (Antoni 2007) |
+//! | `prewhiten.rs` | [`cepstral_prewhitening`]: unit-magnitude spectrum, phase kept (discrete tones lose their dominance) |
 
 mod baseband;
 mod evidence;
 mod fault_bands;
 mod hilbert;
 mod kurtogram;
+mod prewhiten;
 mod spectrum;
 
 pub use baseband::{
@@ -31,4 +33,5 @@ pub(crate) use evidence::{line_evidence_peak, ln_chi2_sf_even, strongest_first};
 pub use fault_bands::{bearing_fault_families, FaultFamily, FaultKind, FaultLine, FAULT_HARMONICS};
 pub use hilbert::{envelope, envelope_with, hilbert, hilbert_with};
 pub use kurtogram::{fast_kurtogram, Kurtogram};
+pub use prewhiten::{cepstral_prewhitening, cepstral_prewhitening_with};
 pub use spectrum::{band_limit, envelope_spectrum, envelope_spectrum_with, EnvelopeParams};
