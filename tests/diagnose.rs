@@ -1697,6 +1697,37 @@ fn tones_added_to_a_healthy_record_are_no_bearing_finding() {
     }
 }
 
+/// A coloured background is not wear: healthy xiao2020 records (1500 r/min, 4 s, 20 dB,
+/// seeds 1–3) with Gaussian noise band-pass filtered to 2–4 kHz (4th-order Butterworth,
+/// zero phase) added at the record's own RMS — a structural resonance lifting the sensor
+/// noise — are healthy against the calibration. Before, each was worn at confidence 0.998:
+/// the SNR estimate took the noise for white (one median over the band read 0 dB as 20 dB,
+/// so the synchronous excess was judged against 20 dB statistics), and the floor colour,
+/// which a sensor path colours on every real machine, was judged against simulations with
+/// white noise (`calibration::PATH_DEPENDENT`).
+#[test]
+fn coloured_background_noise_is_not_wear() {
+    use gearscope::filter::{butter, sosfiltfilt, BType};
+    let sos = butter(4, &[2000.0, 4000.0], BType::Bandpass, 25_600.0).unwrap();
+    for seed in 1..=3 {
+        let mut cfg = xiao2020_at_1200_rpm(4.0);
+        cfg.rpm = 1500.0;
+        cfg.snr_db = Some(20.0);
+        cfg.seed = seed;
+        let d = diagnose_simulated_plus(&cfg, |x: &mut [f64]| {
+            let mut rng = Rng::new(100 + seed);
+            let g: Vec<f64> = (0..x.len()).map(|_| rng.normal()).collect();
+            let n = sosfiltfilt(&sos, &g).unwrap();
+            let rms = |v: &[f64]| (v.iter().map(|a| a * a).sum::<f64>() / v.len() as f64).sqrt();
+            let k = rms(x) / rms(&n);
+            for (v, e) in x.iter_mut().zip(&n) {
+                *v += k * e;
+            }
+        });
+        assert_eq!(d.label, "healthy", "seed {seed}: {:?}", &d.evidence[..3]);
+    }
+}
+
 /// The bearing analysis's false-finding rate on white noise is its nominal α = 0.01 per
 /// record: 200 records of 3 s at 12 kHz, judged for a 6205 bearing at 1797 r/min (CWRU's),
 /// may have 2 findings on average and more than 6 with probability < 0.005 (binomial).

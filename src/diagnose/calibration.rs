@@ -15,13 +15,24 @@ use crate::{Error, Result, Signal, Unit};
 
 const CALIBRATION_V1: &str = include_str!("calibration_v1.json");
 
-/// The committed calibration reference.
+/// Features the calibration holds but does not judge ([`calibration`]): `floor_colour`, the
+/// colour of the off-lattice floor. A measured record's floor is coloured by its sensor's
+/// transfer path and background, which no simulator record with white sensor noise has, so
+/// only a baseline of the same machine can judge it (as `nonsync`). Measured while it was
+/// judged: healthy xiao2020 records (1500 r/min, 4 s, seeds 1–3) with Gaussian noise
+/// band-limited to 2–4 kHz added at their own RMS were labelled worn at confidence 0.998 on
+/// it alone (p 1.5·10⁻⁴).
+pub const PATH_DEPENDENT: [&str; 1] = ["floor_colour"];
+
+/// The committed calibration reference, without the statistics of [`PATH_DEPENDENT`]
+/// features.
 ///
 /// # Errors
 /// [`Error::Format`] if the embedded file does not parse (a build defect).
 pub fn calibration() -> Result<Reference> {
-    serde_json::from_str(CALIBRATION_V1)
-        .map_err(|e| Error::format("calibration_v1.json", format!("does not parse: {e}")))
+    let r: Reference = serde_json::from_str(CALIBRATION_V1)
+        .map_err(|e| Error::format("calibration_v1.json", format!("does not parse: {e}")))?;
+    Ok(r.without(&PATH_DEPENDENT))
 }
 
 /// The housing acceleration of a simulation of `cfg` (its first channel), m/s².

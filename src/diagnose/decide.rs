@@ -137,7 +137,13 @@ pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
                 .is_some_and(|s| reference.get(&format!("stage{}", s.stage + 1), n).is_some())
         })
         .count();
-    let n_wear = (features.stages.len() * (STAGE_FEATURES.len() + judged_self)
+    // Stage features the reference does not judge at all (the calibration's path-dependent
+    // ones) are no tests.
+    let judged_stage = STAGE_FEATURES
+        .iter()
+        .filter(|n| reference.judges(n))
+        .count();
+    let n_wear = (features.stages.len() * (judged_stage + judged_self)
         + n_members * MEMBER_WEAR_FEATURES.len())
     .max(1) as f64;
     let push = |ev: &mut Vec<Evidence>, owner: &str, name: &str, x: f64, m: f64, to: &str| {

@@ -27,10 +27,15 @@
 //! ## SNR estimate
 //! Welch density PSD (Hann, `nperseg` = the largest power of two ≤ min(N/8, 4096), half
 //! overlap, mean over segments); the noise density is the median over the bins strictly
-//! between 0 and fs/2, as the lines of a gearbox occupy far fewer than half the bins. White
-//! noise of variance σ² has the one-sided density 2σ²/fs, so P_n = median · fs/2 and
-//! P_s = mean(x²) − P_n (at least 1e-300 of it). The median of averaged χ² bins is biased
-//! low by under 2 % for the ≥ 15 segments of N ≥ 8·nperseg: under 0.1 dB.
+//! between 0 and fs/2, taken as a running median over ±[`FLOOR_HALF_WIDTH`] bins, as the
+//! lines of a gearbox occupy far fewer than half the bins of any such window; P_n is that
+//! floor integrated over the band (Σ floor_k · Δf) and P_s = mean(x²) − P_n (at least
+//! 1e-300 of it). For white noise of variance σ² (one-sided density 2σ²/fs) this is σ²; a
+//! coloured noise is counted where it is. The median of averaged χ² bins is biased low by
+//! under 2 % for the ≥ 15 segments of N ≥ 8·nperseg: under 0.1 dB. (The floor used to be one
+//! median over the whole band times fs/2, which takes any noise for white: Gaussian noise
+//! band-limited to 2–4 kHz at the RMS of a healthy xiao2020 record, 0 dB, read as 20 dB, and
+//! the record was judged against the calibration's 20 dB statistics — worn at 1.000.)
 
 use crate::random::Rng;
 use crate::sim::sensor::add_white_noise;
@@ -96,16 +101,36 @@ pub fn estimate_snr(planner: &mut Planner, x: &[f64], fs: f64) -> Result<SnrEsti
     let x = &x[..x.len().min(SNR_MAX_SAMPLES)];
     let nperseg = prev_power_of_two((x.len() / 8).min(4096));
     let psd = welch_with(planner, x, fs, &WelchParams::new(nperseg))?;
-    let mut inner: Vec<f64> = psd.values[1..psd.values.len() - 1].to_vec();
-    inner.sort_by(f64::total_cmp);
-    let floor = inner[inner.len() / 2];
+    let inner = &psd.values[1..psd.values.len() - 1];
     let mean = x.iter().sum::<f64>() / x.len() as f64;
     let total = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / x.len() as f64;
-    let noise_power = floor * fs / 2.0;
+    let noise_power = local_floor_sum(inner, FLOOR_HALF_WIDTH) * psd.resolution;
     Ok(SnrEstimate {
         signal_power: (total - noise_power).max(1e-300 * total),
         noise_power,
     })
+}
+
+/// Half-width, bins, of the running median of [`estimate_snr`]'s noise floor: 64 bins of a
+/// 4096-point Welch PSD are 1/32 of the band, narrow enough to follow a resonance's hump and
+/// wide enough that the lines of a gearbox (a mesh harmonic with ±6 carrier sidebands) hold
+/// fewer than half of its 129 bins.
+pub const FLOOR_HALF_WIDTH: usize = 64;
+
+/// Σ_k median(v[k − h … k + h]) (the window clipped at the ends): the noise power of a
+/// density whose floor is coloured, in bins × density. A flat floor gives n · its median.
+fn local_floor_sum(v: &[f64], h: usize) -> f64 {
+    let n = v.len();
+    let mut buf = Vec::with_capacity(2 * h + 1);
+    (0..n)
+        .map(|k| {
+            let (a, b) = (k.saturating_sub(h), (k + h + 1).min(n));
+            buf.clear();
+            buf.extend_from_slice(&v[a..b]);
+            let mid = buf.len() / 2;
+            *buf.select_nth_unstable_by(mid, |x, y| x.total_cmp(y)).1
+        })
+        .sum()
 }
 
 fn prev_power_of_two(n: usize) -> usize {
