@@ -121,8 +121,9 @@ fn natural(feature: &str, transformed: f64) -> f64 {
 ///   impulses) — reported, with low certainty; confidence 1 − wear_p;
 /// * else `healthy`, confidence = min(local_p, wear_p) · coverage clipped to [0, 1]: how
 ///   unremarkable the strongest evidence is, times the share of the tests counted above that
-///   were made (feature measured, reference present): 1 for a full record; 0.29 for a 0.1 s
-///   record, too short for any TSA; a third in blind mode without a baseline.
+///   were made (feature measured, reference present; features the reference does not judge
+///   at all are not counted): 1 for a full record; 0.30 for a 0.1 s record, too short for
+///   any TSA; about a half in blind mode without a baseline.
 pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
     let mut ev: Vec<Evidence> = Vec::new();
     let n_members = features.members.len();
