@@ -261,24 +261,13 @@ fn check_within(
         )
     };
     let fmax = 0.45 * signal.fs();
-    let mut orders: Vec<f64> = comb
-        .iter()
-        .copied()
-        .filter(|o| o.is_finite() && *o > 0.0 && o * nominal_hz * (1.0 + search) < fmax)
-        .collect();
-    orders.sort_by(f64::total_cmp);
-    orders.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * *b);
+    let orders = comb_orders(comb, |o| o * nominal_hz * (1.0 + search) < fmax);
     // Lines closer than SEPARATION bins leak into each other's refined frequency: those
     // orders cannot be located to ¼ bin at this record length (step 2).
     let res = signal.fs() / signal.len() as f64;
-    let apart = |o: &f64, p: &f64| (o - p).abs() * nominal_hz >= SEPARATION * res;
-    let resolved: Vec<f64> = (0..orders.len())
-        .filter(|&i| {
-            (i == 0 || apart(&orders[i], &orders[i - 1]))
-                && (i + 1 == orders.len() || apart(&orders[i], &orders[i + 1]))
-        })
-        .map(|i| orders[i])
-        .collect();
+    let resolved = separated(&orders, |o, p| {
+        (o - p).abs() * nominal_hz >= SEPARATION * res
+    });
     if resolved.len() < min_lines && orders.len() >= min_lines && signal.len() >= 4096 {
         let spacing = orders
             .windows(2)
@@ -581,17 +570,9 @@ pub fn order_comb_lines(
     let spec = order_spectrum_with(planner, &x, Window::Hann, AmplitudeScaling::Peak)?;
     let res = spec.resolution;
     let top = (0.45 * head.fs() / max_hz).min(0.45 * spr as f64);
-    let mut orders: Vec<f64> = comb
-        .iter()
-        .copied()
-        .filter(|o| o.is_finite() && *o > 0.0 && *o < top)
-        .collect();
-    orders.sort_by(f64::total_cmp);
-    orders.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * *b);
-    let apart = |i: usize, j: usize| (orders[i] - orders[j]).abs() >= SEPARATION * res;
-    let testable: Vec<f64> = (0..orders.len())
-        .filter(|&i| (i == 0 || apart(i, i - 1)) && (i + 1 == orders.len() || apart(i, i + 1)))
-        .map(|i| orders[i])
+    let orders = comb_orders(comb, |o| o < top);
+    let testable: Vec<f64> = separated(&orders, |o, p| (o - p).abs() >= SEPARATION * res)
+        .into_iter()
         .filter(|o| {
             let c = ((o - spec.frequencies[0]) / res).round();
             c >= 61.0 && (c as usize) + 61 < spec.len()
@@ -601,6 +582,30 @@ pub fn order_comb_lines(
         return Ok(None);
     }
     Ok(Some(comb_lines(&spec, &testable, 1.0).len()))
+}
+
+/// The finite positive orders of `comb` that `keep` accepts, sorted, duplicates (to 1e-9
+/// relative) dropped.
+fn comb_orders(comb: &[f64], keep: impl Fn(f64) -> bool) -> Vec<f64> {
+    let mut orders: Vec<f64> = comb
+        .iter()
+        .copied()
+        .filter(|&o| o.is_finite() && o > 0.0 && keep(o))
+        .collect();
+    orders.sort_by(f64::total_cmp);
+    orders.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * *b);
+    orders
+}
+
+/// The orders of sorted `orders` that are `apart` from both neighbours ([`SEPARATION`]).
+fn separated(orders: &[f64], apart: impl Fn(f64, f64) -> bool) -> Vec<f64> {
+    (0..orders.len())
+        .filter(|&i| {
+            (i == 0 || apart(orders[i], orders[i - 1]))
+                && (i + 1 == orders.len() || apart(orders[i], orders[i + 1]))
+        })
+        .map(|i| orders[i])
+        .collect()
 }
 
 /// Σ w·f/o / Σ w over comb lines (order o, frequency f, weight w): the rate they give, Hz.
