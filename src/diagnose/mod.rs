@@ -120,7 +120,7 @@
 //! | `dither.rs` | [`estimate_snr`], [`dither_to`]: a record cleaner than the calibration's records is judged at their highest SNR |
 //! | `quality.rs` | [`require_vibration`], [`clipping`], [`band_note`], [`MIN_MESH_HARMONICS`], [`TSA_INDICATORS`]: checks of the record itself |
 //! | `sidecar.rs` | [`self_description`]: gearbox and speed from a file's own metadata |
-//! | `calibration.rs` | [`calibration`], [`calibrate`] (`calibration_v1.json`) |
+//! | `calibration.rs` | [`calibration`], [`calibrate`] (`calibration_v1.json`), [`PATH_DEPENDENT`] (held, judged only against a baseline) |
 //! | `cases.rs` | [`draw_case`]: random simulated cases |
 //! | `baseline_case.rs` | [`diagnose_against_baseline`]: a validation case judged against a simulated baseline of its machine |
 //! | `validate.rs` | [`validate`], [`roc_auc`]: the validation harness |
@@ -155,7 +155,7 @@ pub use baseline_case::{
 };
 pub use bearing::bearing_findings;
 pub use blind::{discover, mesh_line, BlindStructure, MIN_SHAFT_HARMONICS};
-pub use calibration::{calibrate, calibration, simulate_features};
+pub use calibration::{calibrate, calibration, simulate_features, PATH_DEPENDENT};
 pub use cases::{draw_case, CaseTruth, GeometryPool};
 pub use decide::{
     decide, Diagnosis, Evidence, Finding, ALPHA, CALIBRATION_CAUTION, DOMINANCE, MEMBER_RESOLUTION,
