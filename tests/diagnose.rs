@@ -608,13 +608,16 @@ fn tach_of(theta: impl Fn(f64) -> f64, n: usize, fs: f64) -> Signal {
 /// A record that does not show the gearbox — here 3 s of white noise, how a disconnected or
 /// misplaced accelerometer reads — holds none of the xiao2020 set's healthy lines, and so no
 /// fault's lines either: its healthy label gets confidence 0 and the note says why, with a
-/// nominal speed and with a right tach alike. Before, both were healthy at confidence 1.000
-/// (the tach case without any note). Theory: a comb line 20 dB over its median floor comes
+/// nominal speed and with a right tach alike; band-limited noise, whatever its label, gets
+/// confidence 0 too. Before, both were healthy at confidence 1.000 (the tach case without
+/// any note), and the band-limited noise was worn at 1.000. Theory: a comb line 20 dB over its median floor comes
 /// from noise with p = 2^−100 per bin, so no four of them do. The healthy fixture, its comb
 /// there, keeps its confidence.
 #[test]
 fn a_record_that_does_not_show_the_gearbox_is_not_called_healthy_with_confidence() {
-    use gearscope::diagnose::{calibration, diagnose_with, setup, Speed, UNSEEN_NOTE};
+    use gearscope::diagnose::{
+        calibration, diagnose_with, setup, Speed, UNSEEN_FAULT_NOTE, UNSEEN_NOTE,
+    };
     let g = gearscope::gearbox::preset("xiao2020").unwrap();
     let fs = 25_600.0;
     let n = 3 * 25_600;
@@ -639,6 +642,27 @@ fn a_record_that_does_not_show_the_gearbox_is_not_called_healthy_with_confidence
         );
         assert!(d.notes.iter().any(|n| n == UNSEEN_NOTE), "{:?}", d.notes);
     }
+    // Noise band-passed to 2–4 kHz (4 s): its "mesh line" is noise, so whatever its features
+    // say, the label has confidence 0 (it was worn at 1.000, harmonic ratio 77 058).
+    use gearscope::filter::{butter, sosfiltfilt, BType};
+    let sos = butter(4, &[2000.0, 4000.0], BType::Bandpass, fs).unwrap();
+    let g4: Vec<f64> = (0..4 * 25_600).map(|_| rng.normal()).collect();
+    let band = Signal::new(
+        sosfiltfilt(&sos, &g4).unwrap(),
+        fs,
+        Unit::MetrePerSecondSquared,
+    )
+    .unwrap();
+    let st = setup(&mut p, &band, Some(&g), Some(&Speed::Rpm(1500.0)), None).unwrap();
+    assert!(st.lines_unconfirmed, "{:?}", st.notes);
+    let d = diagnose_with(&mut p, &band, &st, &cal, None).unwrap();
+    assert_eq!(d.confidence, 0.0, "{} {:?}", d.label, d.notes);
+    let note = if d.label == "healthy" {
+        UNSEEN_NOTE
+    } else {
+        UNSEEN_FAULT_NOTE
+    };
+    assert!(d.notes.iter().any(|n| n == note), "{:?}", d.notes);
     let good = util::fixture("diagnose/xiao2020_healthy.wav");
     let o = diagnose_json(&[&good], &["--tach-channel", "1"]);
     let r = &json(&o)[0];

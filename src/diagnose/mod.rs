@@ -176,7 +176,7 @@ pub use nonsync::{nonsync_excess, NonSync};
 pub use parallel::parallel_map;
 pub use pipeline::{
     baseline_matches, baseline_reference, diagnose_with, median_features, segment_features, setup,
-    Setup, Speed, BASELINE_SPEED_TOLERANCE, UNSEEN_NOTE,
+    Setup, Speed, BASELINE_SPEED_TOLERANCE, UNSEEN_FAULT_NOTE, UNSEEN_NOTE,
 };
 pub use quality::{
     band_note, clipping, few_periods_note, mesh_harmonics, require_vibration, Clipping,

@@ -52,7 +52,8 @@ pub struct Setup {
     /// nominal speed [`SpeedCheck::unconfirmed`](super::SpeedCheck::unconfirmed), or a tach
     /// whose rate fewer than [`MIN_LINES`](super::MIN_LINES) comb lines confirm, in Hz or in
     /// orders ([`super::order_comb_lines`]). A healthy label then rests on tests that could
-    /// not have seen a fault either, and [`diagnose_with`] gives it confidence 0.
+    /// not have seen a fault either, a fault label on features of something else, and
+    /// [`diagnose_with`] gives either confidence 0.
     pub lines_unconfirmed: bool,
     /// How the setup was obtained.
     pub notes: Vec<String>,
@@ -420,10 +421,18 @@ pub fn diagnose_with(
         d.findings.extend(findings);
         d.notes.extend(notes);
     }
-    // Nothing of the gearbox seen, nothing of a fault either: healthy says no more than that.
-    if setup.lines_unconfirmed && d.label == "healthy" {
+    // Nothing of the gearbox seen, nothing of a fault either: healthy says no more than
+    // that, and a fault label rests on features of what the record holds instead.
+    if setup.lines_unconfirmed {
         d.confidence = 0.0;
-        d.notes.push(UNSEEN_NOTE.to_string());
+        d.notes.push(
+            if d.label == "healthy" {
+                UNSEEN_NOTE
+            } else {
+                UNSEEN_FAULT_NOTE
+            }
+            .to_string(),
+        );
     }
     // A healthy label names the member of the first finding beyond it, if any.
     if d.label == "healthy" {
@@ -444,6 +453,16 @@ pub fn diagnose_with(
 pub const UNSEEN_NOTE: &str = "healthy at confidence 0: the record does not show this \
     gearbox's healthy lines at the speed used, so it could not show a fault either; check the \
     sensor (connected, on this machine, over its noise), the channel and the speed";
+
+/// The note of a cracked or worn label given confidence 0 for the reason of [`UNSEEN_NOTE`]:
+/// its features (mesh harmonics, TSAs, lattices) were measured where this gearbox's lines
+/// should be and are not. Measured before this rule: 4 s of Gaussian noise band-limited to
+/// 2–4 kHz, diagnosed as xiao2020 at 1500 r/min, was worn at confidence 1.000 (harmonic
+/// ratio 77 058 against 4.0: a "mesh line" of noise).
+pub const UNSEEN_FAULT_NOTE: &str = "confidence 0: the record does not show this gearbox's \
+    healthy lines at the speed used, so this label rests on features measured where its lines \
+    should be and are not; check the sensor (connected, on this machine, over its noise), the \
+    channel and the speed";
 
 /// The envelope lattice of the member labelled `label` (as the diagnosis names it).
 fn faulty_member_lattice(
