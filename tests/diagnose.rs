@@ -581,10 +581,7 @@ fn a_tach_read_with_the_wrong_pulses_per_revolution_is_refused() {
     let g = gearscope::gearbox::preset("xiao2020").unwrap();
     let fs = sig.fs();
     // 1 ms pulses twice per turn at 25 Hz.
-    let tach: Vec<f64> = (0..sig.len())
-        .map(|i| f64::from(u8::from((i as f64 / fs * 50.0).fract() < 0.05)))
-        .collect();
-    let tach = Signal::new(tach, fs, Unit::Volt).unwrap();
+    let tach = tach_of(|t| 50.0 * t, sig.len(), fs);
     let mut p = Planner::new();
     for ppr in [1, 2] {
         let speed = Speed::Tach {
@@ -597,7 +594,8 @@ fn a_tach_read_with_the_wrong_pulses_per_revolution_is_refused() {
     }
 }
 
-/// Once-per-turn tach pulses (5 % of a turn high) of a shaft at angle `theta(t)` revolutions.
+/// Tach pulses at every whole value of `theta(t)` (5 % of the interval high): once per turn
+/// of a shaft at angle `theta(t)` revolutions.
 fn tach_of(theta: impl Fn(f64) -> f64, n: usize, fs: f64) -> Signal {
     let x: Vec<f64> = (0..n)
         .map(|i| f64::from(u8::from(theta(i as f64 / fs).fract() < 0.05)))
