@@ -9,7 +9,8 @@
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use gearscope::spectral::{welch_with, Complex, Planner, WelchParams, Window};
+use gearscope::spectral::{welch_with, Complex, FourStepReal, Planner, WelchParams, Window};
+use realfft::{RealFftPlanner, RealToComplex};
 
 /// Deterministic pseudo-noise in [−1, 1) (xorshift64*, fixed seed).
 fn noise(n: usize, seed: u64) -> Vec<f64> {
@@ -61,5 +62,42 @@ fn bench_rfft(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench_welch, bench_rfft);
+/// A long, once-used real FFT (the order spectrum of 60 s at 51.2 kHz: 1500 revolutions of
+/// 2048 samples): planning and running, realfft's plan against the four-step one
+/// (`spectral::FourStepReal`), and each run alone.
+fn bench_long_rfft(c: &mut Criterion) {
+    let n = 3_072_000;
+    let x = noise(n, 9);
+    let mut input = x.clone();
+    let mut out = vec![Complex::new(0.0, 0.0); n / 2 + 1];
+    let run = |fft: &dyn RealToComplex<f64>, input: &mut Vec<f64>, out: &mut Vec<Complex<f64>>| {
+        let mut scratch = fft.make_scratch_vec();
+        input.copy_from_slice(&x);
+        fft.process_with_scratch(input, out, &mut scratch).unwrap();
+    };
+    c.bench_function(&format!("rfft {n} realfft plan+run"), |b| {
+        b.iter(|| {
+            let fft = RealFftPlanner::<f64>::new().plan_fft_forward(n);
+            run(fft.as_ref(), &mut input, &mut out);
+            black_box(&out);
+        })
+    });
+    c.bench_function(&format!("rfft {n} four-step plan+run"), |b| {
+        b.iter(|| {
+            let fft = FourStepReal::new(n).unwrap();
+            run(&fft, &mut input, &mut out);
+            black_box(&out);
+        })
+    });
+    let realfft = RealFftPlanner::<f64>::new().plan_fft_forward(n);
+    c.bench_function(&format!("rfft {n} realfft run"), |b| {
+        b.iter(|| run(realfft.as_ref(), &mut input, &mut out))
+    });
+    let four = FourStepReal::new(n).unwrap();
+    c.bench_function(&format!("rfft {n} four-step run"), |b| {
+        b.iter(|| run(&four, &mut input, &mut out))
+    });
+}
+
+criterion_group!(benches, bench_welch, bench_rfft, bench_long_rfft);
 criterion_main!(benches);

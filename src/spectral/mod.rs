@@ -34,6 +34,7 @@
 //! |---|---|
 //! | `window.rs` | [`Window`]: coefficients, coherent gain, ENBW, DTFT kernel |
 //! | `plan.rs` | [`Planner`]: cached FFT plans and windows |
+//! | `fourstep.rs` | [`FourStepReal`]: real FFT of long lengths, planned in `O(√n)` |
 //! | `spectrum.rs` | [`Spectrum`], [`SpectrumKind`], [`CrossSpectrum`] |
 //! | `detrend.rs` | [`Detrend`], [`detrend`] |
 //! | `segments.rs` | segment layout and allocation-free segment averaging (internal) |
@@ -44,6 +45,7 @@
 
 mod amplitude;
 mod detrend;
+mod fourstep;
 pub(crate) mod peaks;
 mod plan;
 mod segments;
@@ -58,6 +60,7 @@ pub use amplitude::{
 };
 pub(crate) use amplitude::{amplitude_spectrum_offset_with, amplitude_spectrum_padded_with};
 pub use detrend::{detrend, detrend_in_place, Detrend};
+pub use fourstep::{FourStepReal, FOUR_STEP_MIN};
 pub use peaks::{find_peaks, Peak};
 pub use plan::Planner;
 pub use realfft::num_complex::Complex;

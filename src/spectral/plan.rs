@@ -8,6 +8,7 @@ use realfft::num_complex::Complex;
 use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 use rustfft::{Fft, FftPlanner};
 
+use super::fourstep::FourStepReal;
 use super::window::Window;
 
 /// Caches real FFT plans (realfft), complex FFT plans (rustfft) and periodic window
@@ -104,13 +105,19 @@ impl Planner {
     /// The forward real-to-complex FFT of length `n` (unnormalised, `n/2 + 1` outputs).
     ///
     /// The plan depends only on `n` (never on what the planner planned before), so results
-    /// are bit-identical for a fresh and a reused planner.
+    /// are bit-identical for a fresh and a reused planner. From [`super::FOUR_STEP_MIN`]
+    /// points it is a [`super::FourStepReal`] when `n` factors, else realfft's: planned in
+    /// `O(√n)` (a cold realfft plan of 3 072 000 points took 70 ms, its transform 21 ms), at
+    /// the price of a slower run (≈ 33 ms at that length), which a batch of equal-length
+    /// records pays per record. Either way the input is work space: its contents are
+    /// destroyed.
     pub fn forward(&mut self, n: usize) -> Arc<dyn RealToComplex<f64>> {
         self.forward
             .entry(n)
             .or_insert_with(|| {
-                shared(&SHARED.forward, n, || {
-                    RealFftPlanner::new().plan_fft_forward(n)
+                shared(&SHARED.forward, n, || match FourStepReal::new(n) {
+                    Some(p) => Arc::new(p),
+                    None => RealFftPlanner::new().plan_fft_forward(n),
                 })
             })
             .clone()
