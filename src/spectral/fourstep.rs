@@ -315,17 +315,10 @@ mod tests {
     use super::*;
     use realfft::RealFftPlanner;
 
-    /// Deterministic pseudo-noise in [−1, 1) (xorshift64*).
+    /// Uniform noise in [−1, 1) from the crate's seeded generator.
     fn noise(n: usize, seed: u64) -> Vec<f64> {
-        let mut s = seed;
-        (0..n)
-            .map(|_| {
-                s ^= s >> 12;
-                s ^= s << 25;
-                s ^= s >> 27;
-                (s.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-            })
-            .collect()
+        let mut r = crate::random::Rng::new(seed);
+        (0..n).map(|_| 2.0 * r.uniform() - 1.0).collect()
     }
 
     #[test]
