@@ -127,6 +127,21 @@
 //! buffers 132 MB, two plans' twiddles 52 MB, the channel 25 MB, two spectra 50 MB, the
 //! angle-domain record 25 MB). Planning is 15 % of the run (`sin_cos` for 6·10⁶ twiddles,
 //! half of it glibc's rounding-mode save and restore), inside rustfft.
+//!
+//! **Nineteenth session** (2026-12-15, old = b903b0c): FFTs of ≥ 2²⁰ points by the four-step
+//! decomposition (`spectral::FourStepReal`, planned in `O(√n)`), so the two ≈ 3·10⁶-point
+//! plans (70–76 ms each, cold) are gone. CLI on a 60 s record (`simulate -g xiao2020 --rpm
+//! 1500 --duration 60 --fs 51200 --snr 30 --seed 1 --fault crack:member=sun,depth=1.8mm,angle=60deg`,
+//! then `diagnose --tach-channel 1 --jobs 1` under `taskset -c 0`), 15 runs each alternated,
+//! 00:50 UTC: wall min / first quartile / median 0.59 / 0.62 / 0.64 s old, 0.51 / 0.56 /
+//! 0.58 s new (median user 0.46 → 0.44 s, sys 0.17 → 0.13 s); page faults 78 800 → 60 800;
+//! peak RSS 289 → 217 MB (the four-step needs no transform-length scratch and no twiddle
+//! tables). The JSON differs from old only in the last digits of a few values. Criterion
+//! (plans cached across iterations, so the planning saved does not show; the four-step run
+//! is ≈ 12 ms slower than realfft's at this length, twice per record), alternated: old
+//! 478, 458 ms, new 476, 478 ms. **A single-file run is still over the 0.5 s target** in
+//! this sitting except at its fastest (0.51 s). Also tried: a whole-row interior path for
+//! the TSA's spline evaluation (no gain, dropped).
 
 use std::hint::black_box;
 
