@@ -231,29 +231,27 @@ impl FourStepReal {
         }
         // k₁ ≥ 1 with its mirror row a − k₁ (k₁ ≤ a/2; the middle row, k₁ = a/2, pairs with
         // itself and is done in full: each of its pairs is computed from both ends, equal up to
-        // rounding, and the later one is kept). SPLIT_ROWS rows at a time, k₂ outermost, so
-        // that consecutive writes k₁ + a·k₂ fill whole cache lines.
-        let last = a / 2;
-        for r0 in (1..=last).step_by(SPLIT_ROWS) {
-            let r1 = (r0 + SPLIT_ROWS).min(last + 1);
-            for k2 in 0..b {
+        // rounding, and the later one is kept). Row by row: two sequential reads, k₂ forwards
+        // in row k₁ and backwards in row a − k₁ (blocking rows to fill the writes' cache
+        // lines measured slower: 50–53 against 45 ms per transform, `benches/spectral.rs`).
+        for k1 in 1..=a / 2 {
+            let (r, q) = (
+                &work[k1 * b..(k1 + 1) * b],
+                &work[(a - k1) * b..(a - k1 + 1) * b],
+            );
+            let w1 = self.split_lo[k1];
+            for (k2, (&zk, &zj)) in r.iter().zip(q.iter().rev()).enumerate() {
                 let j2 = b - 1 - k2;
-                let w2 = self.split_hi[k2];
-                for k1 in r0..r1 {
-                    // k = k₁ + a·k₂ from row k₁, its mirror from row a − k₁ at column j2;
-                    // W_n^k = W_{2b}^{k₂} · W_n^{k₁}.
-                    let (fe, fo) = parts(work[k1 * b + k2], work[(a - k1) * b + j2]);
-                    let t = w2 * self.split_lo[k1] * fo;
-                    put(k1 + a * k2, fe + t);
-                    put((a - k1) + a * j2, (fe - t).conj());
-                }
+                // k = k₁ + a·k₂ from row k₁, its mirror from row a − k₁ at column j2;
+                // W_n^k = W_{2b}^{k₂} · W_n^{k₁}.
+                let (fe, fo) = parts(zk, zj);
+                let t = self.split_hi[k2] * w1 * fo;
+                put(k1 + a * k2, fe + t);
+                put((a - k1) + a * j2, (fe - t).conj());
             }
         }
     }
 }
-
-/// Rows of the work array split together (module docs, step 3).
-const SPLIT_ROWS: usize = 8;
 
 /// Columns taken together in the first pass (their rows of `a` values stay in L2).
 const GROUP: usize = 16;
