@@ -362,9 +362,18 @@ mod tests {
     /// Every bin against realfft's plan of the same length.
     #[test]
     fn every_bin_matches_realfft() {
-        for n in [3_072_000usize, 1_048_576, 2 * 3 * 5 * 7 * 7 * 1024] {
+        // n/2 with a near-square factor pair: 1200·1280, 512·1024, 840·896 and (both odd,
+        // no self-paired middle row or column) 1125·1215.
+        for n in [
+            3_072_000usize,
+            1_048_576,
+            2 * 3 * 5 * 7 * 7 * 1024,
+            2 * 1125 * 1215,
+        ] {
             let x = noise(n, n as u64);
             let p = FourStepReal::new(n).unwrap();
+            let (a, b) = p.factors();
+            assert_eq!(2 * a * b, n);
             let r = RealFftPlanner::<f64>::new().plan_fft_forward(n);
             let (mut i1, mut i2) = (x.clone(), x.clone());
             let (mut o1, mut o2) = (p.make_output_vec(), r.make_output_vec());
