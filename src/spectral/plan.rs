@@ -11,8 +11,9 @@ use rustfft::{Fft, FftPlanner};
 use super::fourstep::FourStepReal;
 use super::window::Window;
 
-/// Caches real FFT plans (realfft), complex FFT plans (rustfft) and periodic window
-/// coefficients, so that repeated analyses of the same length plan once.
+/// Caches real FFT plans (realfft, or [`super::FourStepReal`] from 2²⁰ points), complex FFT
+/// plans (rustfft) and periodic window coefficients, so that repeated analyses of the same
+/// length plan once.
 ///
 /// Every spectrum function that needs an FFT has a `*_with(&mut Planner, …)` form; the plain
 /// form makes a temporary planner. FFT plans and windows are also kept in one process-wide,
