@@ -70,32 +70,44 @@ fn bench_long_rfft(c: &mut Criterion) {
     let x = noise(n, 9);
     let mut input = x.clone();
     let mut out = vec![Complex::new(0.0, 0.0); n / 2 + 1];
-    let run = |fft: &dyn RealToComplex<f64>, input: &mut Vec<f64>, out: &mut Vec<Complex<f64>>| {
-        let mut scratch = fft.make_scratch_vec();
+    // One transform of `x` (the input is work space, so it is refilled first).
+    let run = |fft: &dyn RealToComplex<f64>,
+               input: &mut Vec<f64>,
+               out: &mut Vec<Complex<f64>>,
+               scratch: &mut Vec<Complex<f64>>| {
         input.copy_from_slice(&x);
-        fft.process_with_scratch(input, out, &mut scratch).unwrap();
+        fft.process_with_scratch(input, out, scratch).unwrap();
     };
+    // Plan + run: the plan and its scratch made inside the timed loop, as a one-off use.
     c.bench_function(&format!("rfft {n} realfft plan+run"), |b| {
         b.iter(|| {
             let fft = RealFftPlanner::<f64>::new().plan_fft_forward(n);
-            run(fft.as_ref(), &mut input, &mut out);
+            run(
+                fft.as_ref(),
+                &mut input,
+                &mut out,
+                &mut fft.make_scratch_vec(),
+            );
             black_box(&out);
         })
     });
     c.bench_function(&format!("rfft {n} four-step plan+run"), |b| {
         b.iter(|| {
             let fft = FourStepReal::new(n).unwrap();
-            run(&fft, &mut input, &mut out);
+            run(&fft, &mut input, &mut out, &mut fft.make_scratch_vec());
             black_box(&out);
         })
     });
+    // Run alone: plan and scratch made once, outside.
     let realfft = RealFftPlanner::<f64>::new().plan_fft_forward(n);
+    let mut scratch = realfft.make_scratch_vec();
     c.bench_function(&format!("rfft {n} realfft run"), |b| {
-        b.iter(|| run(realfft.as_ref(), &mut input, &mut out))
+        b.iter(|| run(realfft.as_ref(), &mut input, &mut out, &mut scratch))
     });
     let four = FourStepReal::new(n).unwrap();
+    let mut scratch = four.make_scratch_vec();
     c.bench_function(&format!("rfft {n} four-step run"), |b| {
-        b.iter(|| run(&four, &mut input, &mut out))
+        b.iter(|| run(&four, &mut input, &mut out, &mut scratch))
     });
 }
 
