@@ -5,7 +5,7 @@ use realfft::num_complex::Complex;
 use serde::{Deserialize, Serialize};
 
 use super::angle::{ShaftAngle, UniformTimes};
-use crate::spectral::Planner;
+use crate::spectral::{is_smooth, Planner};
 use crate::{Error, Result, Signal, Unit};
 
 /// A signal sampled uniformly in shaft angle: sample `j` is at
@@ -112,20 +112,10 @@ const CHUNK: usize = 4096;
 /// Smallest even `m ≥ n` whose prime factors are 2, 3 and 5 (a fast FFT length).
 pub(crate) fn next_fast_len(n: usize) -> usize {
     let mut m = n.max(2);
-    loop {
-        if m.is_multiple_of(2) {
-            let mut r = m;
-            for p in [2, 3, 5] {
-                while r.is_multiple_of(p) {
-                    r /= p;
-                }
-            }
-            if r == 1 {
-                return m;
-            }
-        }
+    while !(m.is_multiple_of(2) && is_smooth(m, 5)) {
         m += 1;
     }
+    m
 }
 
 /// Gain of the raised-cosine low-pass: 1 up to `f_pass`, cosine taper to 0 at `f_stop`.

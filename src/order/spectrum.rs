@@ -6,7 +6,7 @@ use serde::Serialize;
 use super::angle::ShaftAngle;
 use super::resample::AngleSignal;
 use crate::spectral::{
-    amplitude_spectrum_padded_with, AmplitudeScaling, Planner, Spectrum, Window,
+    amplitude_spectrum_padded_with, is_smooth, AmplitudeScaling, Planner, Spectrum, Window,
 };
 use crate::{Error, Result};
 
@@ -80,9 +80,9 @@ pub fn order_spectrum_with(
     // on bins and a prime revolution count does not fall back to a slow FFT. When
     // `samples_per_rev` itself has a prime factor above 5, no whole number of revolutions is
     // a 5-smooth length: then the next 5-smooth length (integer orders may fall between bins).
-    let n_fft = if is_5_smooth(spr) {
+    let n_fft = if is_smooth(spr, 5) {
         let mut n_fft_rev = n_rev;
-        while !is_5_smooth(n_fft_rev * spr) {
+        while !is_smooth(n_fft_rev * spr, 5) {
             n_fft_rev += 1;
         }
         n_fft_rev * spr
@@ -90,18 +90,6 @@ pub fn order_spectrum_with(
         super::next_fast_len(n_rev * spr)
     };
     amplitude_spectrum_padded_with(planner, x, n_fft, spr as f64, window, scaling, 0.0)
-}
-
-fn is_5_smooth(mut n: usize) -> bool {
-    if n == 0 {
-        return false;
-    }
-    for p in [2, 3, 5] {
-        while n.is_multiple_of(p) {
-            n /= p;
-        }
-    }
-    n == 1
 }
 
 /// Parameters of [`rpm_order_map`].

@@ -40,6 +40,8 @@ use rustfft::{Fft, FftPlanner};
 use std::f64::consts::PI;
 use std::sync::Arc;
 
+use super::is_smooth;
+
 type C = Complex<f64>;
 
 /// Transforms of fewer points are left to realfft: their plans cost a few milliseconds
@@ -94,15 +96,6 @@ fn twiddle(j: usize, big_n: usize) -> C {
     C::new(c, s)
 }
 
-fn smooth(mut v: usize) -> bool {
-    for p in 2..=MAX_PRIME {
-        while v.is_multiple_of(p) {
-            v /= p;
-        }
-    }
-    v == 1
-}
-
 impl FourStepReal {
     /// The plan for length `n`, or `None` when `n` is odd, below [`FOUR_STEP_MIN`], or `n/2`
     /// has no factor pair `a ≤ b` of 7-smooth numbers with `a ≥ √(n/2)/8` (then use
@@ -113,9 +106,9 @@ impl FourStepReal {
         }
         let m = n / 2;
         let root = (m as f64).sqrt() as usize;
-        let a = (root / 8..=root)
-            .rev()
-            .find(|&a| a > 1 && m.is_multiple_of(a) && smooth(a) && smooth(m / a))?;
+        let a = (root / 8..=root).rev().find(|&a| {
+            a > 1 && m.is_multiple_of(a) && is_smooth(a, MAX_PRIME) && is_smooth(m / a, MAX_PRIME)
+        })?;
         let b = m / a;
         let mut planner = FftPlanner::new();
         let fft_a = planner.plan_fft_forward(a);

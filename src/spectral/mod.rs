@@ -71,6 +71,24 @@ pub use welch::{
 pub use window::Window;
 pub use zoom::{zoom_spectrum, zoom_spectrum_with, ZoomSpectrum};
 
+/// Whether `n ≥ 1` has no prime factor above `largest_prime` (`n`'s FFT is then built of
+/// RustFFT's butterflies, without Rader or Bluestein stages); `false` for 0.
+///
+/// ```text
+/// is_smooth(3_072_000, 5) = true (2¹⁴·3·5³),  is_smooth(2 · 7, 5) = false
+/// ```
+pub(crate) fn is_smooth(mut n: usize, largest_prime: usize) -> bool {
+    if n == 0 {
+        return false;
+    }
+    for p in 2..=largest_prime {
+        while n.is_multiple_of(p) {
+            n /= p;
+        }
+    }
+    n == 1
+}
+
 /// [`check_finite`](crate::signal::check_finite) with a branch-free, vectorisable scan first
 /// (`v − v` is 0 for every finite `v` and NaN otherwise, summed in 8 independent lanes); the
 /// index-finding scan runs only when a non-finite sample exists. Same errors.
