@@ -21,7 +21,9 @@ use super::nonsync::{
 use super::ring_lattice::ring_comb;
 use crate::envelope::ln_chi2_sf_even;
 use crate::indicators::{energy_ratio, fm0, fm4, kurtosis, m6a};
-use crate::order::{order_spectrum_with, resample_to_angle_with, AngleSignal};
+use crate::order::{
+    order_spectrum_owned, order_spectrum_with, resample_to_angle_with, AngleSignal,
+};
 use crate::order::{ResampleOptions, ShaftAngle};
 use crate::sideband::{sideband_families_refined_on, Family, SidebandParams};
 use crate::spectral::{AmplitudeScaling, Planner, Spectrum, Window};
@@ -337,11 +339,7 @@ fn features_band(
                             None => synchronous_residual_cached(planner, &mut cache, fc),
                         };
                         let r = r
-                            .and_then(|r| {
-                                let s = carrier_residual_spectrum(planner, &r, fc);
-                                planner.recycle_real(r.samples);
-                                s
-                            })
+                            .and_then(|r| carrier_residual_spectrum(planner, r, fc))
                             .ok();
                         residuals.push((m.stage, r));
                     }
@@ -727,9 +725,10 @@ fn set_family(f: &mut MemberFeatures, ev: FamilyEvidence) {
 /// rate `fc`, orders): every healthy line of a planetary stage with a fixed ring is a multiple
 /// of fc (McFadden & Smith 1985; oracles.md B3), so what remains is the stage's
 /// non-carrier-periodic content — a sun or planet fault's lines a·P + b·fc among it — with no
-/// healthy line leaking into it.
-fn carrier_residual_spectrum(planner: &mut Planner, r: &AngleSignal, fc: f64) -> Result<Spectrum> {
-    let mut s = order_spectrum_with(planner, r, Window::Hann, AmplitudeScaling::Peak)?;
+/// healthy line leaking into it. `r`'s samples are windowed in place and go to the planner's
+/// pool.
+fn carrier_residual_spectrum(planner: &mut Planner, r: AngleSignal, fc: f64) -> Result<Spectrum> {
+    let mut s = order_spectrum_owned(planner, r, Window::Hann, AmplitudeScaling::Peak)?;
     // Carrier orders → input orders.
     for f in &mut s.frequencies {
         *f *= fc;

@@ -54,6 +54,7 @@ pub(crate) use resample::next_fast_len;
 pub use resample::{
     resample_to_angle, resample_to_angle_with, AngleSignal, Interpolation, ResampleOptions,
 };
+pub(crate) use spectrum::{order_fft_len, order_spectrum_owned};
 pub use spectrum::{
     order_spectrum, order_spectrum_with, rpm_order_map, OrderMapParams, RpmOrderMap,
 };

@@ -6,7 +6,8 @@ use serde::Serialize;
 use super::angle::ShaftAngle;
 use super::resample::AngleSignal;
 use crate::spectral::{
-    amplitude_spectrum_padded_with, is_smooth, AmplitudeScaling, Planner, Spectrum, Window,
+    amplitude_spectrum_padded_owned, amplitude_spectrum_padded_with, is_smooth, AmplitudeScaling,
+    Planner, Spectrum, Window,
 };
 use crate::{Error, Result};
 
@@ -63,6 +64,47 @@ pub fn order_spectrum_with(
     window: Window,
     scaling: AmplitudeScaling,
 ) -> Result<Spectrum> {
+    let n_rev = whole_revolutions(signal)?;
+    let spr = signal.samples_per_rev;
+    let x = &signal.samples[..n_rev * spr];
+    let n_fft = order_fft_len(n_rev, spr);
+    amplitude_spectrum_padded_with(planner, x, n_fft, spr as f64, window, scaling, 0.0)
+}
+
+/// [`order_spectrum_with`] of a signal the caller gives up: its samples are windowed and
+/// padded in place, then go to the planner's pool (no copy of the record). The same values,
+/// bit for bit. A buffer with capacity for [`order_fft_len`] samples needs no reallocation.
+///
+/// # Errors
+/// As [`order_spectrum`].
+pub(crate) fn order_spectrum_owned(
+    planner: &mut Planner,
+    signal: AngleSignal,
+    window: Window,
+    scaling: AmplitudeScaling,
+) -> Result<Spectrum> {
+    let n_rev = match whole_revolutions(&signal) {
+        Ok(n) => n,
+        Err(e) => {
+            planner.recycle_real(signal.samples);
+            return Err(e);
+        }
+    };
+    let spr = signal.samples_per_rev;
+    let n_fft = order_fft_len(n_rev, spr);
+    amplitude_spectrum_padded_owned(
+        planner,
+        signal.samples,
+        n_rev * spr,
+        n_fft,
+        spr as f64,
+        window,
+        scaling,
+    )
+}
+
+/// The whole revolutions of `signal` (≥ 1).
+fn whole_revolutions(signal: &AngleSignal) -> Result<usize> {
     let spr = signal.samples_per_rev;
     if spr == 0 {
         return Err(Error::invalid("samples_per_rev", "must be ≥ 1"));
@@ -75,12 +117,16 @@ pub fn order_spectrum_with(
             got: signal.samples.len(),
         });
     }
-    let x = &signal.samples[..n_rev * spr];
-    // Zero-pad to a whole number of revolutions with a fast FFT length: integer orders stay
-    // on bins and a prime revolution count does not fall back to a slow FFT. When
-    // `samples_per_rev` itself has a prime factor above 5, no whole number of revolutions is
-    // a 5-smooth length: then the next 5-smooth length (integer orders may fall between bins).
-    let n_fft = if is_smooth(spr, 5) {
+    Ok(n_rev)
+}
+
+/// The FFT length of the order spectrum of `n_rev` revolutions of `spr` samples: zero-padded
+/// to a whole number of revolutions with a fast FFT length, so integer orders stay on bins
+/// and a prime revolution count does not fall back to a slow FFT. When `spr` itself has a
+/// prime factor above 5, no whole number of revolutions is a 5-smooth length: then the next
+/// 5-smooth length (integer orders may fall between bins).
+pub(crate) fn order_fft_len(n_rev: usize, spr: usize) -> usize {
+    if is_smooth(spr, 5) {
         let mut n_fft_rev = n_rev;
         while !is_smooth(n_fft_rev * spr, 5) {
             n_fft_rev += 1;
@@ -88,8 +134,7 @@ pub fn order_spectrum_with(
         n_fft_rev * spr
     } else {
         super::next_fast_len(n_rev * spr)
-    };
-    amplitude_spectrum_padded_with(planner, x, n_fft, spr as f64, window, scaling, 0.0)
+    }
 }
 
 /// Parameters of [`rpm_order_map`].

@@ -108,8 +108,7 @@ pub(crate) fn amplitude_spectrum_padded_with(
             got: 0,
         });
     }
-    let fft = planner.forward(nfft);
-    // Work buffers from the planner's pool (no page faults, no zeroing: every element is
+    // A work buffer from the planner's pool (no page faults, no zeroing: every element is
     // written before it is read; only the padding is zeroed). realfft uses its input as
     // scratch, hence the copy.
     let mut input = planner.real_work(nfft);
@@ -119,7 +118,7 @@ pub(crate) fn amplitude_spectrum_padded_with(
         .then(|| window.periodic_iter(n))
         .flatten();
     let (finite, sum_w, sum_w2) = match streamed {
-        Some(w) => windowed_copy_streamed(&mut input[..n], x, w, offset),
+        Some(w) => windowed_streamed(input[..n].iter_mut().zip(x.iter().copied()), w, offset),
         None => {
             let w = planner.window(window, n);
             let (sum_w, sum_w2) = planner.window_sums(window, n);
@@ -132,6 +131,79 @@ pub(crate) fn amplitude_spectrum_padded_with(
             .err()
             .unwrap_or_else(|| Error::Internal("non-finite sample not found".into())));
     }
+    spectrum_of_windowed(planner, input, n, fs, window, scaling, (sum_w, sum_w2))
+}
+
+/// [`amplitude_spectrum_padded_with`] of the first `n` values of `buf` (`n ≤ buf.len()`,
+/// offset 0), windowed in place and zero-padded in place to `nfft`: for a caller whose
+/// samples are not needed afterwards (the buffer goes to the planner's pool), no copy of
+/// the record. The same values, bit for bit (the same products, the same FFT length); with
+/// `buf`'s capacity ≥ `nfft` the padding needs no reallocation.
+///
+/// # Errors
+/// As [`amplitude_spectrum_padded_with`].
+pub(crate) fn amplitude_spectrum_padded_owned(
+    planner: &mut Planner,
+    mut buf: Vec<f64>,
+    n: usize,
+    nfft: usize,
+    fs: f64,
+    window: Window,
+    scaling: AmplitudeScaling,
+) -> Result<Spectrum> {
+    check_fs(fs)?;
+    let n = n.min(buf.len());
+    let nfft = nfft.max(n);
+    if n == 0 {
+        planner.recycle_real(buf);
+        return Err(Error::TooShort {
+            analysis: "amplitude spectrum".into(),
+            needed: 1,
+            got: 0,
+        });
+    }
+    // The window in place, with the finite check and the window's sums on the way (the sums
+    // in index order: those of `Planner::window_sums`, bit for bit).
+    let pairs = buf[..n].iter_mut().map(|d| {
+        let v = *d;
+        (d, v)
+    });
+    let streamed = (n >= STREAMED_WINDOW_MIN)
+        .then(|| window.periodic_iter(n))
+        .flatten();
+    let (finite, sum_w, sum_w2) = match streamed {
+        Some(w) => windowed_streamed(pairs, w, 0.0),
+        None => windowed_streamed(pairs, planner.window(window, n).iter().copied(), 0.0),
+    };
+    if !finite {
+        // A finite sample times a window coefficient stays finite and a non-finite one does
+        // not, so the first non-finite windowed value is at the record's first bad index.
+        let e = crate::signal::check_finite("x", &buf[..n])
+            .err()
+            .unwrap_or_else(|| Error::Internal("non-finite sample not found".into()));
+        planner.recycle_real(buf);
+        return Err(e);
+    }
+    let sums = (sum_w, sum_w2);
+    buf.truncate(n);
+    buf.resize(nfft, 0.0);
+    spectrum_of_windowed(planner, buf, n, fs, window, scaling, sums)
+}
+
+/// The amplitude spectrum from `input` (`nfft` values: the windowed record, `n` long, then
+/// zeros; recycled into the planner's pool) with the window sums `(Σw, Σw²)`: the FFT, the
+/// magnitudes scaled by `c_k / Σw`, and the [`Spectrum`] fields.
+fn spectrum_of_windowed(
+    planner: &mut Planner,
+    mut input: Vec<f64>,
+    n: usize,
+    fs: f64,
+    window: Window,
+    scaling: AmplitudeScaling,
+    (sum_w, sum_w2): (f64, f64),
+) -> Result<Spectrum> {
+    let nfft = input.len();
+    let fft = planner.forward(nfft);
     let mut out = planner.complex_work(nfft / 2 + 1);
     let mut scratch = planner.complex_work(fft.get_scratch_len());
     let done = fft.process_with_scratch(&mut input, &mut out, &mut scratch);
@@ -318,21 +390,108 @@ fn windowed_copy(d: &mut [f64], x: &[f64], w: &[f64], offset: f64) -> bool {
 
 /// [`windowed_copy`] with the window's coefficients `w` computed on the way (the values
 /// [`Planner::window`] would cache), returning also `(Σw, Σw²)` summed in index order as
-/// [`Planner::window_sums`] does: the same numbers, bit for bit.
+/// [`Planner::window_sums`] does: the same numbers, bit for bit. `pairs` gives each
+/// destination with its sample: a copy (`d.iter_mut().zip(x)`) or in place.
 #[allow(clippy::eq_op)] // as in `windowed_copy`
-fn windowed_copy_streamed(
-    d: &mut [f64],
-    x: &[f64],
+fn windowed_streamed<'a>(
+    pairs: impl Iterator<Item = (&'a mut f64, f64)>,
     w: impl Iterator<Item = f64>,
     offset: f64,
 ) -> (bool, f64, f64) {
     let mut finite = 0.0;
     let (mut sum_w, mut sum_w2) = (0.0, 0.0);
-    for ((d, &v), w) in d.iter_mut().zip(x).zip(w) {
+    for ((d, v), w) in pairs.zip(w) {
         finite += v - v;
         sum_w += w;
         sum_w2 += w * w;
         *d = (v - offset) * w;
     }
     (finite == 0.0, sum_w, sum_w2)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn record(n: usize) -> Vec<f64> {
+        let mut r = crate::random::Rng::new(n as u64);
+        (0..n).map(|_| r.normal()).collect()
+    }
+
+    /// The in-place path gives the copying path's spectrum bit for bit, with a cached window
+    /// (short) and a streamed one (≥ 2²⁰ samples), padded or not.
+    #[test]
+    fn owned_spectrum_equals_the_borrowed_one_bit_for_bit() {
+        let mut planner = Planner::new();
+        for (n, nfft, window) in [
+            (1000, 1000, Window::Hann),
+            (1000, 1200, Window::FlatTop),
+            (
+                STREAMED_WINDOW_MIN + 6,
+                STREAMED_WINDOW_MIN + 6,
+                Window::Hann,
+            ),
+            (STREAMED_WINDOW_MIN + 6, 1_080_000, Window::Hann),
+        ] {
+            let x = record(n);
+            let want = amplitude_spectrum_padded_with(
+                &mut planner,
+                &x,
+                nfft,
+                2.0,
+                window,
+                AmplitudeScaling::Peak,
+                0.0,
+            )
+            .unwrap();
+            let got = amplitude_spectrum_padded_owned(
+                &mut planner,
+                x,
+                n,
+                nfft,
+                2.0,
+                window,
+                AmplitudeScaling::Peak,
+            )
+            .unwrap();
+            assert_eq!(got.values.len(), want.values.len());
+            assert!(
+                got.values
+                    .iter()
+                    .zip(&want.values)
+                    .all(|(a, b)| a.to_bits() == b.to_bits()),
+                "n {n}, nfft {nfft}"
+            );
+            assert_eq!(got.enbw_hz.to_bits(), want.enbw_hz.to_bits());
+            assert_eq!(
+                (got.nperseg, got.resolution),
+                (want.nperseg, want.resolution)
+            );
+        }
+    }
+
+    /// A non-finite sample is refused with its own index, though the window has overwritten
+    /// the samples by then (a Hann window's first coefficient is 0: ∞·0 is still NaN).
+    #[test]
+    fn owned_spectrum_names_the_first_non_finite_sample() {
+        let mut planner = Planner::new();
+        for (n, bad, v) in [(4096, 0, f64::INFINITY), (4096, 777, f64::NAN)] {
+            let mut x = record(n);
+            x[bad] = v;
+            x[bad + 1000] = f64::NAN;
+            let e = amplitude_spectrum_padded_owned(
+                &mut planner,
+                x,
+                n,
+                n,
+                1.0,
+                Window::Hann,
+                AmplitudeScaling::Peak,
+            );
+            match e {
+                Err(Error::NonFinite { index, .. }) => assert_eq!(index, bad),
+                other => panic!("{other:?}"),
+            }
+        }
+    }
 }

@@ -58,7 +58,9 @@ pub use amplitude::{
     amplitude_spectrum, amplitude_spectrum_with, periodogram, periodogram_with, AmplitudeScaling,
     PeriodogramParams,
 };
-pub(crate) use amplitude::{amplitude_spectrum_offset_with, amplitude_spectrum_padded_with};
+pub(crate) use amplitude::{
+    amplitude_spectrum_offset_with, amplitude_spectrum_padded_owned, amplitude_spectrum_padded_with,
+};
 pub use detrend::{detrend, detrend_in_place, Detrend};
 pub use fourstep::{FourStepReal, FOUR_STEP_MIN};
 pub use peaks::{find_peaks, Peak};

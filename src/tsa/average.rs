@@ -232,7 +232,9 @@ pub(crate) fn synchronous_residual_cached(
     let mi = whole_density(x.samples_per_rev, ratio);
     let step = spr_in / (ratio * mi as f64);
     let spline = cache.spline(planner);
-    let mut y = vec![0.0; revs * mi];
+    // Capacity for the residual's order-spectrum padding (added in place, as above).
+    let mut y = Vec::with_capacity(crate::order::order_fft_len(revs, mi));
+    y.resize(revs * mi, 0.0);
     for (k, row) in y.chunks_exact_mut(mi).enumerate() {
         let p0 = ((first + k as i64) as f64 / ratio - x.start_rev) * spr_in;
         spline.eval_uniform_into(p0, step, row);
@@ -350,8 +352,10 @@ fn tsa_pass(
     // When the average is decimated, the scatter is measured in the output band: the mean
     // square of each revolution's band-limited (decimated) version, by Parseval on its FFT.
     let decimating = mi != m;
-    // (a pooled buffer: the caller may recycle the residual's samples after use)
-    let mut rows = (keep && !decimating && revs >= 2).then(|| planner.real_empty(revs * mi));
+    // (a pooled buffer: the caller may recycle the residual's samples after use; its capacity
+    // holds the residual's order-spectrum padding, which `order_spectrum_owned` adds in place)
+    let mut rows = (keep && !decimating && revs >= 2)
+        .then(|| planner.real_empty(crate::order::order_fft_len(revs, mi)));
     let fft = planner.forward(mi);
     let mut fft_in = fft.make_input_vec();
     let mut fft_out = fft.make_output_vec();
