@@ -142,6 +142,14 @@
 //! 478, 458 ms, new 476, 478 ms. **A single-file run is still over the 0.5 s target** in
 //! this sitting except at its fastest (0.51 s). Also tried: a whole-row interior path for
 //! the TSA's spline evaluation (no gain, dropped).
+//!
+//! Then the carrier residual's order spectrum windowed and padded in place
+//! (`order_spectrum_owned`, the residual's buffer reserved for the padding), outputs
+//! byte-identical: peak RSS 217 → 193 MB, page faults 60 800 → 54 800. Three builds
+//! alternated, 11 runs each, 01:40 UTC (a faster sitting): b903b0c min / median 0.57 /
+//! 0.58 s, the four-step alone 0.51 / 0.52 s, both changes 0.50 / 0.51 s (median user 0.42 →
+//! 0.39 s, sys 0.16 → 0.11 s). Tried and dropped: pooled work buffers too small for a
+//! request replaced by fresh ones instead of grown (faults up by 1 500).
 
 use std::hint::black_box;
 
