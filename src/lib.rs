@@ -14,7 +14,7 @@
 //! | [`signal`] | [`Signal`]: samples + `fs` + unit, validated | 2 |
 //! | [`io`] | readers (WAV, CSV/TSV, MATLAB v5) into a multi-channel [`io::Recording`]; atomic writers | 2 |
 //! | [`gearbox`] | gearbox descriptions (TOML), presets, kinematics, bearing frequencies | 2 |
-//! | [`spectral`] | windows, FFT planner, amplitude spectrum, PSD, `welch`, `csd`, `coherence`, zoom spectrum, peaks | 2 |
+//! | [`spectral`] | windows, FFT planner (four-step real FFT for ≥ 2²⁰ points), amplitude spectrum, PSD, `welch`, `csd`, `coherence`, zoom spectrum, peaks | 2 |
 //! | [`random`] | deterministic seeded generator ([`random::Rng`]: xoshiro256**, normals) | 2 |
 //! | [`linalg`] | dense linear algebra (generalized symmetric eigenproblem, least squares) over nalgebra | 2, 3, 6 |
 //! | [`sim`] | simulator: mesh stiffness, bearing stiffness, planetary model and modes, RK4 dynamics, fixed sensor, [`sim::simulate()`] | 3 |
