@@ -115,16 +115,17 @@ impl CubicSpline {
         let n = self.c.len();
         let hi = n as f64 - 2.0; // interior: 1 ≤ p < n − 2, so i − 1 ≥ 0 and i + 2 ≤ n − 1
         let c = &self.c[..];
+        // The spline at an interior position p.
+        let tap = |p: f64| -> f64 {
+            let i = p as i64;
+            let t = p - i as f64;
+            let [w0, w1, w2, w3] = weights(t);
+            let i = i as usize;
+            let c = &c[i - 1..i + 3];
+            w0 * c[0] + w1 * c[1] + w2 * c[2] + w3 * c[3]
+        };
         let last = p0 + out.len().saturating_sub(1) as i64 as f64 * step;
         if p0 >= 1.0 && last < hi && step >= 0.0 {
-            let tap = |p: f64| -> f64 {
-                let i = p as i64;
-                let t = p - i as f64;
-                let [w0, w1, w2, w3] = weights(t);
-                let i = i as usize;
-                let c = &c[i - 1..i + 3];
-                w0 * c[0] + w1 * c[1] + w2 * c[2] + w3 * c[3]
-            };
             let mut pairs = out.chunks_exact_mut(2);
             let mut j = 0i64;
             for o in &mut pairs {
@@ -147,12 +148,7 @@ impl CubicSpline {
         for (j, o) in out.iter_mut().enumerate() {
             let p = p0 + j as i64 as f64 * step;
             *o = if p >= 1.0 && p < hi {
-                let i = p as i64;
-                let t = p - i as f64;
-                let [w0, w1, w2, w3] = weights(t);
-                let i = i as usize;
-                let c = &c[i - 1..i + 3];
-                w0 * c[0] + w1 * c[1] + w2 * c[2] + w3 * c[3]
+                tap(p)
             } else {
                 self.eval(p)
             };
