@@ -149,7 +149,10 @@
 //! alternated, 11 runs each, 01:40 UTC (a faster sitting): b903b0c min / median 0.57 /
 //! 0.58 s, the four-step alone 0.51 / 0.52 s, both changes 0.50 / 0.51 s (median user 0.42 →
 //! 0.39 s, sys 0.16 → 0.11 s). Tried and dropped: pooled work buffers too small for a
-//! request replaced by fresh ones instead of grown (faults up by 1 500).
+//! request replaced by fresh ones instead of grown (faults up by 1 500). Last, the TSA's
+//! interior rows evaluated two positions per step (byte-identical; a 1500-revolution TSA
+//! 34–35 → 30–34 ms best of 8): at this level inside the scatter (median 0.55 s both,
+//! 9 runs alternated, 02:10 UTC).
 
 use std::hint::black_box;
 
