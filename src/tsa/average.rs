@@ -232,9 +232,10 @@ pub(crate) fn synchronous_residual_cached(
     let mi = whole_density(x.samples_per_rev, ratio);
     let step = spr_in / (ratio * mi as f64);
     let spline = cache.spline(planner);
-    // Capacity for the residual's order-spectrum padding (added in place, as above).
-    let mut y = Vec::with_capacity(crate::order::order_fft_len(revs, mi));
-    y.resize(revs * mi, 0.0);
+    // Capacity for the residual's order-spectrum padding, which `order_spectrum_owned` adds
+    // in place; zeroed by the allocator (no fill pass: every row is overwritten below).
+    let mut y = vec![0.0; crate::order::order_fft_len(revs, mi)];
+    y.truncate(revs * mi);
     for (k, row) in y.chunks_exact_mut(mi).enumerate() {
         let p0 = ((first + k as i64) as f64 / ratio - x.start_rev) * spr_in;
         spline.eval_uniform_into(p0, step, row);
