@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::spectrum::{Spectrum, SpectrumKind};
-use super::window::{sinc, Window};
+use super::window::{sinc, ScaledTriplet, Window};
 
 /// One spectral line found by [`find_peaks`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -185,11 +185,11 @@ fn refine(spectrum: &Spectrum, m: [f64; 3], scale: f64) -> (f64, f64) {
     if w == Window::Hann && (scale - 1.0).abs() < 1e-12 {
         return refine_hann(m);
     }
+    let scaled = ((scale - 1.0).abs() >= 1e-12).then(|| ScaledTriplet::new(w, scale));
     let fit = |d: f64| -> (f64, f64) {
-        let k: [f64; 3] = if (scale - 1.0).abs() < 1e-12 {
-            w.kernel_triplet(d).map(f64::abs)
-        } else {
-            std::array::from_fn(|i| w.kernel((i as f64 - 1.0 - d) / scale).abs())
+        let k: [f64; 3] = match &scaled {
+            None => w.kernel_triplet(d).map(f64::abs),
+            Some(t) => t.at(d).map(f64::abs),
         };
         let kk: f64 = k.iter().map(|v| v * v).sum();
         let a = if kk > 0.0 {

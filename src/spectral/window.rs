@@ -364,6 +364,61 @@ impl Window {
     }
 }
 
+/// The three kernel values about a line in a zero-padded spectrum, `|K((j − d)/s)|` for
+/// `j = −1, 0, 1`, with one `sin_cos` for all three (the peak fit's inner loop evaluates
+/// them about 130 times per line). With `θ = πd/s` and `φ = π/s`,
+/// `sin π(j − d)/s = sin(jφ − θ)` is `−sin θ` and `±sin φ cos θ − cos φ sin θ` (angle
+/// addition, `φ`'s sine and cosine computed once), and each cosine term's
+/// `sin π(ν ∓ k) = (−1)^k sin πν`, as in [`Window::kernel`]; the values agree with
+/// `kernel` to a few ulp (tested).
+pub(crate) struct ScaledTriplet {
+    a: &'static [f64],
+    inv_scale: f64,
+    sin_phi: f64,
+    cos_phi: f64,
+}
+
+impl ScaledTriplet {
+    /// The triplet of `window` in a spectrum of `scale` bins per window bin.
+    pub(crate) fn new(window: Window, scale: f64) -> Self {
+        let (sin_phi, cos_phi) = (PI / scale).sin_cos();
+        ScaledTriplet {
+            a: window.cosine_terms(),
+            inv_scale: 1.0 / scale,
+            sin_phi,
+            cos_phi,
+        }
+    }
+
+    /// `[K((−1 − d)/s), K(−d/s), K((1 − d)/s)]`.
+    pub(crate) fn at(&self, d: f64) -> [f64; 3] {
+        let (st, ct) = (PI * d * self.inv_scale).sin_cos();
+        let (sp, cp) = (self.sin_phi * ct, self.cos_phi * st);
+        let sines = [-(sp + cp), -st, sp - cp];
+        let a = self.a;
+        std::array::from_fn(|i| {
+            let nu = (i as f64 - 1.0 - d) * self.inv_scale;
+            let sn = sines[i];
+            // sinc(ν + k) by the shared sine: sin π(ν + k) = (−1)^k sin πν.
+            let term = |k: i64| -> f64 {
+                let x = nu + k as f64;
+                if x.abs() < 1e-8 {
+                    sinc(x)
+                } else {
+                    let s = if k.rem_euclid(2) == 0 { sn } else { -sn };
+                    s / (PI * x)
+                }
+            };
+            let mut s = a[0] * term(0);
+            for (k, ak) in a.iter().enumerate().skip(1) {
+                let k = k as i64;
+                s += ak * 0.5 * (term(-k) + term(k));
+            }
+            s / a[0]
+        })
+    }
+}
+
 /// Normalised sinc, `sin(πx)/(πx)`, with `sinc(0) = 1`.
 pub(crate) fn sinc(x: f64) -> f64 {
     if x.abs() < 1e-8 {
@@ -425,6 +480,26 @@ mod tests {
                         (v - want).abs() < 1e-14,
                         "{w:?} d {d} bin {i}: {v} vs {want}"
                     );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn scaled_triplet_equals_three_kernels() {
+        // Each value against Window::kernel at its own argument (j − d)/s, for the scales of
+        // zero-padded spectra (1.0 < s ≤ 2) and the offsets where a sinc argument nears zero.
+        for w in Window::ALL {
+            for s in [1.02, 1.0625, 4.0 / 3.0, 2.0] {
+                let t = ScaledTriplet::new(w, s);
+                for d in [-0.5, -0.37, -1e-9, 0.0, 3e-9, 0.123, 0.25, 0.5] {
+                    for (i, v) in t.at(d).iter().enumerate() {
+                        let want = w.kernel((i as f64 - 1.0 - d) / s);
+                        assert!(
+                            (v - want).abs() < 1e-14,
+                            "{w:?} s {s} d {d} bin {i}: {v} vs {want}"
+                        );
+                    }
                 }
             }
         }
