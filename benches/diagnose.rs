@@ -153,6 +153,22 @@
 //! interior rows evaluated two positions per step (byte-identical; a 1500-revolution TSA
 //! 34–35 → 30–34 ms best of 8): at this level inside the scatter (median 0.55 s both,
 //! 9 runs alternated, 02:10 UTC).
+//!
+//! **Twentieth session** (2026-12-15, old = c278c75): the zero-padded residual spectrum's
+//! peak fits take their three kernel values from one `sin_cos` (`ScaledTriplet`) instead of
+//! three sines; outputs byte-identical (60 s JSON, README fixtures, `validate --cases 30
+//! --seed 5`, the calibration). CLI, 11 runs each alternated, 03:35 UTC: old min / median
+//! 0.49 / 0.50 s, new 0.48 / 0.48 s (median user 0.39 → 0.36 s); peak RSS 193 MB, page
+//! faults 54 800 (unchanged). Criterion: 446 ms [435, 460]. perf (`-e cpu-clock`, dwarf
+//! call graphs) of the new build: page faults ≈ 20 % of the run (first touches: the WAV's two
+//! channels 22 % of them, the record's order spectrum 11 %, the angle-domain record 9 %, the
+//! residual spectrum 9 %; a fault costs ≈ 1.6 µs on this VM, and `MADV_POPULATE_WRITE`
+//! saves only ≈ 10 % of that, measured on 200 MB); the four-step transforms 10 %; the
+//! TSAs' spline evaluation 7.5 %. Tried and dropped (alternated, no gain beyond the VM's
+//! scatter): the four-step split in 16 × 16 tiles (bit-identical), software prefetch 2–32
+//! rows ahead in its gather, the spectrum's magnitudes written into the FFT input buffer
+//! with pooled frequency vectors (faults up 900), `MALLOC_TRIM_THRESHOLD_` raised (faults
+//! −6 000, wall time unchanged).
 
 use std::hint::black_box;
 
