@@ -343,15 +343,7 @@ impl Window {
         let nu0 = -d;
         let s0 = (PI * nu0).sin();
         // sinc(ν0 + j) for an integer j, by the shared sine.
-        let term = |j: i64| -> f64 {
-            let x = nu0 + j as f64;
-            if x.abs() < 1e-8 {
-                sinc(x)
-            } else {
-                let s = if j.rem_euclid(2) == 0 { s0 } else { -s0 };
-                s / (PI * x)
-            }
-        };
+        let term = |j: i64| shifted_sinc(nu0, j, s0);
         std::array::from_fn(|i| {
             let j = i as i64 - 1;
             let mut s = a[0] * term(j);
@@ -399,16 +391,7 @@ impl ScaledTriplet {
         std::array::from_fn(|i| {
             let nu = (i as f64 - 1.0 - d) * self.inv_scale;
             let sn = sines[i];
-            // sinc(ν + k) by the shared sine: sin π(ν + k) = (−1)^k sin πν.
-            let term = |k: i64| -> f64 {
-                let x = nu + k as f64;
-                if x.abs() < 1e-8 {
-                    sinc(x)
-                } else {
-                    let s = if k.rem_euclid(2) == 0 { sn } else { -sn };
-                    s / (PI * x)
-                }
-            };
+            let term = |k: i64| shifted_sinc(nu, k, sn);
             let mut s = a[0] * term(0);
             for (k, ak) in a.iter().enumerate().skip(1) {
                 let k = k as i64;
@@ -416,6 +399,22 @@ impl ScaledTriplet {
             }
             s / a[0]
         })
+    }
+}
+
+/// `sinc(ν + k)` for an integer `k`, from `sin_nu = sin πν` shared by every `k`:
+/// `sin π(ν + k) = (−1)^k sin πν`; arguments within 1e-8 of zero use the series of [`sinc`].
+fn shifted_sinc(nu: f64, k: i64, sin_nu: f64) -> f64 {
+    let x = nu + k as f64;
+    if x.abs() < 1e-8 {
+        sinc(x)
+    } else {
+        let s = if k.rem_euclid(2) == 0 {
+            sin_nu
+        } else {
+            -sin_nu
+        };
+        s / (PI * x)
     }
 }
 
