@@ -315,19 +315,11 @@ impl Window {
         } else {
             -sr
         };
-        let term = |x: f64, odd: bool| -> f64 {
-            if x.abs() < 1e-8 {
-                sinc(x)
-            } else {
-                let s = if odd { -sm } else { sm };
-                s / (PI * x)
-            }
-        };
-        let mut s = a[0] * term(nu, false);
+        // sm = sin πν, so each term is `shifted_sinc` (ν + (−k) is ν − k exactly).
+        let mut s = a[0] * shifted_sinc(nu, 0, sm);
         for (k, ak) in a.iter().enumerate().skip(1) {
-            let odd = k % 2 == 1;
-            let k = k as f64;
-            s += ak * 0.5 * (term(nu - k, odd) + term(nu + k, odd));
+            let k = k as i64;
+            s += ak * 0.5 * (shifted_sinc(nu, -k, sm) + shifted_sinc(nu, k, sm));
         }
         s / a[0]
     }
@@ -362,7 +354,7 @@ impl Window {
 /// `sin π(j − d)/s = sin(jφ − θ)` is `−sin θ` and `±sin φ cos θ − cos φ sin θ` (angle
 /// addition, `φ`'s sine and cosine computed once), and each cosine term's
 /// `sin π(ν ∓ k) = (−1)^k sin πν`, as in [`Window::kernel`]; the values agree with
-/// `kernel` to a few ulp (tested).
+/// `kernel` to 1e-14 (tested).
 pub(crate) struct ScaledTriplet {
     a: &'static [f64],
     inv_scale: f64,
