@@ -608,9 +608,9 @@ fn tach_of(theta: impl Fn(f64) -> f64, n: usize, fs: f64) -> Signal {
 /// fault's lines either: its healthy label gets confidence 0 and the note says why, with a
 /// nominal speed and with a right tach alike; band-limited noise, whatever its label, gets
 /// confidence 0 too. Before, both were healthy at confidence 1.000 (the tach case without
-/// any note), and the band-limited noise was worn at 1.000. Theory: a comb line 20 dB over its median floor comes
-/// from noise with p = 2^−100 per bin, so no four of them do. The healthy fixture, its comb
-/// there, keeps its confidence.
+/// any note), and the band-limited noise was worn at 1.000. Theory: a comb line 20 dB over
+/// its median floor comes from noise with p = 2^−100 per bin, so no four of them do. The
+/// healthy fixture, its comb there, keeps its confidence.
 #[test]
 fn a_record_that_does_not_show_the_gearbox_is_not_called_healthy_with_confidence() {
     use gearscope::diagnose::{
