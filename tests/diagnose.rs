@@ -1313,6 +1313,70 @@ fn noise_free_simulations_are_judged_at_the_calibrations_top_snr() {
     assert_ne!(raw.label, "healthy", "{raw:?}");
 }
 
+/// A sidecar that is there but unusable says so: before, it was ignored in silence, and a
+/// record whose sidecar was truncated went to blind mode, whose refusal did not name it.
+/// The one-line cause now leads with the sidecar's problem; with the machine and speed on
+/// the command line the record is diagnosed and the problem is a note.
+#[test]
+fn an_unusable_sidecar_is_named_not_ignored() {
+    let dir = std::env::temp_dir().join(format!("gearscope-sidecar-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let wav = util::fixture("diagnose/xiao2020_healthy.wav");
+    let side: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(wav.with_extension("json")).unwrap()).unwrap();
+    let text = side.to_string();
+    let mut with_string_rpm = side.clone();
+    with_string_rpm["rpm"] = serde_json::json!("1500");
+    let mut with_bad_gearbox = side.clone();
+    with_bad_gearbox["gearbox_description"]["stage"][0]["sun"] = serde_json::json!(0);
+    let cases: [(&str, String, &str); 3] = [
+        (
+            "truncated",
+            text[..text.len() / 2].to_string(),
+            "does not parse",
+        ),
+        (
+            "string_rpm",
+            with_string_rpm.to_string(),
+            "`rpm` is \"1500\"",
+        ),
+        (
+            "bad_gearbox",
+            with_bad_gearbox.to_string(),
+            "`gearbox_description` is not a valid gearbox",
+        ),
+    ];
+    for (name, json_text, says) in &cases {
+        let rec = dir.join(format!("{name}.wav"));
+        std::fs::copy(&wav, &rec).unwrap();
+        std::fs::write(rec.with_extension("json"), json_text).unwrap();
+        let o = gearscope(&["diagnose", rec.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{name}");
+        let out = String::from_utf8_lossy(&o.stdout);
+        let line = out.lines().find(|l| l.contains("ERROR")).unwrap_or("");
+        assert!(
+            line.contains(&format!("sidecar {}", rec.with_extension("json").display()))
+                && line.contains(says),
+            "{name}: {out}"
+        );
+        // Given on the command line, machine and speed need no sidecar.
+        let o = diagnose_as_xiao2020_at_1500(&[&rec]);
+        assert!(
+            o.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let d = &json(&o)[0];
+        assert_eq!(d["label"], "healthy", "{name}: {d}");
+        let notes = d["notes"].as_array().unwrap();
+        assert!(
+            notes.iter().any(|n| n.as_str().unwrap().contains(says)),
+            "{name}: {d}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 /// The diagnosis of simulation `cfg`'s housing channel against the simulator calibration,
 /// at the speed it was simulated at.
 fn diagnose_simulated(cfg: &gearscope::sim::SimulationConfig) -> gearscope::diagnose::Diagnosis {

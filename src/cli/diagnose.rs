@@ -119,8 +119,32 @@ impl Ctx<'_> {
         path: &Path,
         blind_teeth: Option<u32>,
     ) -> anyhow::Result<(Signal, Setup)> {
-        let mut rec = self.args.read.read(path)?;
+        let rec = self.args.read.read(path)?;
         let desc = self_description(path, &rec);
+        let problems = desc.problems.clone();
+        let (sig, mut st) = self
+            .prepare_described(planner, rec, desc, blind_teeth)
+            .map_err(|e| {
+                // An unusable sidecar is the likely cause of a refusal (no speed, blind mode
+                // on a simulated record): it leads the one-line cause.
+                if problems.is_empty() {
+                    e
+                } else {
+                    e.context(problems.join("; "))
+                }
+            })?;
+        st.notes.extend(problems);
+        Ok((sig, st))
+    }
+
+    /// [`Self::prepare`] once the recording and its own description are read.
+    fn prepare_described(
+        &self,
+        planner: &mut Planner,
+        mut rec: gearscope::io::Recording,
+        desc: gearscope::diagnose::SelfDescription,
+        blind_teeth: Option<u32>,
+    ) -> anyhow::Result<(Signal, Setup)> {
         let gearbox = self.gearbox.clone().or(desc.gearbox.clone());
         if desc.channels.len() == rec.channels.len() {
             // The sidecar names the WAV's channels (`--tach-channel tach` works).

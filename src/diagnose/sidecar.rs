@@ -19,6 +19,12 @@ pub struct SelfDescription {
     pub gearbox_note: Option<String>,
     /// Where the speed came from (`rpm from …`), when it did.
     pub rpm_note: Option<String>,
+    /// What the sidecar holds but could not be used, each with the reason (a file that does
+    /// not parse, a `gearbox_description` that is not a valid gearbox, an `rpm` that is not a
+    /// positive number, `channels` that are not names). Without these a broken sidecar was
+    /// ignored in silence: a truncated one sent a simulated record to blind mode, whose
+    /// refusal did not mention the sidecar at all.
+    pub problems: Vec<String>,
 }
 
 /// Reads the sidecar beside `path` (if any) and the recording's numeric metadata. Only the
@@ -28,27 +34,7 @@ pub fn self_description(path: &Path, rec: &Recording) -> SelfDescription {
     let mut d = SelfDescription::default();
     let side = path.with_extension("json");
     if side != path {
-        if let Ok(text) = std::fs::read_to_string(&side) {
-            if let Ok(v) = serde_json::from_str::<serde_json::Value>(&text) {
-                if let Some(g) = v
-                    .get("gearbox_description")
-                    .and_then(|g| serde_json::from_value::<Gearbox>(g.clone()).ok())
-                {
-                    d.gearbox = Some(g);
-                    d.gearbox_note = Some(format!("gearbox from {}", side.display()));
-                }
-                if let Some(c) = v.get("channels").and_then(|c| c.as_array()) {
-                    d.channels = c
-                        .iter()
-                        .filter_map(|n| n.as_str().map(String::from))
-                        .collect();
-                }
-                if let Some(r) = v.get("rpm").and_then(|r| r.as_f64()) {
-                    d.rpm = Some(r);
-                    d.rpm_note = Some(format!("rpm from {}", side.display()));
-                }
-            }
-        }
+        read_sidecar(&side, &mut d);
     }
     if d.rpm.is_none() {
         if let Some((k, v)) = rec
@@ -61,4 +47,64 @@ pub fn self_description(path: &Path, rec: &Recording) -> SelfDescription {
         }
     }
     d
+}
+
+/// The sidecar's gearbox, speed and channel names into `d`; what is there but unusable into
+/// `d.problems`. A missing sidecar is no problem.
+fn read_sidecar(side: &Path, d: &mut SelfDescription) {
+    let name = side.display();
+    let text = match std::fs::read_to_string(side) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return,
+        Err(e) => {
+            d.problems
+                .push(format!("sidecar {name} not read ({e}): not used"));
+            return;
+        }
+    };
+    let v = match serde_json::from_str::<serde_json::Value>(&text) {
+        Ok(v) => v,
+        Err(e) => {
+            d.problems
+                .push(format!("sidecar {name} does not parse ({e}): not used"));
+            return;
+        }
+    };
+    if let Some(g) = v.get("gearbox_description") {
+        match serde_json::from_value::<Gearbox>(g.clone())
+            .map_err(|e| e.to_string())
+            .and_then(|g| g.validate().map(|_| g).map_err(|e| e.to_string()))
+        {
+            Ok(g) => {
+                d.gearbox = Some(g);
+                d.gearbox_note = Some(format!("gearbox from {name}"));
+            }
+            Err(e) => d.problems.push(format!(
+                "sidecar {name}: `gearbox_description` is not a valid gearbox ({e}): not used"
+            )),
+        }
+    }
+    if let Some(c) = v.get("channels") {
+        match c.as_array().and_then(|a| {
+            a.iter()
+                .map(|n| n.as_str().map(String::from))
+                .collect::<Option<Vec<String>>>()
+        }) {
+            Some(names) => d.channels = names,
+            None => d.problems.push(format!(
+                "sidecar {name}: `channels` is not a list of names: not used"
+            )),
+        }
+    }
+    if let Some(r) = v.get("rpm") {
+        match r.as_f64() {
+            Some(x) if x.is_finite() && x > 0.0 => {
+                d.rpm = Some(x);
+                d.rpm_note = Some(format!("rpm from {name}"));
+            }
+            _ => d.problems.push(format!(
+                "sidecar {name}: `rpm` is {r}, not a positive number of r/min: not used"
+            )),
+        }
+    }
 }
