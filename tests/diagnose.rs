@@ -1313,6 +1313,44 @@ fn noise_free_simulations_are_judged_at_the_calibrations_top_snr() {
     assert_ne!(raw.label, "healthy", "{raw:?}");
 }
 
+/// A multistage gearbox's slow shafts fill every bin of the SNR estimate's 4096-point PSD
+/// with line leakage: noise-free healthy dds records at `simulate`'s defaults (51.2 kHz,
+/// nominal load) read 38.8 dB there, were not dithered, and were labelled worn at 0.997–0.999
+/// (1 s and 2 s at 2000 r/min) — cracked/sun at 1.000 for 8 s. The resolved floor
+/// (`diagnose::estimate_snr_resolved`) sees the leakage for what it is: they are healthy, and
+/// the note says why they were dithered.
+#[test]
+fn a_noise_free_multistage_record_is_dithered_by_its_resolved_floor() {
+    let dir = std::env::temp_dir().join(format!("gearscope-leakage-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut files = Vec::new();
+    for dur in ["1", "2"] {
+        let out = dir.join(format!("dds{dur}.wav"));
+        let o = gearscope(&[
+            "simulate",
+            "-g",
+            "dds",
+            "--rpm",
+            "2000",
+            "--duration",
+            dur,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        files.push(out);
+    }
+    let refs: Vec<&std::path::Path> = files.iter().map(|f| f.as_path()).collect();
+    let o = diagnose_json(&refs, &[]);
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for d in json(&o).as_array().unwrap() {
+        assert_eq!(d["label"], "healthy", "{d}");
+        let notes = d["notes"].to_string();
+        assert!(notes.contains("leakage of its lines"), "{notes}");
+    }
+}
+
 /// A sidecar that is there but unusable says so: before, it was ignored in silence, and a
 /// record whose sidecar was truncated went to blind mode, whose refusal did not name it.
 /// The one-line cause now leads with the sidecar's problem; with the machine and speed on

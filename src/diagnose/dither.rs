@@ -36,6 +36,23 @@
 //! median over the whole band times fs/2, which takes any noise for white: Gaussian noise
 //! band-limited to 2–4 kHz at the RMS of a healthy xiao2020 record, 0 dB, read as 20 dB, and
 //! the record was judged against the calibration's 20 dB statistics — worn at 1.000.)
+//!
+//! ## A floor of lines, not noise
+//! A multistage gearbox has slow shafts: dds at 2000 r/min turns its stage-2 shaft at 3.9 Hz
+//! and its carrier at 0.85 Hz, so its shaft and carrier sidebands fall several to a
+//! 12.5 Hz bin of the 4096-point PSD above (at 51.2 kHz), and the leakage of those lines
+//! *is* that estimate's floor. A noise-free healthy dds record read 38.8 dB there, under
+//! the calibration's 40, so it was judged without dither, against its numerical floor:
+//! labelled worn (1 s and 2 s) or cracked at confidence 1.000 (8 s; 2500 r/min; 1800 r/min
+//! for 12 s), the default `simulate` without `--snr` that a CI pipeline runs. At 40 dB of
+//! true noise it read 36.3 dB. So a record whose estimate is at or under S_max is
+//! estimated again at up to 4× the resolution
+//! ([`estimate_snr_resolved`]: 16 384-point segments, where those lines stand apart; the
+//! floor as the median of each of 32 blocks of the band). Where that estimate is above
+//! S_max **and** at least [`LEAKAGE_RISE_DB`] above the first — the floor fell when the lines
+//! were resolved, so it was their leakage — the record is dithered with the resolved powers.
+//! A floor of noise does not fall with resolution: the two estimates then agree within
+//! their scatter (≤ 0.3 dB, tested), and such records are judged exactly as before.
 
 use crate::random::Rng;
 use crate::sim::sensor::add_white_noise;
@@ -99,16 +116,110 @@ pub fn estimate_snr(planner: &mut Planner, x: &[f64], fs: f64) -> Result<SnrEsti
         });
     }
     let x = &x[..x.len().min(SNR_MAX_SAMPLES)];
-    let nperseg = prev_power_of_two((x.len() / 8).min(4096));
+    let nperseg = standard_nperseg(x.len());
     let psd = welch_with(planner, x, fs, &WelchParams::new(nperseg))?;
     let inner = &psd.values[1..psd.values.len() - 1];
-    let mean = x.iter().sum::<f64>() / x.len() as f64;
-    let total = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / x.len() as f64;
+    let total = variance(x);
     let noise_power = local_floor_sum(inner, FLOOR_HALF_WIDTH) * psd.resolution;
     Ok(SnrEstimate {
         signal_power: (total - noise_power).max(1e-300 * total),
         noise_power,
     })
+}
+
+/// Segment length of [`estimate_snr_resolved`] (4× the standard estimate's 4096).
+pub const RESOLVED_NPERSEG: usize = 16_384;
+
+/// Least rise, dB, of the resolved estimate over the standard one that marks a floor of
+/// line leakage (module docs): a floor of noise gives the same density at every resolution.
+pub const LEAKAGE_RISE_DB: f64 = 3.0;
+
+/// Blocks of the band over which [`estimate_snr_resolved`] takes its floor's medians.
+const RESOLVED_BLOCKS: usize = 32;
+
+/// [`estimate_snr`] at up to 4× its resolution, for a floor that may be line leakage (module
+/// docs): Welch density PSD (Hann, `nperseg` = the largest power of two ≤ min(N/4,
+/// [`RESOLVED_NPERSEG`]), half overlap) of the first [`SNR_MAX_SAMPLES`] samples; the band
+/// strictly between 0 and fs/2 cut into 32 blocks, P_n = Σ_blocks median(block) · bins ·
+/// Δf, P_s = mean(x²) − P_n. For white noise the median of the ≥ 7 averaged segments is
+/// biased low by under 5 % (χ²₁₄: 0.2 dB), so a floor of noise reads within 0.3 dB of
+/// [`estimate_snr`] (tested).
+///
+/// # Errors
+/// As [`estimate_snr`].
+///
+/// ```
+/// use gearscope::diagnose::{estimate_snr, estimate_snr_resolved};
+/// use gearscope::random::Rng;
+/// use gearscope::spectral::Planner;
+/// use std::f64::consts::PI;
+/// // 87 lines 21.875 Hz apart (every 7th bin of a 16 384-point segment at 51.2 kHz; 1.75
+/// // bins of a 4096-point one), total power 1, over white noise of power 10⁻⁶: 60 dB.
+/// let fs = 51_200.0;
+/// let mut rng = Rng::new(2);
+/// let lines: Vec<(f64, f64)> = (14..=100)
+///     .map(|k| (21.875 * k as f64, 2.0 * PI * rng.uniform()))
+///     .collect();
+/// let a = (2.0 / 87.0f64).sqrt();
+/// let x: Vec<f64> = (0..1 << 18)
+///     .map(|i| {
+///         let t = i as f64 / fs;
+///         let comb: f64 = lines.iter().map(|(f, p)| a * (2.0 * PI * f * t + p).sin()).sum();
+///         comb + 1e-3 * rng.normal()
+///     })
+///     .collect();
+/// let mut planner = Planner::new();
+/// // The standard estimate's floor is the comb's leakage; the resolved one is the noise.
+/// assert!(estimate_snr(&mut planner, &x, fs).unwrap().snr_db() < 40.0);
+/// let e = estimate_snr_resolved(&mut planner, &x, fs).unwrap();
+/// assert!((e.snr_db() - 60.0).abs() < 1.0, "{}", e.snr_db());
+/// ```
+pub fn estimate_snr_resolved(planner: &mut Planner, x: &[f64], fs: f64) -> Result<SnrEstimate> {
+    if x.len() < 2048 {
+        return Err(Error::TooShort {
+            analysis: "the SNR estimate (8 segments of 256)".into(),
+            needed: 2048,
+            got: x.len(),
+        });
+    }
+    let x = &x[..x.len().min(SNR_MAX_SAMPLES)];
+    let nperseg = resolved_nperseg(x.len());
+    let psd = welch_with(planner, x, fs, &WelchParams::new(nperseg))?;
+    let inner = &psd.values[1..psd.values.len() - 1];
+    let block = inner.len().div_ceil(RESOLVED_BLOCKS).max(1);
+    let mut buf = Vec::with_capacity(block);
+    let floor: f64 = inner
+        .chunks(block)
+        .map(|c| {
+            buf.clear();
+            buf.extend_from_slice(c);
+            let mid = buf.len() / 2;
+            *buf.select_nth_unstable_by(mid, |a, b| a.total_cmp(b)).1 * c.len() as f64
+        })
+        .sum();
+    let noise_power = floor * psd.resolution;
+    let total = variance(x);
+    Ok(SnrEstimate {
+        signal_power: (total - noise_power).max(1e-300 * total),
+        noise_power,
+    })
+}
+
+/// Segment length of [`estimate_snr`] for `n` samples (of at most [`SNR_MAX_SAMPLES`]).
+fn standard_nperseg(n: usize) -> usize {
+    prev_power_of_two((n.min(SNR_MAX_SAMPLES) / 8).min(4096))
+}
+
+/// Segment length of [`estimate_snr_resolved`] for `n` samples (of at most
+/// [`SNR_MAX_SAMPLES`]).
+fn resolved_nperseg(n: usize) -> usize {
+    prev_power_of_two((n.min(SNR_MAX_SAMPLES) / 4).min(RESOLVED_NPERSEG))
+}
+
+/// Mean square about the mean.
+fn variance(x: &[f64]) -> f64 {
+    let mean = x.iter().sum::<f64>() / x.len() as f64;
+    x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / x.len() as f64
 }
 
 /// Half-width, bins, of the running median of [`estimate_snr`]'s noise floor: 64 bins of a
@@ -147,7 +258,17 @@ pub fn dither_to(
     signal: &Signal,
     snr_db_max: f64,
 ) -> Result<Option<(Signal, String)>> {
-    let est = estimate_snr(planner, signal.samples(), signal.fs())?;
+    let mut est = estimate_snr(planner, signal.samples(), signal.fs())?;
+    let mut leakage = None;
+    let first = est.snr_db();
+    if first <= snr_db_max {
+        // A floor of line leakage falls when the lines are resolved (module docs).
+        let fine = estimate_snr_resolved(planner, signal.samples(), signal.fs())?;
+        if fine.snr_db() > snr_db_max && fine.snr_db() >= first + LEAKAGE_RISE_DB {
+            leakage = Some(first);
+            est = fine;
+        }
+    }
     let snr = est.snr_db();
     if snr <= snr_db_max {
         return Ok(None);
@@ -155,8 +276,17 @@ pub fn dither_to(
     let variance = est.signal_power * 10f64.powf(-snr_db_max / 10.0) - est.noise_power;
     let mut x = signal.samples().to_vec();
     add_white_noise(&mut x, variance.max(0.0).sqrt(), &mut Rng::new(DITHER_SEED));
+    let how = match leakage {
+        None => "median floor of its spectrum".to_string(),
+        Some(f) => format!(
+            "median floor of its spectrum at {}-point resolution; at {} points the \
+             leakage of its lines reads as a floor {f:.0} dB down",
+            resolved_nperseg(signal.len()),
+            standard_nperseg(signal.len())
+        ),
+    };
     let note = format!(
-        "SNR: the record's is {} dB (median floor of its spectrum), above the {snr_db_max} dB \
+        "SNR: the record's is {} dB ({how}), above the {snr_db_max} dB \
          of the calibration's cleanest records; it is judged with white noise added to \
          {snr_db_max} dB (seed {DITHER_SEED:#x}), as lines far below the mesh are evidence \
          only at an SNR the calibration has seen (a machine baseline judges it as it is)",
@@ -204,6 +334,93 @@ mod tests {
             add_white_noise(&mut x, sigma, &mut rng);
             let e = estimate_snr(&mut planner, &x, fs).unwrap();
             assert!((e.snr_db() - snr).abs() < 0.5, "{snr} dB: {}", e.snr_db());
+        }
+    }
+
+    /// A comb of 87 lines 21.875 Hz apart (306–2188 Hz) at 51.2 kHz, total power 1, in white
+    /// noise at `snr_db`. The lines sit on bin centres of the resolved estimate's
+    /// 16 384-point segments (every 7th bin), where a periodic-Hann segment puts each into
+    /// exactly 3 bins, leaving 4 of every 7 to the noise; at the standard 4096 points they
+    /// are 1.75 bins apart, and every bin of the comb's band is their leakage.
+    fn comb_in_noise(snr_db: f64, seed: u64) -> Vec<f64> {
+        let fs = 51_200.0;
+        let mut rng = Rng::new(seed);
+        let lines: Vec<(f64, f64)> = (14..=100)
+            .map(|k| (21.875 * k as f64, 2.0 * PI * rng.uniform()))
+            .collect();
+        let a = (2.0 / lines.len() as f64).sqrt();
+        let mut x: Vec<f64> = (0..SNR_MAX_SAMPLES)
+            .map(|i| {
+                let t = i as f64 / fs;
+                lines
+                    .iter()
+                    .map(|(f, p)| a * (2.0 * PI * f * t + p).sin())
+                    .sum()
+            })
+            .collect();
+        add_white_noise(&mut x, 10f64.powf(-snr_db / 20.0), &mut rng);
+        x
+    }
+
+    /// The leakage of a dense comb caps the standard estimate far under the constructed
+    /// 60 dB; the resolved estimate recovers it, and the dither brings the record to the
+    /// top SNR with a note that says why.
+    #[test]
+    fn a_floor_of_line_leakage_is_resolved_and_dithered() {
+        let fs = 51_200.0;
+        let x = comb_in_noise(60.0, 3);
+        let mut planner = Planner::new();
+        let first = estimate_snr(&mut planner, &x, fs).unwrap().snr_db();
+        assert!(first < 40.0, "standard estimate {first}");
+        let fine = estimate_snr_resolved(&mut planner, &x, fs)
+            .unwrap()
+            .snr_db();
+        assert!((fine - 60.0).abs() < 1.0, "resolved estimate {fine}");
+        let s = Signal::named("comb", x, fs, crate::Unit::Unknown).unwrap();
+        let (d, note) = dither_to(&mut planner, &s, 40.0).unwrap().unwrap();
+        assert!(note.contains("leakage of its lines"), "{note}");
+        assert!(
+            note.contains("16384-point") && note.contains("4096 points"),
+            "{note}"
+        );
+        let after = estimate_snr_resolved(&mut planner, d.samples(), fs)
+            .unwrap()
+            .snr_db();
+        assert!((after - 40.0).abs() < 0.5, "{after}");
+    }
+
+    /// A floor of noise does not move with resolution: the two estimates agree within
+    /// 0.3 dB on sparse lines in white noise, and a record under the top SNR stays as it is
+    /// (at 38 dB, inside the gate where the resolved estimate is consulted).
+    #[test]
+    fn a_floor_of_noise_reads_the_same_at_both_resolutions() {
+        let fs = 25_600.0;
+        let mut planner = Planner::new();
+        for (snr, seed) in [(10.0, 1), (25.0, 2), (38.0, 3), (45.0, 4)] {
+            let mut rng = Rng::new(seed);
+            let mut x: Vec<f64> = (0..1 << 17)
+                .map(|i| {
+                    let t = i as f64 / fs;
+                    (2.0 * PI * 512.0 * t).sin() + 0.5 * (2.0 * PI * 1024.0 * t + 1.0).sin()
+                })
+                .collect();
+            let p = 0.5 + 0.125;
+            add_white_noise(&mut x, (p / 10f64.powf(snr / 10.0)).sqrt(), &mut rng);
+            let a = estimate_snr(&mut planner, &x, fs).unwrap().snr_db();
+            let b = estimate_snr_resolved(&mut planner, &x, fs)
+                .unwrap()
+                .snr_db();
+            assert!(
+                (a - snr).abs() < 0.3 && (b - snr).abs() < 0.3,
+                "{snr}: {a} {b}"
+            );
+            if snr < 40.0 {
+                let s = Signal::named("x", x, fs, crate::Unit::Unknown).unwrap();
+                assert!(
+                    dither_to(&mut planner, &s, 40.0).unwrap().is_none(),
+                    "{snr}"
+                );
+            }
         }
     }
 

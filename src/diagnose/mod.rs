@@ -117,9 +117,9 @@
 //! | `bearing.rs` | [`bearing_findings`] |
 //! | `gear_envelope.rs` | [`GearEnvelopeLattice`]: the envelope lines a faulty gear member explains, set aside from bearing findings |
 //! | `pipeline.rs` | [`setup`], [`diagnose_with`], [`baseline_reference`], segments |
-//! | `dither.rs` | [`estimate_snr`], [`dither_to`]: a record cleaner than the calibration's records is judged at their highest SNR |
+//! | `dither.rs` | [`estimate_snr`], [`estimate_snr_resolved`], [`dither_to`]: a record cleaner than the calibration's records (its floor resolved where line leakage fills it) is judged at their highest SNR |
 //! | `quality.rs` | [`require_vibration`], [`clipping`], [`band_note`], [`MIN_MESH_HARMONICS`], [`TSA_INDICATORS`]: checks of the record itself |
-//! | `sidecar.rs` | [`self_description`]: gearbox and speed from a file's own metadata |
+//! | `sidecar.rs` | [`self_description`]: gearbox and speed from a file's own metadata, and what in it could not be used |
 //! | `calibration.rs` | [`calibration`], [`calibrate`] (`calibration_v1.json`), [`PATH_DEPENDENT`] (held, judged only against a baseline) |
 //! | `cases.rs` | [`draw_case`]: random simulated cases |
 //! | `baseline_case.rs` | [`diagnose_against_baseline`]: a validation case judged against a simulated baseline of its machine |
@@ -161,7 +161,10 @@ pub use decide::{
     decide, Diagnosis, Evidence, Finding, ALPHA, CALIBRATION_CAUTION, DOMINANCE, MEMBER_RESOLUTION,
     MISALIGNMENT, NARROW_FAMILY, NOT_JUDGED,
 };
-pub use dither::{dither_to, estimate_snr, SnrEstimate, DITHER_SEED, SNR_MAX_SAMPLES};
+pub use dither::{
+    dither_to, estimate_snr, estimate_snr_resolved, SnrEstimate, DITHER_SEED, LEAKAGE_RISE_DB,
+    RESOLVED_NPERSEG, SNR_MAX_SAMPLES,
+};
 pub use fault_lattice::{
     fault_lattice, FaultLattice, Lattice, NARROW_REGULAR_ORDER, REGULAR_ORDER,
 };
