@@ -108,6 +108,21 @@ pub const SNR_MAX_SAMPLES: usize = 1 << 18;
 /// assert!((e.snr_db() - 30.0).abs() < 0.5, "{}", e.snr_db());
 /// ```
 pub fn estimate_snr(planner: &mut Planner, x: &[f64], fs: f64) -> Result<SnrEstimate> {
+    welch_floor(planner, x, fs, standard_nperseg, |inner| {
+        local_floor_sum(inner, FLOOR_HALF_WIDTH)
+    })
+}
+
+/// The SNR estimate of `x`'s first [`SNR_MAX_SAMPLES`] from the Welch density PSD with
+/// `nperseg(len)`: `floor` sums the noise density over the bins strictly between 0 and fs/2
+/// (bins × density), P_n = that sum · Δf, P_s = mean(x²) − P_n (at least 1e-300 of it).
+fn welch_floor(
+    planner: &mut Planner,
+    x: &[f64],
+    fs: f64,
+    nperseg: fn(usize) -> usize,
+    floor: impl FnOnce(&[f64]) -> f64,
+) -> Result<SnrEstimate> {
     if x.len() < 2048 {
         return Err(Error::TooShort {
             analysis: "the SNR estimate (8 segments of 256)".into(),
@@ -116,11 +131,10 @@ pub fn estimate_snr(planner: &mut Planner, x: &[f64], fs: f64) -> Result<SnrEsti
         });
     }
     let x = &x[..x.len().min(SNR_MAX_SAMPLES)];
-    let nperseg = standard_nperseg(x.len());
-    let psd = welch_with(planner, x, fs, &WelchParams::new(nperseg))?;
+    let psd = welch_with(planner, x, fs, &WelchParams::new(nperseg(x.len())))?;
     let inner = &psd.values[1..psd.values.len() - 1];
     let total = variance(x);
-    let noise_power = local_floor_sum(inner, FLOOR_HALF_WIDTH) * psd.resolution;
+    let noise_power = floor(inner) * psd.resolution;
     Ok(SnrEstimate {
         signal_power: (total - noise_power).max(1e-300 * total),
         noise_power,
@@ -175,33 +189,18 @@ const RESOLVED_BLOCKS: usize = 32;
 /// assert!((e.snr_db() - 60.0).abs() < 1.0, "{}", e.snr_db());
 /// ```
 pub fn estimate_snr_resolved(planner: &mut Planner, x: &[f64], fs: f64) -> Result<SnrEstimate> {
-    if x.len() < 2048 {
-        return Err(Error::TooShort {
-            analysis: "the SNR estimate (8 segments of 256)".into(),
-            needed: 2048,
-            got: x.len(),
-        });
-    }
-    let x = &x[..x.len().min(SNR_MAX_SAMPLES)];
-    let nperseg = resolved_nperseg(x.len());
-    let psd = welch_with(planner, x, fs, &WelchParams::new(nperseg))?;
-    let inner = &psd.values[1..psd.values.len() - 1];
-    let block = inner.len().div_ceil(RESOLVED_BLOCKS).max(1);
-    let mut buf = Vec::with_capacity(block);
-    let floor: f64 = inner
-        .chunks(block)
-        .map(|c| {
-            buf.clear();
-            buf.extend_from_slice(c);
-            let mid = buf.len() / 2;
-            *buf.select_nth_unstable_by(mid, |a, b| a.total_cmp(b)).1 * c.len() as f64
-        })
-        .sum();
-    let noise_power = floor * psd.resolution;
-    let total = variance(x);
-    Ok(SnrEstimate {
-        signal_power: (total - noise_power).max(1e-300 * total),
-        noise_power,
+    welch_floor(planner, x, fs, resolved_nperseg, |inner| {
+        let block = inner.len().div_ceil(RESOLVED_BLOCKS).max(1);
+        let mut buf = Vec::with_capacity(block);
+        inner
+            .chunks(block)
+            .map(|c| {
+                buf.clear();
+                buf.extend_from_slice(c);
+                let mid = buf.len() / 2;
+                *buf.select_nth_unstable_by(mid, |a, b| a.total_cmp(b)).1 * c.len() as f64
+            })
+            .sum()
     })
 }
 
