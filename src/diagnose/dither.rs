@@ -46,9 +46,9 @@
 //! labelled worn (1 s and 2 s) or cracked at confidence 1.000 (8 s; 2500 r/min; 1800 r/min
 //! for 12 s), the default `simulate` without `--snr` that a CI pipeline runs. At 40 dB of
 //! true noise it read 36.3 dB. So a record whose estimate is at or under S_max is
-//! estimated again at up to 4× the resolution
-//! ([`estimate_snr_resolved`]: 16 384-point segments, where those lines stand apart; the
-//! floor as the median of each of 32 blocks of the band). Where that estimate is above
+//! estimated again at up to 4× the resolution ([`estimate_snr_resolved`]: segments of up
+//! to 16 384 points, where those lines stand apart; the floor as the median of each of 32
+//! blocks of the band). Where that estimate is above
 //! S_max **and** at least [`LEAKAGE_RISE_DB`] above the first — the floor fell when the lines
 //! were resolved, so it was their leakage — the record is dithered with the resolved powers.
 //! A floor of noise does not fall with resolution: the two estimates then agree within
@@ -389,8 +389,8 @@ mod tests {
     }
 
     /// A floor of noise does not move with resolution: the two estimates agree within
-    /// 0.3 dB on sparse lines in white noise, and a record under the top SNR stays as it is
-    /// (at 38 dB, inside the gate where the resolved estimate is consulted).
+    /// 0.3 dB on sparse lines in white noise, and a record under the top SNR (10, 25 and
+    /// 38 dB, each also estimated at the finer resolution) stays as it is.
     #[test]
     fn a_floor_of_noise_reads_the_same_at_both_resolutions() {
         let fs = 25_600.0;
