@@ -53,6 +53,12 @@
 //! were resolved, so it was their leakage — the record is dithered with the resolved powers.
 //! A floor of noise does not fall with resolution: the two estimates then agree within
 //! their scatter (≤ 0.3 dB, tested), and such records are judged exactly as before.
+//!
+//! Why [`estimate_snr`] itself is not replaced by the resolved estimate: it is also the SNR
+//! axis of the calibration's trend lines (`SnrTrend`), on which its own dds records sit at
+//! their leakage-capped values (a dds at 40 dB of true noise at 36 dB). Only the question
+//! "is this record cleaner than every calibration record?" needs the true floor; a record's
+//! place on the trend must be read with the estimator that placed the calibration's.
 
 use crate::random::Rng;
 use crate::sim::sensor::add_white_noise;
