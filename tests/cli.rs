@@ -476,3 +476,80 @@ fn absurd_counts_are_refused_naming_the_flag() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `tsa`/`indicators --weights hann` end to end: a healthy 30-tooth gear turning at 10 Hz
+/// with a line 0.3 orders beside each of its first two mesh harmonics (a planet-pass
+/// sideband beside a planetary sun's mesh harmonics is such a line) and white noise. The
+/// uniform average leaks those lines into an impulse at the revolution's seam (FM4 ≫ 3); the
+/// Hann-weighted one leaves the noise, whose kurtosis is 3 (±0.6: the sampling std of the
+/// kurtosis of 1024 Gaussian values is √(24/1024) = 0.15).
+#[test]
+fn tsa_weights_hann_removes_the_seam_impulse_end_to_end() {
+    use std::f64::consts::PI;
+    let dir = std::env::temp_dir().join(format!("gearscope-cli-weights-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("gear.csv");
+    let (fs, hz) = (10_240.0, 10.0);
+    let mut rng = gearscope::random::Rng::new(2026);
+    let mut text = String::from("time,accel\n");
+    for i in 0..(25.2 * fs / hz) as usize {
+        let t = i as f64 / fs;
+        let phi = hz * t;
+        let c = |q: f64, a: f64, ph: f64| a * (2.0 * PI * q * phi + ph).cos();
+        let v = c(30.0, 1.0, 0.0)
+            + c(60.0, 0.5, 0.4)
+            + c(30.3, 0.5, 1.0)
+            + c(59.7, 0.5, -0.7)
+            + 0.002 * rng.normal();
+        text.push_str(&format!("{t:.9},{v:.9}\n"));
+    }
+    std::fs::write(&csv, text).unwrap();
+    let f = csv.to_str().unwrap();
+    let fm4 = |w: &str| -> f64 {
+        let o = run(&[
+            "indicators",
+            f,
+            "--rpm",
+            "600",
+            "--teeth",
+            "30",
+            "--samples-per-rev",
+            "1024",
+            "--resample-per-rev",
+            "1024",
+            "--weights",
+            w,
+            "--format",
+            "json",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        v[0]["fm4"].as_f64().unwrap()
+    };
+    let (u, h) = (fm4("uniform"), fm4("hann"));
+    assert!(u > 6.0, "uniform FM4 {u}");
+    assert!((h - 3.0).abs() < 0.6, "Hann FM4 {h}");
+    // The average says how it was weighted; a misspelt weighting is refused (exit 2).
+    let o = run(&[
+        "tsa",
+        f,
+        "--rpm",
+        "600",
+        "--samples-per-rev",
+        "1024",
+        "--resample-per-rev",
+        "1024",
+        "--weights",
+        "hann",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["tsa"]["weights"], "hann");
+    assert_eq!(v["tsa"]["revolutions"], 25);
+    let o = run(&["tsa", f, "--rpm", "600", "--weights", "hamm"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("uniform, hann"), "{}", stderr(&o));
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -3,11 +3,12 @@
 
 use std::f64::consts::PI;
 
+use gearscope::indicators::fm4;
 use gearscope::order::AngleSignal;
 use gearscope::random::Rng;
 use gearscope::tsa::{
-    gear_signals, separate_planetary, time_synchronous_average, GearSignalParams, PlanetWindow,
-    PlanetaryLayout, SeparationParams,
+    gear_signals, separate_planetary, time_synchronous_average, time_synchronous_average_weighted,
+    GearSignalParams, PlanetWindow, PlanetaryLayout, RevolutionWeights, SeparationParams,
 };
 use gearscope::{Error, Unit};
 
@@ -46,8 +47,15 @@ fn slope(xs: &[f64], ys: &[f64]) -> f64 {
     sxy / sxx
 }
 
-/// Runs the convergence experiment; returns (R, measured error RMS, mean reported noise_rms).
-fn convergence(ratio: f64, spr_in: usize, m_out: usize, sigma: f64) -> Vec<(f64, f64, f64)> {
+/// Runs the convergence experiment with revolutions weighted by `weights`; returns (R,
+/// measured error RMS, mean reported noise_rms).
+fn convergence(
+    ratio: f64,
+    spr_in: usize,
+    m_out: usize,
+    sigma: f64,
+    weights: RevolutionWeights,
+) -> Vec<(f64, f64, f64)> {
     let seeds = 4;
     [4usize, 16, 64, 256, 1024]
         .iter()
@@ -65,8 +73,12 @@ fn convergence(ratio: f64, spr_in: usize, m_out: usize, sigma: f64) -> Vec<(f64,
                 let x = angle_signal(spr_in, span, start, |th| {
                     period(ratio * th) + sigma * rng.normal()
                 });
-                let t = time_synchronous_average(&x, ratio, m_out).unwrap();
-                assert_eq!(t.revolutions, r);
+                let t = time_synchronous_average_weighted(&x, ratio, m_out, weights).unwrap();
+                assert_eq!((t.revolutions, t.weights), (r, weights));
+                if weights == RevolutionWeights::Uniform {
+                    // Equal weights are the textbook TSA, bit for bit.
+                    assert_eq!(t, time_synchronous_average(&x, ratio, m_out).unwrap());
+                }
                 let first = t.first_rev as f64;
                 assert!(first >= ratio * start - 1e-9 && first < ratio * start + 1.0);
                 e2 += t
@@ -94,7 +106,7 @@ fn tsa_noise_falls_as_one_over_sqrt_revolutions() {
     // ≈ 0.01. We allow ±0.05.
     for (ratio, spr_in, m_out) in [(1.0, 128, 128), (0.6, 100, 128), (2.5, 512, 128)] {
         let sigma = 1.0;
-        let rows = convergence(ratio, spr_in, m_out, sigma);
+        let rows = convergence(ratio, spr_in, m_out, sigma, RevolutionWeights::Uniform);
         let rs: Vec<f64> = rows.iter().map(|r| r.0).collect();
         let es: Vec<f64> = rows.iter().map(|r| r.1).collect();
         let s = slope(&rs, &es);
@@ -114,6 +126,72 @@ fn tsa_noise_falls_as_one_over_sqrt_revolutions() {
             }
         }
     }
+}
+
+/// Hann-weighted revolutions: the period passes unchanged, and iid noise is left at
+/// σ·√(Σw²)/Σw (the variance of a weighted mean; ≈ √1.5 × σ/√R), which `noise_rms` reports.
+#[test]
+fn hann_weights_leave_noise_at_the_weighted_mean_level_and_keep_the_period() {
+    let sigma = 1.0;
+    // On input samples (ratio 1): the average is a weighted mean of iid noise, exactly.
+    for (r, e, reported) in convergence(1.0, 128, 128, sigma, RevolutionWeights::Hann) {
+        let r = r as usize;
+        // The weighted mean's noise gain, summed here from the weights' definition.
+        let ws: Vec<f64> = (0..r)
+            .map(|k| (PI * (k as f64 + 0.5) / r as f64).sin().powi(2))
+            .collect();
+        let gain = ws.iter().map(|v| v * v).sum::<f64>().sqrt() / ws.iter().sum::<f64>();
+        assert!((RevolutionWeights::Hann.noise_gain(r) / gain - 1.0).abs() < 1e-12);
+        // 4 seeds × 128 values: the RMS is known to ≈ 3 %; ±10 %.
+        assert!(
+            (e / (sigma * gain) - 1.0).abs() < 0.1,
+            "R {r}: {e} vs {}",
+            sigma * gain
+        );
+        if r >= 16 {
+            assert!(
+                (reported / e - 1.0).abs() < 0.15,
+                "R {r}: {reported} vs {e}"
+            );
+        }
+    }
+}
+
+/// A line 0.3 orders beside each mesh harmonic of a 30-tooth gear (a planet-pass sideband is
+/// such a line for a planetary sun) leaks into a uniform TSA of 25 revolutions as a tone at a
+/// non-integer order, which jumps at the revolution's seam: with the mesh harmonics and their
+/// first sidebands removed, the difference signal is an impulse at angle 0 (FM4 ≫ 3) though
+/// the gear is healthy. With Hann weights the leak is ~70× smaller and the difference signal
+/// is the noise: FM4 = 3 (a Gaussian's kurtosis; its sampling std at 1024 values is
+/// √(24/1024) = 0.15, so ±0.6).
+#[test]
+fn hann_weights_remove_the_seam_impulse_of_a_non_synchronous_line() {
+    let (spr, revs, z) = (1024usize, 25usize, 30u32);
+    let mut rng = Rng::new(2026);
+    let x = angle_signal(spr, revs as f64 + 0.2, 0.0, |phi| {
+        let c = |q: f64, a: f64, ph: f64| a * (2.0 * PI * q * phi + ph).cos();
+        c(30.0, 1.0, 0.0)
+            + c(60.0, 0.5, 0.4)
+            + c(30.3, 0.5, 1.0)
+            + c(59.7, 0.5, -0.7)
+            + 0.002 * rng.normal()
+    });
+    let gp = GearSignalParams::new(z);
+    let diff = |w| {
+        let t = time_synchronous_average_weighted(&x, 1.0, spr, w).unwrap();
+        assert_eq!(t.revolutions, revs);
+        gear_signals(&t.average, &gp).unwrap().difference
+    };
+    let d = diff(RevolutionWeights::Uniform);
+    let peak = argmax_abs(&d);
+    let seam_distance = circ_dist(peak as f64, 0.0, spr as f64) / spr as f64;
+    let f_uniform = fm4(&d).unwrap();
+    println!("uniform FM4 {f_uniform:.2} peak {peak}");
+    assert!(f_uniform > 6.0, "uniform FM4 {f_uniform}");
+    assert!(seam_distance < 0.05, "uniform peak at {peak}");
+    let f_hann = fm4(&diff(RevolutionWeights::Hann)).unwrap();
+    println!("Hann FM4 {f_hann:.3}");
+    assert!((f_hann - 3.0).abs() < 0.6, "Hann FM4 {f_hann}");
 }
 
 #[test]

@@ -1,7 +1,5 @@
 //! `gearscope indicators FILE`: condition indicators of one gear (RMS … NA4, NB4, ER), over a
 //! run ensemble of consecutive records.
-//!
-//! NOT WIRED on the `tsa` branch (needs `gearscope::order`, see `cli/tsa.rs`).
 
 use super::common::{emit_json, ChannelArgs};
 use super::tsa::AngleArgs;
@@ -9,7 +7,7 @@ use super::Format;
 use clap::Args;
 use gearscope::indicators::{IndicatorParams, Indicators, RunEnsemble};
 use gearscope::order::AngleSignal;
-use gearscope::tsa::{time_synchronous_average, GearSignalParams};
+use gearscope::tsa::{time_synchronous_average_weighted, GearSignalParams, RevolutionWeights};
 use gearscope::Error;
 use std::io::Write;
 
@@ -26,6 +24,10 @@ pub struct IndicatorsArgs {
     /// Samples per revolution of the TSA.
     #[arg(long, default_value_t = 256)]
     pub samples_per_rev: usize,
+    /// Weights of the averaged revolutions: `uniform` (the textbook TSA) or `hann` (no false
+    /// impulse at angle 0 from lines not synchronous with the shaft; see `gearscope tsa`).
+    #[arg(long, default_value_t = RevolutionWeights::Uniform)]
+    pub weights: RevolutionWeights,
     /// Split the record into this many consecutive records (one TSA each), forming the NA4/NB4
     /// run ensemble.
     #[arg(long, default_value_t = 1)]
@@ -78,7 +80,7 @@ pub fn run(a: IndicatorsArgs, format: Format, out: &mut dyn Write) -> anyhow::Re
             start_rev: x.start_rev + (k * per) as f64 / x.samples_per_rev as f64,
             unit: x.unit,
         };
-        let t = time_synchronous_average(&part, ratio, a.samples_per_rev)
+        let t = time_synchronous_average_weighted(&part, ratio, a.samples_per_rev, a.weights)
             .map_err(|e| super::common::flag_named(e, "samples_per_rev", "--samples-per-rev"))?;
         rows.push(run.record(&t.average, &p)?);
     }

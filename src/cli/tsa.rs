@@ -9,7 +9,9 @@ use gearscope::io::ChannelSelector;
 use gearscope::order::{
     process_tach, resample_to_angle, AngleSignal, ResampleOptions, ShaftAngle, TachParams,
 };
-use gearscope::tsa::{gear_signals, time_synchronous_average, GearSignalParams, Tsa};
+use gearscope::tsa::{
+    gear_signals, time_synchronous_average_weighted, GearSignalParams, RevolutionWeights, Tsa,
+};
 use gearscope::Error;
 use serde::Serialize;
 use std::io::Write;
@@ -97,6 +99,11 @@ pub struct TsaArgs {
     /// Samples per revolution of the average.
     #[arg(long, default_value_t = 256)]
     pub samples_per_rev: usize,
+    /// Weights of the averaged revolutions: `uniform` (the textbook TSA) or `hann` (leaks
+    /// ~100× less of the lines not synchronous with the shaft — a planetary sun's or planet's
+    /// planet-pass sidebands — into a false impulse at angle 0, for √1.5 more noise).
+    #[arg(long, default_value_t = RevolutionWeights::Uniform)]
+    pub weights: RevolutionWeights,
     /// Teeth of the gear on the averaged shaft (gives regular / residual / difference).
     #[arg(long)]
     pub teeth: Option<u32>,
@@ -120,7 +127,7 @@ struct Report<'a> {
 /// Runs `gearscope tsa`.
 pub fn run(a: TsaArgs, format: Format, out: &mut dyn Write) -> anyhow::Result<()> {
     let (x, ratio) = a.angle.angle_signal(&a.input)?;
-    let t = time_synchronous_average(&x, ratio, a.samples_per_rev)
+    let t = time_synchronous_average_weighted(&x, ratio, a.samples_per_rev, a.weights)
         .map_err(|e| super::common::flag_named(e, "samples_per_rev", "--samples-per-rev"))?;
     let g = a
         .teeth
@@ -154,8 +161,8 @@ pub fn run(a: TsaArgs, format: Format, out: &mut dyn Write) -> anyhow::Result<()
             writeln!(out, "shaft ratio {ratio:.6} to the tach shaft")?;
             writeln!(
                 out,
-                "revolutions averaged {} (from {})",
-                t.revolutions, t.first_rev
+                "revolutions averaged {} (from {}), {} weights",
+                t.revolutions, t.first_rev, t.weights
             )?;
             writeln!(
                 out,

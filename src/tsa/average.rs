@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use super::interp::CubicSpline;
 use super::order_domain::decimate_periodic;
+use super::weights::RevolutionWeights;
 use crate::order::AngleSignal;
 use crate::signal::check_finite;
 use crate::spectral::Planner;
@@ -30,10 +31,14 @@ pub struct Tsa {
     /// Revolution-to-revolution scatter: RMS over angle of the per-angle standard deviation
     /// across revolutions, in the band of `average` (`None` when R = 1), in `unit`.
     pub scatter_rms: Option<f64>,
-    /// Estimated noise left in the average, `scatter_rms / √R` (`None` when R = 1).
+    /// Estimated noise left in the average, `scatter_rms · √(Σw²)/Σw` — `scatter_rms / √R`
+    /// for uniform weights (`None` when R = 1).
     pub noise_rms: Option<f64>,
     /// Unit of the samples.
     pub unit: Unit,
+    /// How the revolutions were weighted ([`RevolutionWeights`]; `uniform` when absent).
+    #[serde(default)]
+    pub weights: RevolutionWeights,
 }
 
 /// Time-synchronous average over whole revolutions of a target shaft, from a signal sampled
@@ -162,6 +167,91 @@ pub fn time_synchronous_average_with(
     )
 }
 
+/// [`time_synchronous_average`] with revolution r of the R averaged weighted by
+/// `weights.weight(r, R)` ([`RevolutionWeights`]):
+///
+/// ```text
+/// a′[j] = Σ_r w_r y_r[j] / Σ_r w_r          noise = s · √(Σ_r w_r²) / Σ_r w_r
+/// ```
+///
+/// (the scatter `s` is the plain one about the unweighted mean, as in
+/// [`time_synchronous_average`]). With [`RevolutionWeights::Uniform`] the result is
+/// [`time_synchronous_average`]'s, bit for bit. [`RevolutionWeights::Hann`] leaks far less of
+/// the lines that are not synchronous with the target — the planet-pass sidebands beside a
+/// planetary sun's or planet's mesh harmonics — into a jump at the revolution's seam, which
+/// FM4 and NA4 would read as a local fault.
+///
+/// # Errors
+/// As [`time_synchronous_average`].
+///
+/// # Example
+/// A tone 0.3 orders off the 40th order of the target, over 25 revolutions: the uniform
+/// average keeps |sin(25·0.3π) / (25 sin 0.3π)| = 0.0350 of it, the Hann-weighted one
+/// |Σ_r w_r e^{i2π·0.3r}| / Σ_r w_r (brute-force sum below) ≈ 0.0005.
+/// ```
+/// use gearscope::order::AngleSignal;
+/// use gearscope::tsa::{time_synchronous_average_weighted, RevolutionWeights};
+/// use gearscope::Unit;
+/// use std::f64::consts::PI;
+/// let (spr, revs, q) = (256usize, 25usize, 40.3);
+/// let samples: Vec<f64> = (0..spr * revs + 1)
+///     .map(|i| (2.0 * PI * q * i as f64 / spr as f64).cos())
+///     .collect();
+/// let x = AngleSignal { samples, samples_per_rev: spr, start_rev: 0.0, unit: Unit::G };
+/// let amp = |w| {
+///     let t = time_synchronous_average_weighted(&x, 1.0, spr, w).unwrap();
+///     assert_eq!(t.revolutions, revs);
+///     let rms = (t.average.iter().map(|v| v * v).sum::<f64>() / spr as f64).sqrt();
+///     rms * 2f64.sqrt()
+/// };
+/// let want_uniform = ((revs as f64 * 0.3 * PI).sin() / (revs as f64 * (0.3 * PI).sin())).abs();
+/// assert!((amp(RevolutionWeights::Uniform) / want_uniform - 1.0).abs() < 0.02);
+/// let w = |r: usize| RevolutionWeights::Hann.weight(r, revs);
+/// let (re, im, sw) = (0..revs).fold((0.0, 0.0, 0.0), |(re, im, sw), r| {
+///     let ph = 2.0 * PI * 0.3 * r as f64;
+///     (re + w(r) * ph.cos(), im + w(r) * ph.sin(), sw + w(r))
+/// });
+/// let want_hann = (re * re + im * im).sqrt() / sw;
+/// assert!(want_hann < want_uniform / 30.0);
+/// assert!((amp(RevolutionWeights::Hann) / want_hann - 1.0).abs() < 0.02);
+/// ```
+pub fn time_synchronous_average_weighted(
+    x: &AngleSignal,
+    ratio: f64,
+    samples_per_rev_out: usize,
+    weights: RevolutionWeights,
+) -> Result<Tsa> {
+    time_synchronous_average_weighted_with(
+        &mut Planner::new(),
+        x,
+        ratio,
+        samples_per_rev_out,
+        weights,
+    )
+}
+
+/// [`time_synchronous_average_weighted`] with a caller-owned [`Planner`].
+///
+/// # Errors
+/// As [`time_synchronous_average`].
+pub fn time_synchronous_average_weighted_with(
+    planner: &mut Planner,
+    x: &AngleSignal,
+    ratio: f64,
+    samples_per_rev_out: usize,
+    weights: RevolutionWeights,
+) -> Result<Tsa> {
+    Ok(tsa_pass(
+        planner,
+        &mut SplineCache::new(x),
+        ratio,
+        samples_per_rev_out,
+        false,
+        weights,
+    )?
+    .0)
+}
+
 /// An angle signal with its NaN check and cubic-spline prefilter done at most once, shared
 /// by several TSAs of the same record (one per gear member): both depend only on the
 /// samples, not on the target shaft.
@@ -286,7 +376,15 @@ pub(crate) fn time_synchronous_average_cached(
     ratio: f64,
     samples_per_rev_out: usize,
 ) -> Result<Tsa> {
-    Ok(tsa_pass(planner, cache, ratio, samples_per_rev_out, false)?.0)
+    Ok(tsa_pass(
+        planner,
+        cache,
+        ratio,
+        samples_per_rev_out,
+        false,
+        RevolutionWeights::Uniform,
+    )?
+    .0)
 }
 
 /// [`time_synchronous_average_cached`] and, from the same pass over the record, its
@@ -299,16 +397,25 @@ pub(crate) fn time_synchronous_average_with_residual_cached(
     ratio: f64,
     samples_per_rev_out: usize,
 ) -> Result<(Tsa, Option<AngleSignal>)> {
-    tsa_pass(planner, cache, ratio, samples_per_rev_out, true)
+    tsa_pass(
+        planner,
+        cache,
+        ratio,
+        samples_per_rev_out,
+        true,
+        RevolutionWeights::Uniform,
+    )
 }
 
-/// One pass of the TSA over the record; with `keep`, its rows too, less their mean.
+/// One pass of the TSA over the record, its revolutions weighted by `weights`; with `keep`,
+/// its rows too, less their (plain) mean.
 fn tsa_pass(
     planner: &mut Planner,
     cache: &mut SplineCache<'_>,
     ratio: f64,
     samples_per_rev_out: usize,
     keep: bool,
+    weights: RevolutionWeights,
 ) -> Result<(Tsa, Option<AngleSignal>)> {
     let x = cache.x;
     if samples_per_rev_out < 4 {
@@ -350,6 +457,11 @@ fn tsa_pass(
     let mut mean = vec![0.0; mi];
     let mut m2 = vec![0.0; mi];
     let mut row = vec![0.0; mi];
+    // Not uniform: the weighted sum of the rows, and Σw (uniform weights use the Welford
+    // mean, unchanged).
+    let weighted = weights != RevolutionWeights::Uniform;
+    let mut wsum = if weighted { vec![0.0; mi] } else { Vec::new() };
+    let mut sw = 0.0;
     // When the average is decimated, the scatter is measured in the output band: the mean
     // square of each revolution's band-limited (decimated) version, by Parseval on its FFT.
     let decimating = mi != m;
@@ -400,6 +512,13 @@ fn tsa_pass(
         for ((mu, s2), v) in mean.iter_mut().zip(m2.iter_mut()).zip(&row) {
             welford(mu, s2, *v);
         }
+        if weighted {
+            let w = weights.weight(k, revs);
+            for (a, v) in wsum.iter_mut().zip(&row) {
+                *a += w * v;
+            }
+            sw += w;
+        }
         if let Some(rows) = &mut rows {
             rows.extend_from_slice(&row);
         }
@@ -415,12 +534,23 @@ fn tsa_pass(
             m2.iter().sum::<f64>() / mi as f64
         };
         let s = (ss / (revs - 1) as f64).sqrt();
-        (Some(s), Some(s / (revs as f64).sqrt()))
+        let noise = if weighted {
+            s * weights.noise_gain(revs)
+        } else {
+            s / (revs as f64).sqrt()
+        };
+        (Some(s), Some(noise))
     } else {
         (None, None)
     };
     let residual = rows.map(|rows| residual_of_rows(rows, &mean, first, x.unit));
-    let average = decimate_periodic(planner, &mean, m)?;
+    let average = if weighted {
+        let inv = 1.0 / sw;
+        wsum.iter_mut().for_each(|a| *a *= inv);
+        decimate_periodic(planner, &wsum, m)?
+    } else {
+        decimate_periodic(planner, &mean, m)?
+    };
     let tsa = Tsa {
         average,
         revolutions: revs,
@@ -430,6 +560,7 @@ fn tsa_pass(
         scatter_rms,
         noise_rms,
         unit: x.unit,
+        weights,
     };
     Ok((tsa, residual))
 }

@@ -23,7 +23,8 @@
 //!
 //! | file | concept |
 //! |---|---|
-//! | `average.rs` | [`time_synchronous_average`], [`Tsa`] |
+//! | `average.rs` | [`time_synchronous_average`], [`time_synchronous_average_weighted`], [`Tsa`] |
+//! | `weights.rs` | [`RevolutionWeights`]: uniform or Hann-weighted revolutions (leakage of non-synchronous lines) |
 //! | `gear_signals.rs` | [`gear_signals`], [`GearSignalParams`], [`GearSignals`] |
 //! | `planetary.rs` | [`separate_planetary`], [`PlanetaryLayout`], [`SeparationParams`], [`PlanetWindow`], [`PlanetarySeparation`] |
 //! | `interp.rs` | interpolating cubic B-spline (internal) |
@@ -34,15 +35,20 @@ mod gear_signals;
 pub(crate) mod interp;
 pub(crate) mod order_domain;
 mod planetary;
+mod weights;
 
 pub(crate) use average::{
     synchronous_residual_cached, time_synchronous_average_cached,
     time_synchronous_average_with_residual_cached, whole_density, SplineCache,
 };
-pub use average::{time_synchronous_average, time_synchronous_average_with, Tsa};
+pub use average::{
+    time_synchronous_average, time_synchronous_average_weighted,
+    time_synchronous_average_weighted_with, time_synchronous_average_with, Tsa,
+};
 pub(crate) use gear_signals::check_gear;
 pub use gear_signals::{gear_signals, gear_signals_with, GearSignalParams, GearSignals};
 pub use planetary::{
     separate_planetary, separate_planetary_with, PlanetWindow, PlanetaryLayout,
     PlanetarySeparation, SeparationParams,
 };
+pub use weights::RevolutionWeights;
