@@ -39,6 +39,7 @@
 #![deny(missing_docs)]
 #![doc(test(attr(deny(warnings))))]
 
+pub(crate) mod cpu;
 pub mod diagnose;
 pub mod envelope;
 pub mod error;

@@ -521,6 +521,24 @@ impl SegmentPoly {
     /// branch-free Newton step for all of them (a loop the compiler can pipeline), then
     /// [`solve`](Self::solve) for those whose step was not certified.
     fn solve_run(&self, rev0: f64, step: f64, i0: usize, out: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if crate::cpu::has_avx512dq() {
+            // SAFETY: the CPU has the features the function is compiled for (checked above).
+            return unsafe { self.solve_run_avx512(rev0, step, i0, out) };
+        }
+        self.solve_run_body(rev0, step, i0, out)
+    }
+
+    /// [`solve_run`](Self::solve_run) compiled for AVX-512 DQ/VL ([`crate::cpu`]): the same
+    /// operations, bit for bit.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,avx512f,avx512dq,avx512vl")]
+    unsafe fn solve_run_avx512(&self, rev0: f64, step: f64, i0: usize, out: &mut [f64]) {
+        self.solve_run_body(rev0, step, i0, out)
+    }
+
+    #[inline(always)]
+    fn solve_run_body(&self, rev0: f64, step: f64, i0: usize, out: &mut [f64]) {
         if self.th1 <= self.th0 {
             out.fill(self.t0);
             return;
@@ -550,6 +568,41 @@ impl SegmentPoly {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The run solver gives the same bits whichever compiled version runs (`crate::cpu`),
+    /// and the same as solving each angle alone: pulses of a shaft speeding up and slowing
+    /// down (15–25 Hz), uniform angles across every segment.
+    #[test]
+    fn run_solver_versions_agree_bit_for_bit() {
+        let mut t = 0.0;
+        let pulses: Vec<f64> = (0..200)
+            .map(|k| {
+                let hz = 20.0 + 5.0 * (k as f64 * 0.07).sin();
+                t += 1.0 / hz;
+                t
+            })
+            .collect();
+        let sa = ShaftAngle::from_pulses(&pulses, 1.0).unwrap();
+        let (start, step, n) = (0.37, 1.0 / 997.0, 150_000);
+        let mut walked = vec![0.0; n];
+        UniformTimes::new(&sa, start, step).fill(0, &mut walked);
+        for (j, w) in walked.iter().enumerate().step_by(37) {
+            let alone = sa.time_at(start + j as f64 * step);
+            assert_eq!(w.to_bits(), alone.to_bits(), "j {j}");
+        }
+        for k in [3usize, 50, 120] {
+            let seg = SegmentPoly::new(&sa, k);
+            let (rev0, i0) = (seg.th0, 0usize);
+            let m = ((seg.th1 - seg.th0) / step) as usize;
+            let (mut a, mut b) = (vec![0.0; m], vec![0.0; m]);
+            seg.solve_run(rev0, step, i0, &mut a);
+            seg.solve_run_body(rev0, step, i0, &mut b);
+            assert!(
+                a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()),
+                "segment {k}"
+            );
+        }
+    }
 
     #[test]
     fn pchip_slopes_match_scipy_closed_form() {

@@ -112,6 +112,24 @@ impl CubicSpline {
     /// nothing). Each value is computed by the same operations as below, bit for bit.
     #[inline]
     pub(crate) fn eval_uniform_into(&self, p0: f64, step: f64, out: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if crate::cpu::has_avx512dq() {
+            // SAFETY: the CPU has the features the function is compiled for (checked above).
+            return unsafe { self.eval_uniform_into_avx512(p0, step, out) };
+        }
+        self.eval_uniform_into_body(p0, step, out)
+    }
+
+    /// [`eval_uniform_into`](Self::eval_uniform_into) compiled for AVX-512 DQ/VL
+    /// ([`crate::cpu`]): the same operations, bit for bit.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,avx512f,avx512dq,avx512vl")]
+    unsafe fn eval_uniform_into_avx512(&self, p0: f64, step: f64, out: &mut [f64]) {
+        self.eval_uniform_into_body(p0, step, out)
+    }
+
+    #[inline(always)]
+    fn eval_uniform_into_body(&self, p0: f64, step: f64, out: &mut [f64]) {
         let n = self.c.len();
         let hi = n as f64 - 2.0; // interior: 1 ≤ p < n − 2, so i − 1 ≥ 0 and i + 2 ≤ n − 1
         let c = &self.c[..];
@@ -290,6 +308,13 @@ mod tests {
         ] {
             let mut out = vec![f64::NAN; len];
             s.eval_uniform_into(p0, step, &mut out);
+            // Whichever compiled version ran (`crate::cpu`), the portable body agrees.
+            let mut portable = vec![f64::NAN; len];
+            s.eval_uniform_into_body(p0, step, &mut portable);
+            assert!(out
+                .iter()
+                .zip(&portable)
+                .all(|(a, b)| a.to_bits() == b.to_bits()));
             for (j, v) in out.iter().enumerate() {
                 let want = s.eval(p0 + j as i64 as f64 * step);
                 assert_eq!(v.to_bits(), want.to_bits(), "p0 {p0}, j {j}");

@@ -1,0 +1,20 @@
+//! Run-time CPU feature checks for the few hot loops compiled twice (internal).
+//!
+//! Why: the default x86-64 target has SSE2 only, which has no packed conversion between
+//! `f64` and 64-bit integers, so loops that index by a computed position (the cubic
+//! spline's taps, the angle-to-time walk of order tracking) run one value at a time. With
+//! AVX-512 DQ/VL those conversions are single vector instructions. The loop bodies are the
+//! same source compiled twice (`#[target_feature]`), chosen at run time: the same IEEE
+//! operations in the same order (Rust never contracts `a·b + c` into an FMA), so the results
+//! are bit-identical on every CPU — checked by the diagnosis and calibration md5s and by
+//! `committed_calibration_regenerates_bit_exactly`.
+
+/// Whether this CPU has AVX-512 F, DQ and VL (the feature set of the `*_avx512` loop
+/// versions). Cached by the standard library after the first call.
+#[cfg(target_arch = "x86_64")]
+#[inline]
+pub(crate) fn has_avx512dq() -> bool {
+    std::arch::is_x86_feature_detected!("avx512f")
+        && std::arch::is_x86_feature_detected!("avx512dq")
+        && std::arch::is_x86_feature_detected!("avx512vl")
+}
