@@ -7,7 +7,14 @@
 //! same source compiled twice (`#[target_feature]`), chosen at run time: the same IEEE
 //! operations in the same order (Rust never contracts `a·b + c` into an FMA), so the results
 //! are bit-identical on every CPU — checked by the diagnosis and calibration md5s and by
-//! `committed_calibration_regenerates_bit_exactly`.
+//! `committed_calibration_regenerates_bit_exactly`, and per loop by a test that runs both.
+//!
+//! The loops: the cubic spline's row evaluation (`tsa::interp`, every TSA and the
+//! resampling to angle), the angle-to-time run solver of order tracking (`order::angle`),
+//! the TSA's Welford pass (`tsa::average`) and the amplitude spectrum's magnitudes
+//! (`spectral::amplitude`). Measured on the 60 s bench record (perf samples at 4 kHz,
+//! one core): spline 233 → 152, run solver 98 → 29; wall time −4…7 %. The kurtogram's
+//! complex FIR loop gained nothing (131 → 147 samples) and stays portable.
 
 /// Whether this CPU has AVX-512 F, DQ and VL (the feature set of the `*_avx512` loop
 /// versions). Cached by the standard library after the first call.

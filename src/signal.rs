@@ -45,9 +45,26 @@ pub fn check_fs(fs: f64) -> Result<()> {
 
 /// Checks that every sample is finite.
 ///
+/// A branch-free, vectorisable scan first (`v − v` is 0 for every finite `v` and NaN
+/// otherwise, summed in 8 independent lanes); the scan for the index runs only when a
+/// non-finite sample exists.
+///
 /// # Errors
 /// [`Error::NonFinite`] with the index of the first NaN or infinite sample.
+#[allow(clippy::eq_op)] // `v − v` is the point: 0 for finite v, NaN for NaN/Inf
 pub fn check_finite(channel: &str, samples: &[f64]) -> Result<()> {
+    let mut acc = [0.0f64; 8];
+    let chunks = samples.chunks_exact(8);
+    let tail = chunks.remainder();
+    for c in chunks {
+        for (a, &v) in acc.iter_mut().zip(c) {
+            *a += v - v;
+        }
+    }
+    let t = tail.iter().fold(0.0, |t, &v| t + (v - v));
+    if t == 0.0 && acc.iter().all(|&a| a == 0.0) {
+        return Ok(());
+    }
     match samples.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
         Some(index) => Err(Error::NonFinite {

@@ -18,9 +18,7 @@ use super::spectrum::{band_limit, design, envelope_spectrum_with, EnvelopeParams
 use crate::filter::{PowerGain, Sos};
 use crate::order::next_fast_len;
 use crate::signal::check_fs;
-use crate::spectral::{
-    amplitude_spectrum_with, check_finite_fast, AmplitudeScaling, Complex, Planner, Spectrum,
-};
+use crate::spectral::{amplitude_spectrum_with, AmplitudeScaling, Complex, Planner, Spectrum};
 use crate::{Error, Result};
 
 /// Where the zero-phase band-pass of [`envelope_spectrum_to_using`] is applied.
@@ -175,7 +173,7 @@ pub fn envelope_spectrum_to_using(
         BandFilter::Time => (band_limit(x, fs, params)?, None),
         BandFilter::Frequency => {
             let sos = design(fs, params)?;
-            check_finite_fast("x", x)?;
+            crate::signal::check_finite("x", x)?;
             (planner.real_copy(x), sos.as_ref().map(PowerGain::new))
         }
     };
@@ -262,7 +260,7 @@ pub fn band_limit_circular(x: &[f64], fs: f64, params: &EnvelopeParams) -> Resul
             got: 0,
         });
     }
-    check_finite_fast("x", x)?;
+    crate::signal::check_finite("x", x)?;
     let Some(sos) = sos else {
         return Ok(x.to_vec());
     };

@@ -2,7 +2,7 @@
 
 use realfft::num_complex::Complex;
 
-use crate::spectral::{check_finite_fast, Planner};
+use crate::spectral::Planner;
 use crate::{Error, Result};
 
 /// The analytic signal `x + j·H{x}` of a real signal, as `scipy.signal.hilbert(x)`.
@@ -63,7 +63,7 @@ pub(crate) fn quadrature(planner: &mut Planner, x: &[f64]) -> Result<Vec<f64>> {
             got: 0,
         });
     }
-    check_finite_fast("x", x)?;
+    crate::signal::check_finite("x", x)?;
     let fwd = planner.forward(n);
     let inv = planner.inverse(n);
     // Work buffers from the planner's pool, none zeroed (each is overwritten whole).

@@ -6,7 +6,7 @@ use super::hilbert::magnitude_and_mean;
 use crate::filter::{butter, sosfiltfilt, sosfiltfilt_into, BType, PadType, Sos};
 use crate::signal::{check_finite, check_fs};
 use crate::spectral::{
-    amplitude_spectrum_offset_with, check_finite_fast, AmplitudeScaling, Planner, Spectrum, Window,
+    amplitude_spectrum_offset_with, AmplitudeScaling, Planner, Spectrum, Window,
 };
 use crate::{Error, Result};
 
@@ -130,7 +130,7 @@ pub fn envelope_spectrum_with(
 ) -> Result<Spectrum> {
     check_fs(fs)?;
     let sos = design(fs, params)?;
-    check_finite_fast("x", x)?;
+    crate::signal::check_finite("x", x)?;
     // Every intermediate record lives in the planner's work buffers (no fresh 32 MB
     // mappings per call at 2^22 samples); only the spectrum is allocated.
     let y = match &sos {

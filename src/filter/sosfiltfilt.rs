@@ -5,7 +5,6 @@ use serde::{Deserialize, Serialize};
 
 use super::sos::Sos;
 use super::sosfilt::{cascade_parts, sosfilt_zi};
-use crate::spectral::check_finite_fast;
 use crate::{Error, Result};
 
 /// Edge extension before forward–backward filtering (scipy `padtype`).
@@ -95,7 +94,7 @@ pub(crate) fn sosfiltfilt_into(
     padlen: Option<usize>,
     mut out: Vec<f64>,
 ) -> Result<Vec<f64>> {
-    check_finite_fast("x", x)?;
+    crate::signal::check_finite("x", x)?;
     let edge = match padtype {
         PadType::None => 0,
         _ => padlen.unwrap_or_else(|| default_padlen(sos)),

@@ -10,6 +10,7 @@ use super::welch::{welch_with, Average, Scaling, WelchParams};
 use super::window::Window;
 use crate::signal::check_fs;
 use crate::{Error, Result};
+use realfft::num_complex::Complex;
 
 /// Amplitude scaling of [`amplitude_spectrum`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
@@ -220,10 +221,7 @@ fn spectrum_of_windowed(
         AmplitudeScaling::Peak => 2.0 / sum_w,
         AmplitudeScaling::Rms => std::f64::consts::SQRT_2 / sum_w,
     };
-    let mut values: Vec<f64> = out
-        .iter()
-        .map(|z| (z.re * z.re + z.im * z.im).sqrt() * interior)
-        .collect();
+    let mut values = magnitudes(&out, interior);
     let edge = 1.0 / sum_w;
     values[0] = (out[0].re * out[0].re + out[0].im * out[0].im).sqrt() * edge;
     if nfft.is_multiple_of(2) && nfft > 1 {
@@ -244,6 +242,31 @@ fn spectrum_of_windowed(
         fs,
         nperseg: n,
     })
+}
+
+/// `√(re² + im²) · scale` of every bin.
+fn magnitudes(bins: &[Complex<f64>], scale: f64) -> Vec<f64> {
+    #[cfg(target_arch = "x86_64")]
+    if crate::cpu::has_avx512dq() {
+        // SAFETY: the CPU has the features the function is compiled for (checked above).
+        return unsafe { magnitudes_avx512(bins, scale) };
+    }
+    magnitudes_body(bins, scale)
+}
+
+/// [`magnitudes`] compiled for AVX-512 DQ/VL ([`crate::cpu`]): the same operations, bit for
+/// bit.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx512f,avx512dq,avx512vl")]
+unsafe fn magnitudes_avx512(bins: &[Complex<f64>], scale: f64) -> Vec<f64> {
+    magnitudes_body(bins, scale)
+}
+
+#[inline(always)]
+fn magnitudes_body(bins: &[Complex<f64>], scale: f64) -> Vec<f64> {
+    bins.iter()
+        .map(|z| (z.re * z.re + z.im * z.im).sqrt() * scale)
+        .collect()
 }
 
 /// `k · fs / n` for `k = 0 … len − 1` (Hz), with an exact floating-point counter instead of
@@ -412,6 +435,21 @@ fn windowed_streamed<'a>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The magnitudes are the same bits whichever compiled version runs (`crate::cpu`), and
+    /// equal `|z|·scale` from `num_complex`'s `norm` to rounding.
+    #[test]
+    fn magnitude_versions_agree_bit_for_bit() {
+        let mut rng = crate::random::Rng::new(9);
+        let z: Vec<Complex<f64>> = (0..1001)
+            .map(|_| Complex::new(rng.normal() * 1e3, rng.normal() * 1e-3))
+            .collect();
+        let (a, b) = (magnitudes(&z, 0.37), magnitudes_body(&z, 0.37));
+        assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()));
+        for (m, z) in a.iter().zip(&z) {
+            assert!((m / (z.norm() * 0.37) - 1.0).abs() < 1e-15);
+        }
+    }
 
     fn record(n: usize) -> Vec<f64> {
         let mut r = crate::random::Rng::new(n as u64);

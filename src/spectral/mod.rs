@@ -90,27 +90,3 @@ pub(crate) fn is_smooth(mut n: usize, largest_prime: usize) -> bool {
     }
     n == 1
 }
-
-/// [`check_finite`](crate::signal::check_finite) with a branch-free, vectorisable scan first
-/// (`v − v` is 0 for every finite `v` and NaN otherwise, summed in 8 independent lanes); the
-/// index-finding scan runs only when a non-finite sample exists. Same errors.
-#[allow(clippy::eq_op)] // `v − v` is the point: 0 for finite v, NaN for NaN/Inf
-pub(crate) fn check_finite_fast(channel: &str, x: &[f64]) -> crate::Result<()> {
-    let mut acc = [0.0f64; 8];
-    let chunks = x.chunks_exact(8);
-    let tail = chunks.remainder();
-    for c in chunks {
-        for (a, &v) in acc.iter_mut().zip(c) {
-            *a += v - v;
-        }
-    }
-    let mut t = 0.0;
-    for &v in tail {
-        t += v - v;
-    }
-    if t == 0.0 && acc.iter().all(|&a| a == 0.0) {
-        Ok(())
-    } else {
-        crate::signal::check_finite(channel, x)
-    }
-}

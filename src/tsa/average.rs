@@ -343,6 +343,33 @@ pub(crate) fn synchronous_residual_cached(
     Ok(residual_of_rows(y, &mean, first, x.unit))
 }
 
+/// The Welford update of the per-angle mean and sum of squared deviations by one more row
+/// (`inv` = 1 / rows so far): `d = v − μ; μ += d·inv; s² += d·(v − μ)`.
+fn welford(mean: &mut [f64], m2: &mut [f64], row: &[f64], inv: f64) {
+    #[cfg(target_arch = "x86_64")]
+    if crate::cpu::has_avx512dq() {
+        // SAFETY: the CPU has the features the function is compiled for (checked above).
+        return unsafe { welford_avx512(mean, m2, row, inv) };
+    }
+    welford_body(mean, m2, row, inv)
+}
+
+/// [`welford`] compiled for AVX-512 DQ/VL ([`crate::cpu`]): the same operations, bit for bit.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx512f,avx512dq,avx512vl")]
+unsafe fn welford_avx512(mean: &mut [f64], m2: &mut [f64], row: &[f64], inv: f64) {
+    welford_body(mean, m2, row, inv)
+}
+
+#[inline(always)]
+fn welford_body(mean: &mut [f64], m2: &mut [f64], row: &[f64], inv: f64) {
+    for ((mu, s2), v) in mean.iter_mut().zip(m2.iter_mut()).zip(row) {
+        let d = v - *mu;
+        *mu += d * inv;
+        *s2 += d * (v - *mu);
+    }
+}
+
 /// Every row of `y` (one target revolution each, `mean.len()` samples) less `mean`: the
 /// synchronous residual, in target revolutions from `first`.
 fn residual_of_rows(mut y: Vec<f64>, mean: &[f64], first: i64, unit: crate::Unit) -> AngleSignal {
@@ -488,12 +515,6 @@ fn tsa_pass(
     for (k, r) in (first..first + revs as i64).enumerate() {
         let p0 = (r as f64 / ratio - x.start_rev) * spr_in;
         let inv = 1.0 / (k + 1) as f64;
-        // Welford update per angle.
-        let welford = |mu: &mut f64, s2: &mut f64, v: f64| {
-            let d = v - *mu;
-            *mu += d * inv;
-            *s2 += d * (v - *mu);
-        };
         match spline {
             None => {
                 let i0 = p0.round().max(0.0) as usize;
@@ -509,9 +530,7 @@ fn tsa_pass(
                 .map_err(|e| Error::Internal(format!("real FFT: {e}")))?;
             sum_energy += band_energy(&fft_out);
         }
-        for ((mu, s2), v) in mean.iter_mut().zip(m2.iter_mut()).zip(&row) {
-            welford(mu, s2, *v);
-        }
+        welford(&mut mean, &mut m2, &row, inv);
         if weighted {
             let w = weights.weight(k, revs);
             for (a, v) in wsum.iter_mut().zip(&row) {
@@ -569,6 +588,34 @@ fn tsa_pass(
 mod tests {
     use super::*;
     use std::f64::consts::TAU;
+
+    /// The Welford pass gives the same bits whichever compiled version runs (`crate::cpu`),
+    /// and its mean and variance are the two-pass ones to rounding.
+    #[test]
+    fn welford_versions_agree_bit_for_bit() {
+        let mut rng = crate::random::Rng::new(4);
+        let rows: Vec<Vec<f64>> = (0..7)
+            .map(|_| (0..333).map(|_| 5.0 + rng.normal()).collect())
+            .collect();
+        let (mut m1, mut s1, mut m2, mut s2) = (
+            vec![0.0; 333],
+            vec![0.0; 333],
+            vec![0.0; 333],
+            vec![0.0; 333],
+        );
+        for (k, r) in rows.iter().enumerate() {
+            let inv = 1.0 / (k + 1) as f64;
+            welford(&mut m1, &mut s1, r, inv);
+            welford_body(&mut m2, &mut s2, r, inv);
+        }
+        let same = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
+        assert!(same(&m1, &m2) && same(&s1, &s2));
+        for j in [0usize, 100, 332] {
+            let mean = rows.iter().map(|r| r[j]).sum::<f64>() / 7.0;
+            let ss = rows.iter().map(|r| (r[j] - mean).powi(2)).sum::<f64>();
+            assert!((m1[j] - mean).abs() < 1e-13 && (s1[j] - ss).abs() < 1e-12 * ss.max(1.0));
+        }
+    }
 
     /// A record sampled in input-shaft angle (1024 per revolution, 35.3 revolutions) of a
     /// part periodic in the carrier (rate 28/99 of the input: carrier orders 1, 80 and 83,
