@@ -161,7 +161,7 @@ fn hann_weights_leave_noise_at_the_weighted_mean_level_and_keep_the_period() {
 /// such a line for a planetary sun) leaks into a uniform TSA of 25 revolutions as a tone at a
 /// non-integer order, which jumps at the revolution's seam: with the mesh harmonics and their
 /// first sidebands removed, the difference signal is an impulse at angle 0 (FM4 ≫ 3) though
-/// the gear is healthy. With Hann weights the leak is ~70× smaller and the difference signal
+/// the gear is healthy. With Hann weights the leak is 61× smaller and the difference signal
 /// is the noise: FM4 = 3 (a Gaussian's kurtosis; its sampling std at 1024 values is
 /// √(24/1024) = 0.15, so ±0.6).
 #[test]

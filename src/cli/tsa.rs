@@ -99,9 +99,10 @@ pub struct TsaArgs {
     /// Samples per revolution of the average.
     #[arg(long, default_value_t = 256)]
     pub samples_per_rev: usize,
-    /// Weights of the averaged revolutions: `uniform` (the textbook TSA) or `hann` (leaks
-    /// ~100× less of the lines not synchronous with the shaft — a planetary sun's or planet's
-    /// planet-pass sidebands — into a false impulse at angle 0, for √1.5 more noise).
+    /// Weights of the averaged revolutions: `uniform` (the textbook TSA) or `hann`: lines
+    /// more than 2/R orders off the shaft's orders (R revolutions averaged; a planetary
+    /// sun's or planet's planet-pass sidebands) leak far less into a false impulse at angle 0
+    /// (61× less at 0.3 orders over 25 revolutions), nearer ones more; √1.5 more noise.
     #[arg(long, default_value_t = RevolutionWeights::Uniform)]
     pub weights: RevolutionWeights,
     /// Teeth of the gear on the averaged shaft (gives regular / residual / difference).

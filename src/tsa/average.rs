@@ -186,8 +186,8 @@ pub fn time_synchronous_average_with(
 ///
 /// # Example
 /// A tone 0.3 orders off the 40th order of the target, over 25 revolutions: the uniform
-/// average keeps |sin(25·0.3π) / (25 sin 0.3π)| = 0.0350 of it, the Hann-weighted one
-/// |Σ_r w_r e^{i2π·0.3r}| / Σ_r w_r (brute-force sum below) ≈ 0.0005.
+/// average keeps |sin(25·0.3π) / (25 sin 0.3π)| = 0.049 of it, the Hann-weighted one
+/// |Σ_r w_r e^{i2π·0.3r}| / Σ_r w_r (brute-force sum below) ≈ 0.0008, 61× less.
 /// ```
 /// use gearscope::order::AngleSignal;
 /// use gearscope::tsa::{time_synchronous_average_weighted, RevolutionWeights};

@@ -18,6 +18,12 @@ use crate::Error;
 /// Hann     w_r = sin²(π(r + ½)/R)              −31 dB first sidelobe, −18 dB/octave (Harris 1978)
 /// ```
 ///
+/// The taper's main lobe is twice as wide (±2/R orders instead of ±1/R): a line within
+/// 2/R orders of an order of the target passes more with Hann weights (R = 10, δ = 0.1:
+/// uniform 0, Hann 0.5), one farther away far less (R = 25: δ = 0.3, 0.049 against 0.0008;
+/// δ = 0.5, 0.040 against 0.0003). So the taper helps when the averaged record holds many
+/// revolutions against the spacing of the lines to keep out.
+///
 /// What passes of such a line is a tone at a non-integer order inside one revolution, whose
 /// periodic extension jumps at the revolution's seam (angle 0). Once the mesh harmonics and
 /// their first sidebands are removed, as for FM4 and NA4, the rest of that jump is an impulse
@@ -54,8 +60,8 @@ pub enum RevolutionWeights {
     /// Every revolution weighs 1: the textbook TSA (MATLAB `tsa`).
     #[default]
     Uniform,
-    /// Revolution r of R weighs sin²(π(r + ½)/R): leakage of non-synchronous lines cut from
-    /// −13 dB to −31 dB at the first sidelobe, for √1.5 more noise.
+    /// Revolution r of R weighs sin²(π(r + ½)/R): leakage of non-synchronous lines more than
+    /// 2/R orders off cut from −13 dB to −31 dB at the first sidelobe, for √1.5 more noise.
     Hann,
 }
 
