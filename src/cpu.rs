@@ -1,4 +1,5 @@
-//! Run-time CPU feature checks for the few hot loops compiled twice (internal).
+//! Run-time CPU feature checks for the few hot loops compiled twice, and for the IIR
+//! filter's hand-written AVX2 wavefront (internal).
 //!
 //! Why: the default x86-64 target has SSE2 only, which has no packed conversion between
 //! `f64` and 64-bit integers, so loops that index by a computed position (the cubic
@@ -15,6 +16,14 @@
 //! (`spectral::amplitude`). Measured on the 60 s bench record (perf samples at 4 kHz,
 //! one core): spline 233 → 152, run solver 98 → 29; wall time −4…7 %. The kurtogram's
 //! complex FIR loop gained nothing (131 → 147 samples) and stays portable.
+
+/// Whether this CPU has AVX2 and FMA (the hand-written wavefront of `filter::sosfilt`, whose
+/// explicit FMA intrinsics are its own arithmetic, tested against the direct form to 1e-12).
+#[cfg(target_arch = "x86_64")]
+#[inline]
+pub(crate) fn has_avx2_fma() -> bool {
+    std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+}
 
 /// Whether this CPU has AVX-512 F, DQ and VL (the feature set of the `*_avx512` loop
 /// versions). Cached by the standard library after the first call.

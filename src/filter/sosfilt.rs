@@ -121,10 +121,7 @@ pub(crate) fn cascade_parts(
         let k = (sections.len() - s).min(4);
         let (sec, st) = (&sections[s..s + k], &mut z[s..s + k]);
         #[cfg(target_arch = "x86_64")]
-        if k >= 2
-            && std::arch::is_x86_feature_detected!("avx2")
-            && std::arch::is_x86_feature_detected!("fma")
-        {
+        if k >= 2 && crate::cpu::has_avx2_fma() {
             wavefront::run(sec, parts, st, reverse);
             s += k;
             continue;
