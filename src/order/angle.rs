@@ -522,18 +522,18 @@ impl SegmentPoly {
     /// [`solve`](Self::solve) for those whose step was not certified.
     fn solve_run(&self, rev0: f64, step: f64, i0: usize, out: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
-        if crate::cpu::has_avx512dq() {
+        if crate::cpu::has_avx2() {
             // SAFETY: the CPU has the features the function is compiled for (checked above).
-            return unsafe { self.solve_run_avx512(rev0, step, i0, out) };
+            return unsafe { self.solve_run_avx2(rev0, step, i0, out) };
         }
         self.solve_run_body(rev0, step, i0, out)
     }
 
-    /// [`solve_run`](Self::solve_run) compiled for AVX-512 DQ/VL ([`crate::cpu`]): the same
+    /// [`solve_run`](Self::solve_run) compiled for AVX2 ([`crate::cpu`]): the same
     /// operations, bit for bit.
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,avx512f,avx512dq,avx512vl")]
-    unsafe fn solve_run_avx512(&self, rev0: f64, step: f64, i0: usize, out: &mut [f64]) {
+    #[target_feature(enable = "avx2")]
+    unsafe fn solve_run_avx2(&self, rev0: f64, step: f64, i0: usize, out: &mut [f64]) {
         self.solve_run_body(rev0, step, i0, out)
     }
 

@@ -247,18 +247,18 @@ fn spectrum_of_windowed(
 /// `√(re² + im²) · scale` of every bin.
 fn magnitudes(bins: &[Complex<f64>], scale: f64) -> Vec<f64> {
     #[cfg(target_arch = "x86_64")]
-    if crate::cpu::has_avx512dq() {
+    if crate::cpu::has_avx2() {
         // SAFETY: the CPU has the features the function is compiled for (checked above).
-        return unsafe { magnitudes_avx512(bins, scale) };
+        return unsafe { magnitudes_avx2(bins, scale) };
     }
     magnitudes_body(bins, scale)
 }
 
-/// [`magnitudes`] compiled for AVX-512 DQ/VL ([`crate::cpu`]): the same operations, bit for
+/// [`magnitudes`] compiled for AVX2 ([`crate::cpu`]): the same operations, bit for
 /// bit.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,avx512f,avx512dq,avx512vl")]
-unsafe fn magnitudes_avx512(bins: &[Complex<f64>], scale: f64) -> Vec<f64> {
+#[target_feature(enable = "avx2")]
+unsafe fn magnitudes_avx2(bins: &[Complex<f64>], scale: f64) -> Vec<f64> {
     magnitudes_body(bins, scale)
 }
 

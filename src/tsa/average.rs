@@ -347,17 +347,17 @@ pub(crate) fn synchronous_residual_cached(
 /// (`inv` = 1 / rows so far): `d = v − μ; μ += d·inv; s² += d·(v − μ)`.
 fn welford(mean: &mut [f64], m2: &mut [f64], row: &[f64], inv: f64) {
     #[cfg(target_arch = "x86_64")]
-    if crate::cpu::has_avx512dq() {
+    if crate::cpu::has_avx2() {
         // SAFETY: the CPU has the features the function is compiled for (checked above).
-        return unsafe { welford_avx512(mean, m2, row, inv) };
+        return unsafe { welford_avx2(mean, m2, row, inv) };
     }
     welford_body(mean, m2, row, inv)
 }
 
-/// [`welford`] compiled for AVX-512 DQ/VL ([`crate::cpu`]): the same operations, bit for bit.
+/// [`welford`] compiled for AVX2 ([`crate::cpu`]): the same operations, bit for bit.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,avx512f,avx512dq,avx512vl")]
-unsafe fn welford_avx512(mean: &mut [f64], m2: &mut [f64], row: &[f64], inv: f64) {
+#[target_feature(enable = "avx2")]
+unsafe fn welford_avx2(mean: &mut [f64], m2: &mut [f64], row: &[f64], inv: f64) {
     welford_body(mean, m2, row, inv)
 }
 

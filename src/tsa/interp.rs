@@ -113,18 +113,18 @@ impl CubicSpline {
     #[inline]
     pub(crate) fn eval_uniform_into(&self, p0: f64, step: f64, out: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
-        if crate::cpu::has_avx512dq() {
+        if crate::cpu::has_avx2() {
             // SAFETY: the CPU has the features the function is compiled for (checked above).
-            return unsafe { self.eval_uniform_into_avx512(p0, step, out) };
+            return unsafe { self.eval_uniform_into_avx2(p0, step, out) };
         }
         self.eval_uniform_into_body(p0, step, out)
     }
 
-    /// [`eval_uniform_into`](Self::eval_uniform_into) compiled for AVX-512 DQ/VL
+    /// [`eval_uniform_into`](Self::eval_uniform_into) compiled for AVX2
     /// ([`crate::cpu`]): the same operations, bit for bit.
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,avx512f,avx512dq,avx512vl")]
-    unsafe fn eval_uniform_into_avx512(&self, p0: f64, step: f64, out: &mut [f64]) {
+    #[target_feature(enable = "avx2")]
+    unsafe fn eval_uniform_into_avx2(&self, p0: f64, step: f64, out: &mut [f64]) {
         self.eval_uniform_into_body(p0, step, out)
     }
 
