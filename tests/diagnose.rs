@@ -163,6 +163,8 @@ fn member(name: &str, fm4: f64) -> MemberFeatures {
         regular_dominance: 1.0,
         sync_excess: 1.0,
         fault_lines_log10_p: -0.3,
+        fm4_hann: f64::NAN,
+        tsa_samples: 0,
     }
 }
 
@@ -248,6 +250,46 @@ fn pooled_calibration_keeps_each_role_apart() {
         assert_eq!(all.n, 4, "{other}");
         assert!((all.mean - mean4).abs() < 1e-12, "{other}");
     }
+}
+
+/// A `cracked` label led by a member's FM4 carries the seam caution exactly when that
+/// member's Hann-weighted TSA has a Gaussian's FM4: within 4 × √(24/M) of 3 (the sample
+/// kurtosis of M Gaussian values has standard deviation √(24/M); M = 1024: ±0.612). The
+/// label itself does not change.
+#[test]
+fn an_fm4_led_crack_whose_hann_tsa_is_gaussian_is_noted_as_possible_leakage() {
+    let r = reference();
+    let leak = |hann: f64, samples: usize| {
+        let mut f = features(3.0 * 0.5f64.exp(), 1.0);
+        f.members[1].fm4_hann = hann;
+        f.members[1].tsa_samples = samples;
+        let d = decide(&f, &r);
+        assert_eq!((d.label.as_str(), d.member.as_str()), ("cracked", "planet"));
+        d.notes.iter().any(|n| n.contains("may be leakage"))
+    };
+    assert!(leak(3.0, 1024));
+    assert!(leak(3.0 + 0.6, 1024));
+    assert!(leak(3.0 - 0.6, 1024));
+    assert!(!leak(3.0 + 0.65, 1024));
+    // 4096 samples: ±0.306.
+    assert!(!leak(3.0 + 0.35, 4096));
+    assert!(leak(3.0 + 0.3, 4096));
+    // The impulse stays with Hann weights (a tooth), or no Hann TSA: no caution.
+    assert!(!leak(4.9, 1024));
+    assert!(!leak(f64::NAN, 1024));
+    assert!(!leak(3.0, 0));
+    // A crack led by a fault-line test carries none, whatever the Hann FM4.
+    let mut f = features(3.0, 1.0);
+    f.members[1].fault_lines_log10_p = -40.0;
+    f.members[1].fm4_hann = 3.0;
+    f.members[1].tsa_samples = 1024;
+    let d = decide(&f, &r);
+    assert_eq!(d.label, "cracked");
+    assert!(
+        !d.notes.iter().any(|n| n.contains("may be leakage")),
+        "{:?}",
+        d.notes
+    );
 }
 
 #[test]
@@ -2052,4 +2094,44 @@ fn validate_against_machine_baselines_finds_wear_better_than_chance() {
         "{}",
         v["confusion"]
     );
+}
+
+/// A healthy xiao2020 at 2000 r/min (noise-free, 3 s: 3·fm = 2008 Hz on its 2003.5 Hz
+/// translational mode) has been labelled cracked/sun on its sun NA4 for every seed: the
+/// planet-pass sidebands the resonance lifts are not synchronous with the sun and leak into
+/// its TSA as an impulse at the seam. Truth (the simulator's) is healthy: the record is
+/// either labelled so or its `cracked` carries the leakage caution, which the bundled sun
+/// crack (a tooth's impact, kept by the Hann taper) does not.
+#[test]
+fn a_seam_led_false_crack_carries_the_leakage_caution() {
+    let dir = std::env::temp_dir().join(format!("gearscope-seam-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("x2000.wav");
+    let o = gearscope(&[
+        "simulate",
+        "-g",
+        "xiao2020",
+        "--rpm",
+        "2000",
+        "--duration",
+        "3",
+        "--seed",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let crack = util::fixture("diagnose/xiao2020_sun_crack.wav");
+    let o = diagnose_json(&[out.as_path(), crack.as_path()], &[]);
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = json(&o);
+    let caution = |d: &serde_json::Value| d["notes"].to_string().contains("may be leakage");
+    let healthy = &v[0];
+    assert!(
+        healthy["label"] == "healthy" || caution(healthy),
+        "{healthy}"
+    );
+    assert_eq!(v[1]["label"], "cracked");
+    assert!(!caution(&v[1]), "{}", v[1]);
 }

@@ -265,6 +265,9 @@ pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
         _ => None,
     };
     notes.extend(group.and_then(|g| unresolved_member_note(&ev, g, &member)));
+    if label == "cracked" {
+        notes.extend(seam_note(&ev, features));
+    }
     if group.is_some() && reference.sample_rate.is_none() {
         notes.push(CALIBRATION_CAUTION.to_string());
     }
@@ -278,6 +281,42 @@ pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
         findings,
         notes,
     }
+}
+
+/// Standard deviations of a Gaussian's sample kurtosis (√(24/M) over M samples) within
+/// which a Hann-weighted FM4 counts as a Gaussian's ([`seam_note`]).
+pub const SEAM_GAUSSIAN_SD: f64 = 4.0;
+
+/// A note when the strongest local-fault evidence (`ev` sorted, strongest first) is a TSA
+/// impulsiveness indicator (FM4, NA4, M6A) of a member whose Hann-weighted TSA has the FM4 of
+/// a Gaussian (within [`SEAM_GAUSSIAN_SD`] × √(24/M) of 3): lines not synchronous with the
+/// member leak into a uniform TSA as a tone that jumps at its seam, which the difference
+/// signal shows as an impulse at angle 0; the Hann taper keeps them out
+/// ([`crate::tsa::RevolutionWeights`]), while a tooth's impact, the same in every period,
+/// passes either way. Measured (scratch): healthy sun and planet TSAs of 9 simulated
+/// planetary records at 32–48 dB, FM4 4.8–15.8, Hann 2.3–3.3; of 11 cracked suns and
+/// planets, 7 keep a Hann FM4 of 3.7–38. The label stands (the calibration judged it);
+/// the note says what a baseline or `gearscope tsa --weights hann` would settle.
+fn seam_note(ev: &[Evidence], features: &Features) -> Option<String> {
+    let e = ev.iter().find(|e| e.points_to == "local fault")?;
+    if !matches!(e.feature.as_str(), "fm4" | "na4" | "m6a") {
+        return None;
+    }
+    let m = features.members.iter().find(|m| m.member == e.owner)?;
+    if !(m.fm4_hann.is_finite() && m.tsa_samples > 0) {
+        return None;
+    }
+    let band = SEAM_GAUSSIAN_SD * (24.0 / m.tsa_samples as f64).sqrt();
+    ((m.fm4_hann - 3.0).abs() <= band).then(|| {
+        format!(
+            "caution: the {} {} that leads the evidence may be leakage, not a tooth: with \
+             Hann-weighted periods its TSA's FM4 is {:.2}, a Gaussian's (3 ± {:.2}); lines not \
+             synchronous with the {} (a planetary set's planet-pass sidebands) leak into an \
+             unweighted TSA as an impulse at its seam, a tooth's impact would stay; confirm \
+             against a baseline of the machine",
+            e.owner, e.feature, m.fm4_hann, band, e.owner
+        )
+    })
 }
 
 /// How much stronger (ratio of p-values) the named member's evidence must be than any other

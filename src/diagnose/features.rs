@@ -28,9 +28,9 @@ use crate::order::{ResampleOptions, ShaftAngle};
 use crate::sideband::{sideband_families_refined_on, Family, SidebandParams};
 use crate::spectral::{AmplitudeScaling, Planner, Spectrum, Window};
 use crate::tsa::{
-    gear_signals_with, synchronous_residual_cached, time_synchronous_average_cached,
-    time_synchronous_average_with_residual_cached, whole_density, GearSignalParams, SplineCache,
-    Tsa,
+    gear_signals_with, synchronous_residual_cached, time_synchronous_average_and_hann_cached,
+    time_synchronous_average_cached, time_synchronous_average_with_residual_cached, whole_density,
+    GearSignalParams, SplineCache, Tsa,
 };
 use crate::{Error, Result, Signal};
 
@@ -95,6 +95,13 @@ pub struct MemberFeatures {
     /// off-lattice floor beside the lines, off the healthy lattice of the other members and
     /// the input shaft ([`super::fault_lattice`]), ≤ 0.
     pub fault_lines_log10_p: f64,
+    /// FM4 of the member's TSA with Hann-weighted revolutions ([`crate::tsa::RevolutionWeights`]),
+    /// for a planetary sun or planet (NaN otherwise): not judged, but a flagged FM4, NA4 or
+    /// M6A whose Hann value is a Gaussian's is the leak of lines not synchronous with the
+    /// member into an impulse at its TSA's seam ([`super::decide`] notes it).
+    pub fm4_hann: f64,
+    /// Samples per period of the member's TSA (the length FM4 is taken over; 0 without one).
+    pub tsa_samples: usize,
 }
 
 /// Fewest bins of the local floor a sub-harmonic line is measured against
@@ -614,15 +621,27 @@ fn member_features(
     stages: usize,
     pre: Option<Tsa>,
 ) -> Result<MemberFeatures> {
-    let tsa = match pre {
-        Some(t) => Ok(t),
-        None => time_synchronous_average_cached(planner, cache, m.period_order, tsa_density(x, m)),
+    // A sun's or planet's TSA also with Hann-weighted revolutions, from the same pass: the
+    // planet-pass sidebands beside its mesh harmonics are not synchronous with it.
+    let tsa = match (pre, m.modulation_order) {
+        (Some(t), _) => Ok((t, None)),
+        (None, Some(_)) => time_synchronous_average_and_hann_cached(
+            planner,
+            cache,
+            m.period_order,
+            tsa_density(x, m),
+        )
+        .map(|(t, h)| (t, Some(h))),
+        (None, None) => {
+            time_synchronous_average_cached(planner, cache, m.period_order, tsa_density(x, m))
+                .map(|t| (t, None))
+        }
     };
     // Fewer than 2 whole periods (or none): no TSA indicators for this member, NaN (never
     // evidence); its spectral features are still computed by the caller.
-    let tsa = match tsa {
-        Ok(t) if t.revolutions >= 2 => t,
-        Ok(t) => return Ok(without_tsa(m, stages, t.revolutions)),
+    let (tsa, hann) = match tsa {
+        Ok((t, h)) if t.revolutions >= 2 => (t, h),
+        Ok((t, _)) => return Ok(without_tsa(m, stages, t.revolutions)),
         Err(Error::TooShort { .. }) => return Ok(without_tsa(m, stages, 0)),
         Err(e) => return Err(e),
     };
@@ -640,8 +659,14 @@ fn member_features(
         _ => f64::NAN,
     };
     let safe = |r: Result<f64>| r.unwrap_or(f64::NAN);
+    let fm4_hann = match &hann {
+        Some(h) => safe(gear_signals_with(planner, h, &gp).and_then(|gh| fm4(&gh.difference))),
+        None => f64::NAN,
+    };
     // The sideband family is set by `features_band`, on the spectrum it belongs to.
     Ok(MemberFeatures {
+        fm4_hann,
+        tsa_samples: tsa.samples_per_rev,
         fm4: safe(fm4(&g.difference)),
         m6a: safe(m6a(&g.difference)),
         na4: safe(kurtosis(&g.residual)),
@@ -668,6 +693,8 @@ fn without_tsa(m: &GearMember, stages: usize, revolutions: usize) -> MemberFeatu
         na4: f64::NAN,
         fm0: f64::NAN,
         energy_ratio: f64::NAN,
+        fm4_hann: f64::NAN,
+        tsa_samples: 0,
         sideband_log10_p: fam_ev.local_log10_p,
         regular_sideband_log10_p: fam_ev.regular_log10_p,
         regular_dominance: fam_ev.dominance,

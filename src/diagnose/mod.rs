@@ -159,7 +159,7 @@ pub use calibration::{calibrate, calibration, simulate_features, PATH_DEPENDENT}
 pub use cases::{draw_case, CaseTruth, GeometryPool};
 pub use decide::{
     decide, Diagnosis, Evidence, Finding, ALPHA, CALIBRATION_CAUTION, DOMINANCE, MEMBER_RESOLUTION,
-    MISALIGNMENT, NARROW_FAMILY, NOT_JUDGED,
+    MISALIGNMENT, NARROW_FAMILY, NOT_JUDGED, SEAM_GAUSSIAN_SD,
 };
 pub use dither::{
     dither_to, estimate_snr, estimate_snr_resolved, SnrEstimate, DITHER_SEED, LEAKAGE_RISE_DB,

@@ -296,6 +296,8 @@ pub fn median_features(parts: &[Features]) -> Features {
                 sideband_lines: first.members[i].sideband_lines,
                 sync_excess: g(&|m| m.sync_excess),
                 fault_lines_log10_p: g(&|m| m.fault_lines_log10_p),
+                fm4_hann: g(&|m| m.fm4_hann),
+                tsa_samples: first.members[i].tsa_samples,
             }
         })
         .collect();

@@ -248,6 +248,7 @@ pub fn time_synchronous_average_weighted_with(
         samples_per_rev_out,
         false,
         weights,
+        None,
     )?
     .0)
 }
@@ -343,6 +344,39 @@ pub(crate) fn synchronous_residual_cached(
     Ok(residual_of_rows(y, &mean, first, x.unit))
 }
 
+/// A running weighted sum of a TSA's rows: Σ_r w_r y_r[j] and Σ_r w_r.
+struct WeightedRows {
+    weights: RevolutionWeights,
+    sum: Vec<f64>,
+    total: f64,
+}
+
+impl WeightedRows {
+    fn new(weights: RevolutionWeights, len: usize) -> Self {
+        WeightedRows {
+            weights,
+            sum: vec![0.0; len],
+            total: 0.0,
+        }
+    }
+
+    /// Adds row `k` of `revs`.
+    fn add(&mut self, k: usize, revs: usize, row: &[f64]) {
+        let w = self.weights.weight(k, revs);
+        for (a, v) in self.sum.iter_mut().zip(row) {
+            *a += w * v;
+        }
+        self.total += w;
+    }
+
+    /// The weighted average, decimated to `m` samples per revolution.
+    fn average(mut self, planner: &mut Planner, m: usize) -> Result<Vec<f64>> {
+        let inv = 1.0 / self.total;
+        self.sum.iter_mut().for_each(|a| *a *= inv);
+        decimate_periodic(planner, &self.sum, m)
+    }
+}
+
 /// The Welford update of the per-angle mean and sum of squared deviations by one more row
 /// (`inv` = 1 / rows so far): `d = v − μ; μ += d·inv; s² += d·(v − μ)`.
 fn welford(mean: &mut [f64], m2: &mut [f64], row: &[f64], inv: f64) {
@@ -410,8 +444,33 @@ pub(crate) fn time_synchronous_average_cached(
         samples_per_rev_out,
         false,
         RevolutionWeights::Uniform,
+        None,
     )?
     .0)
+}
+
+/// [`time_synchronous_average_cached`] and, from the same pass, the average with
+/// Hann-weighted revolutions ([`RevolutionWeights::Hann`]): `(tsa, hann_average)`. The extra
+/// average costs one multiply–add per interpolated sample.
+///
+/// # Errors
+/// As [`time_synchronous_average`].
+pub(crate) fn time_synchronous_average_and_hann_cached(
+    planner: &mut Planner,
+    cache: &mut SplineCache<'_>,
+    ratio: f64,
+    samples_per_rev_out: usize,
+) -> Result<(Tsa, Vec<f64>)> {
+    let (tsa, _, hann) = tsa_pass(
+        planner,
+        cache,
+        ratio,
+        samples_per_rev_out,
+        false,
+        RevolutionWeights::Uniform,
+        Some(RevolutionWeights::Hann),
+    )?;
+    Ok((tsa, hann.unwrap_or_default()))
 }
 
 /// [`time_synchronous_average_cached`] and, from the same pass over the record, its
@@ -424,18 +483,20 @@ pub(crate) fn time_synchronous_average_with_residual_cached(
     ratio: f64,
     samples_per_rev_out: usize,
 ) -> Result<(Tsa, Option<AngleSignal>)> {
-    tsa_pass(
+    let (tsa, residual, _) = tsa_pass(
         planner,
         cache,
         ratio,
         samples_per_rev_out,
         true,
         RevolutionWeights::Uniform,
-    )
+        None,
+    )?;
+    Ok((tsa, residual))
 }
 
 /// One pass of the TSA over the record, its revolutions weighted by `weights`; with `keep`,
-/// its rows too, less their (plain) mean.
+/// its rows too, less their (plain) mean; with `also`, a second average weighted by it.
 fn tsa_pass(
     planner: &mut Planner,
     cache: &mut SplineCache<'_>,
@@ -443,7 +504,8 @@ fn tsa_pass(
     samples_per_rev_out: usize,
     keep: bool,
     weights: RevolutionWeights,
-) -> Result<(Tsa, Option<AngleSignal>)> {
+    also: Option<RevolutionWeights>,
+) -> Result<(Tsa, Option<AngleSignal>, Option<Vec<f64>>)> {
     let x = cache.x;
     if samples_per_rev_out < 4 {
         return Err(Error::invalid(
@@ -484,11 +546,11 @@ fn tsa_pass(
     let mut mean = vec![0.0; mi];
     let mut m2 = vec![0.0; mi];
     let mut row = vec![0.0; mi];
-    // Not uniform: the weighted sum of the rows, and Σw (uniform weights use the Welford
-    // mean, unchanged).
+    // Not uniform: the weighted sum of the rows (uniform weights use the Welford mean,
+    // unchanged); and the second average's.
     let weighted = weights != RevolutionWeights::Uniform;
-    let mut wsum = if weighted { vec![0.0; mi] } else { Vec::new() };
-    let mut sw = 0.0;
+    let mut primary = weighted.then(|| WeightedRows::new(weights, mi));
+    let mut second = also.map(|w| WeightedRows::new(w, mi));
     // When the average is decimated, the scatter is measured in the output band: the mean
     // square of each revolution's band-limited (decimated) version, by Parseval on its FFT.
     let decimating = mi != m;
@@ -531,12 +593,8 @@ fn tsa_pass(
             sum_energy += band_energy(&fft_out);
         }
         welford(&mut mean, &mut m2, &row, inv);
-        if weighted {
-            let w = weights.weight(k, revs);
-            for (a, v) in wsum.iter_mut().zip(&row) {
-                *a += w * v;
-            }
-            sw += w;
+        for acc in primary.iter_mut().chain(second.iter_mut()) {
+            acc.add(k, revs, &row);
         }
         if let Some(rows) = &mut rows {
             rows.extend_from_slice(&row);
@@ -563,13 +621,11 @@ fn tsa_pass(
         (None, None)
     };
     let residual = rows.map(|rows| residual_of_rows(rows, &mean, first, x.unit));
-    let average = if weighted {
-        let inv = 1.0 / sw;
-        wsum.iter_mut().for_each(|a| *a *= inv);
-        decimate_periodic(planner, &wsum, m)?
-    } else {
-        decimate_periodic(planner, &mean, m)?
+    let average = match primary {
+        Some(acc) => acc.average(planner, m)?,
+        None => decimate_periodic(planner, &mean, m)?,
     };
+    let second = second.map(|acc| acc.average(planner, m)).transpose()?;
     let tsa = Tsa {
         average,
         revolutions: revs,
@@ -581,7 +637,7 @@ fn tsa_pass(
         unit: x.unit,
         weights,
     };
-    Ok((tsa, residual))
+    Ok((tsa, residual, second))
 }
 
 #[cfg(test)]

@@ -38,8 +38,9 @@ mod planetary;
 mod weights;
 
 pub(crate) use average::{
-    synchronous_residual_cached, time_synchronous_average_cached,
-    time_synchronous_average_with_residual_cached, whole_density, SplineCache,
+    synchronous_residual_cached, time_synchronous_average_and_hann_cached,
+    time_synchronous_average_cached, time_synchronous_average_with_residual_cached, whole_density,
+    SplineCache,
 };
 pub use average::{
     time_synchronous_average, time_synchronous_average_weighted,
