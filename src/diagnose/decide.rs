@@ -295,7 +295,7 @@ pub const SEAM_GAUSSIAN_SD: f64 = 4.0;
 /// ([`crate::tsa::RevolutionWeights`]), while a tooth's impact, the same in every period,
 /// passes either way. Measured (scratch): healthy sun and planet TSAs of 9 simulated
 /// planetary records at 32–48 dB, FM4 4.8–15.8, Hann 2.3–3.3; of 11 cracked suns and
-/// planets, 7 keep a Hann FM4 of 3.7–38. The label stands (the calibration judged it);
+/// planets, 8 keep a Hann FM4 of 3.7–38. The label stands (the calibration judged it);
 /// the note says what a baseline or `gearscope tsa --weights hann` would settle.
 fn seam_note(ev: &[Evidence], features: &Features) -> Option<String> {
     let e = ev.iter().find(|e| e.points_to == "local fault")?;

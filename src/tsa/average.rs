@@ -645,6 +645,21 @@ mod tests {
     use super::*;
     use std::f64::consts::TAU;
 
+    /// The second average of a pass (`time_synchronous_average_and_hann_cached`, as the
+    /// diagnosis takes it) is the public Hann-weighted TSA, bit for bit, and the first the
+    /// plain one.
+    #[test]
+    fn the_hann_average_of_a_pass_is_the_weighted_tsa() {
+        let (ratio, y) = (28.0 / 99.0, record(0.01));
+        let mut p = Planner::new();
+        let (plain, hann) =
+            time_synchronous_average_and_hann_cached(&mut p, &mut SplineCache::new(&y), ratio, 512)
+                .unwrap();
+        let w = time_synchronous_average_weighted(&y, ratio, 512, RevolutionWeights::Hann).unwrap();
+        assert_eq!(hann, w.average);
+        assert_eq!(plain, time_synchronous_average(&y, ratio, 512).unwrap());
+    }
+
     /// The Welford pass gives the same bits whichever compiled version runs (`crate::cpu`),
     /// and its mean and variance are the two-pass ones to rounding.
     #[test]
