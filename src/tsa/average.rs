@@ -470,7 +470,8 @@ pub(crate) fn time_synchronous_average_and_hann_cached(
         RevolutionWeights::Uniform,
         Some(RevolutionWeights::Hann),
     )?;
-    Ok((tsa, hann.unwrap_or_default()))
+    let hann = hann.ok_or_else(|| Error::Internal("TSA pass without its Hann average".into()))?;
+    Ok((tsa, hann))
 }
 
 /// [`time_synchronous_average_cached`] and, from the same pass over the record, its
