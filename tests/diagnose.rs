@@ -409,6 +409,65 @@ fn fault_signature_of_a_load_step_is_the_linear_response() {
     assert_eq!(c.load_db, s.load_db); // the same healthy runs
 }
 
+/// The deflection of a signature against the simulator's own noise: the noisy record minus
+/// the noise-free one is the sensor noise actually added, and ‖x_f − x_h‖ over its standard
+/// deviation is the matched filter's deflection d (Kay 1998, vol. II, eq. 4.14), which
+/// [`gearscope::diagnose::Signature::deflection`] computes from the dB figures alone.
+#[test]
+fn signature_deflection_is_the_fault_change_over_the_simulated_noise() {
+    use gearscope::diagnose::fault_signature;
+    use gearscope::sim::{simulate, Fault};
+    let crack = Fault::Crack {
+        member: "sun".into(),
+        depth_m: 1.5e-3,
+        angle_rad: 60f64.to_radians(),
+        tooth: 0,
+    };
+    // A worn sun's record is far louder than its twin (record_db ≫ 0): the noise is set
+    // against the faulty record, which the formula must carry.
+    let wear = Fault::Wear {
+        member: "sun".into(),
+        depth_m: 2e-4,
+    };
+    for fault in [crack, wear] {
+        let mut cfg = xiao2020_at_1200_rpm(0.5);
+        cfg.faults = vec![fault.clone()];
+        let snr = 3.0;
+        cfg.snr_db = Some(snr);
+        let noisy = simulate(&cfg, &mut |_| {}).unwrap().channels.swap_remove(0);
+        let mut clean = cfg.clone();
+        clean.snr_db = None;
+        let xf = simulate(&clean, &mut |_| {})
+            .unwrap()
+            .channels
+            .swap_remove(0);
+        let mut twin = clean.clone();
+        twin.faults.clear();
+        let xh = simulate(&twin, &mut |_| {})
+            .unwrap()
+            .channels
+            .swap_remove(0);
+        let noise_var = noisy
+            .iter()
+            .zip(&xf)
+            .map(|(a, b)| (a - b).powi(2))
+            .sum::<f64>()
+            / noisy.len() as f64;
+        let change: f64 = xf.iter().zip(&xh).map(|(a, b)| (a - b).powi(2)).sum();
+        let want = (change / noise_var).sqrt();
+        let s = fault_signature(&cfg).unwrap();
+        let got = s.deflection(snr);
+        // the noise's sample variance over ~12 800 samples: sd ≈ √(2/N) ≈ 1.3 %, so d
+        // within 2 %
+        assert!(
+            (got / want - 1.0).abs() < 0.02,
+            "{fault}: deflection {got} vs {want}, {s:?}"
+        );
+        assert!(s.load_share >= 0.0 && s.load_share <= 1.0, "{s:?}");
+        assert!(s.deflection_beyond_load(snr) <= got);
+    }
+}
+
 /// `validate --baseline`'s judge ([`gearscope::diagnose::diagnose_against_baseline`]): a
 /// clearly worn xiao2020 sun (0.4 mm, near the top of validate's wear range, 0.03–0.2 module)
 /// at 20 dB is flagged, with its wear group significant, against a simulated baseline of its
@@ -470,6 +529,23 @@ fn validate_signature_reports_each_fault_case() {
     assert_eq!(s["fault_cases"].as_u64().unwrap(), faults);
     assert!(s["above_load_step"].as_u64().unwrap() <= faults);
     assert_eq!(s["load_step"].as_f64().unwrap(), 0.05);
+    // The ideal-detector bound: no detector beats it, so the run's own figures lie under it
+    // (the bound of a detector blind to the load is no higher).
+    let (ideal, blind) = (&s["ideal"], &s["ideal_load_unknown"]);
+    for (key, got) in [
+        ("accuracy", v["accuracy"].as_f64().unwrap()),
+        ("auc_wear", v["auc_wear"].as_f64().unwrap()),
+    ] {
+        let bound = ideal[key].as_f64().unwrap();
+        assert!(got <= bound + 1e-12, "{key}: {got} above the bound {bound}");
+        assert!(blind[key].as_f64().unwrap() <= bound + 1e-12, "{key}");
+    }
+    for b in v["by_snr"].as_array().unwrap() {
+        assert!(
+            b["accuracy"].as_f64().unwrap() <= b["ideal_accuracy"].as_f64().unwrap() + 1e-12,
+            "{b}"
+        );
+    }
 }
 
 #[test]

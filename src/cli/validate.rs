@@ -130,6 +130,34 @@ pub fn run(a: ValidateArgs, format: Format, out: &mut dyn Write) -> anyhow::Resu
             "  signature power above the noise power: {}",
             s.above_noise
         )?;
+        writeln!(
+            out,
+            "  median deflection (matched-filter SNR, amplitude) cracked {:.2}, worn {:.2}",
+            s.median_deflection[0], s.median_deflection[1]
+        )?;
+        writeln!(
+            out,
+            "\nideal-detector bound (a matched filter that knows each healthy twin): accuracy {:.3}, ROC AUC crack {:.3}, wear {:.3}",
+            s.ideal.accuracy, s.ideal.auc_crack, s.ideal.auc_wear
+        )?;
+        writeln!(
+            out,
+            "  load unknown (the part of each fault off a load change's direction; median share on it cracked {:.4}, worn {:.4}): accuracy {:.3}, ROC AUC crack {:.3}, wear {:.3}",
+            s.median_load_share[0],
+            s.median_load_share[1],
+            s.ideal_load_unknown.accuracy,
+            s.ideal_load_unknown.auc_crack,
+            s.ideal_load_unknown.auc_wear
+        )?;
+        for b in &r.by_snr {
+            if let Some(a) = b.ideal_accuracy {
+                writeln!(
+                    out,
+                    "  {:>5.1}…{:>5.1} dB  {:>4} cases  accuracy at most {:.3} (got {:.3})",
+                    b.lo_db, b.hi_db, b.cases, a, b.accuracy
+                )?;
+            }
+        }
     }
     if a.verbose {
         writeln!(out, "\ncases")?;

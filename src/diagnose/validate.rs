@@ -9,6 +9,7 @@ use super::baseline_case::{
 use super::calibration::simulate_features;
 use super::cases::{draw_case, CaseTruth, GeometryPool};
 use super::decide::{decide, Diagnosis};
+use super::ideal_detector::{ideal_bound, IdealBound};
 use super::parallel::parallel_map;
 use super::pipeline::median;
 use super::reference::Reference;
@@ -95,6 +96,18 @@ pub struct SignatureSummary {
     pub above_noise: usize,
     /// Median `fault_db` of the cracked and of the worn cases, dB.
     pub median_fault_db: [f64; 2],
+    /// Median deflection ([`Signature::deflection`] at the case's SNR) of the cracked and of
+    /// the worn cases.
+    pub median_deflection: [f64; 2],
+    /// The best any detector could do on the run's cases ([`ideal_bound`]): a matched filter
+    /// that knows each case's healthy twin and fault waveform.
+    pub ideal: IdealBound,
+    /// The same bound for a detector that does not know the load: each fault's deflection
+    /// beyond the load change's direction ([`Signature::deflection_beyond_load`]).
+    pub ideal_load_unknown: IdealBound,
+    /// Median share of the fault's change along the load change ([`Signature::load_share`])
+    /// of the cracked and of the worn cases.
+    pub median_load_share: [f64; 2],
 }
 
 /// Accuracy in one SNR band.
@@ -108,6 +121,9 @@ pub struct SnrBand {
     pub cases: usize,
     /// Fraction labelled correctly.
     pub accuracy: f64,
+    /// Upper bound of the accuracy in the band ([`ideal_bound`]; with `signature`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ideal_accuracy: Option<f64>,
 }
 
 /// The harness report.
@@ -246,8 +262,9 @@ fn run_case(
 /// baseline), on `jobs` threads. The result does not depend
 /// on `jobs`. With `signature`, also each fault case's [`fault_signature`] (three more
 /// noise-free simulations per fault case) and their [`SignatureSummary`]: how many faults
-/// change the record more than a [`LOAD_STEP`] load change, and how many of those and of
-/// the others were labelled correctly.
+/// change the record more than a [`LOAD_STEP`] load change, how many of those and of
+/// the others were labelled correctly, and the ideal-detector bound of the run and of each
+/// SNR band ([`ideal_bound`]: the best accuracy and AUC any detector could reach).
 ///
 /// # Errors
 /// [`crate::Error::InvalidParameter`] naming `snr` for a bad range (checked on case 0).
@@ -293,6 +310,7 @@ pub fn validate(
                 cases: inb.len(),
                 accuracy: inb.iter().filter(|r| r.label == r.truth.label).count() as f64
                     / inb.len() as f64,
+                ideal_accuracy: signature.then(|| run_bound(&inb, false).accuracy),
             });
         }
         lo = hi;
@@ -339,6 +357,25 @@ pub fn validate(
     })
 }
 
+/// [`ideal_bound`] of `cases` (fault cases without a signature are left out), with the load
+/// known or not (`load_unknown`: [`Signature::deflection_beyond_load`]).
+fn run_bound(cases: &[&CaseResult], load_unknown: bool) -> IdealBound {
+    let of = |label: &str| -> Vec<f64> {
+        cases
+            .iter()
+            .filter(|r| r.truth.label == label)
+            .filter_map(|r| {
+                r.signature.map(|s| match load_unknown {
+                    false => s.deflection(r.truth.snr_db),
+                    true => s.deflection_beyond_load(r.truth.snr_db),
+                })
+            })
+            .collect()
+    };
+    let healthy = cases.iter().filter(|r| r.truth.label == "healthy").count();
+    ideal_bound(healthy, &of("cracked"), &of("worn"))
+}
+
 fn signature_summary(ok: &[&CaseResult]) -> SignatureSummary {
     let with: Vec<(&CaseResult, Signature)> = ok
         .iter()
@@ -346,13 +383,16 @@ fn signature_summary(ok: &[&CaseResult]) -> SignatureSummary {
         .collect();
     let above = |s: &Signature| s.fault_db >= s.load_db;
     let correct = |r: &CaseResult| r.label == r.truth.label;
-    let median_of = |label: &str| {
-        median(
-            with.iter()
-                .filter(|(r, _)| r.truth.label == label)
-                .map(|(_, s)| s.fault_db)
-                .collect(),
-        )
+    // [cracked, worn] medians of a per-case figure
+    let medians = |f: &dyn Fn(&CaseResult, &Signature) -> f64| {
+        ["cracked", "worn"].map(|label| {
+            median(
+                with.iter()
+                    .filter(|(r, _)| r.truth.label == label)
+                    .map(|(r, s)| f(r, s))
+                    .collect(),
+            )
+        })
     };
     SignatureSummary {
         load_step: LOAD_STEP,
@@ -364,6 +404,10 @@ fn signature_summary(ok: &[&CaseResult]) -> SignatureSummary {
             .iter()
             .filter(|(r, s)| s.fault_db + r.truth.snr_db > 0.0)
             .count(),
-        median_fault_db: [median_of("cracked"), median_of("worn")],
+        median_fault_db: medians(&|_, s| s.fault_db),
+        median_deflection: medians(&|r, s| s.deflection(r.truth.snr_db)),
+        ideal: run_bound(ok, false),
+        ideal_load_unknown: run_bound(ok, true),
+        median_load_share: medians(&|_, s| s.load_share),
     }
 }
