@@ -30,7 +30,9 @@ pub struct ValidateArgs {
     #[arg(long)]
     pub verbose: bool,
     /// Also measure each fault's signature against a 5 % load change (three more noise-free
-    /// simulations per fault case): how many faults are physically detectable at all.
+    /// simulations per fault case): how many faults are physically detectable at all, and the
+    /// ideal-detector bound — the best accuracy and ROC AUC a matched filter that knew each
+    /// case's healthy twin could reach, per run and per SNR band.
     #[arg(long)]
     pub signature: bool,
     /// Judge each case against a simulated healthy baseline of its own machine (two records
