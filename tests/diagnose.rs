@@ -546,6 +546,9 @@ fn validate_signature_reports_each_fault_case() {
             "{b}"
         );
     }
+    let det = s["detectable"].as_array().unwrap();
+    let (found, right) = (det[0].as_u64().unwrap(), det[1].as_u64().unwrap());
+    assert!(right <= found && found <= faults, "{det:?}");
 }
 
 #[test]

@@ -139,6 +139,11 @@ pub fn run(a: ValidateArgs, format: Format, out: &mut dyn Write) -> anyhow::Resu
         )?;
         writeln!(
             out,
+            "  found by the ideal detector with probability ≥ 0.95 at 5 % false alarms (d ≥ 3.29): {} ({} labelled right)",
+            s.detectable.0, s.detectable.1
+        )?;
+        writeln!(
+            out,
             "\nideal-detector bound (a matched filter that knows each healthy twin): accuracy {:.3}, ROC AUC crack {:.3}, wear {:.3}",
             s.ideal.accuracy, s.ideal.auc_crack, s.ideal.auc_wear
         )?;
@@ -164,9 +169,15 @@ pub fn run(a: ValidateArgs, format: Format, out: &mut dyn Write) -> anyhow::Resu
     if a.verbose {
         writeln!(out, "\ncases")?;
         for c in &r.cases {
+            // With `--signature`, the fault's deflection d (matched-filter SNR): the ideal
+            // detector finds it at 5 % false alarms with probability Q(1.645 − d).
+            let d = c
+                .signature
+                .map(|s| format!(" d {:.1}", s.deflection(c.truth.snr_db)))
+                .unwrap_or_default();
             writeln!(
                 out,
-                "  {:>4} {:<24} {:>6.0} r/min {:>6.1} dB  truth {:<8} {:<7} → {:<8} {:<7} local {:>6.2} wear {:>6.2} {}",
+                "  {:>4} {:<24} {:>6.0} r/min {:>6.1} dB  truth {:<8} {:<7} → {:<8} {:<7} local {:>6.2} wear {:>6.2}{d} {}",
                 c.truth.index, c.truth.gearbox, c.truth.rpm, c.truth.snr_db, c.truth.label, c.truth.member,
                 c.label, c.member, c.local_score, c.wear_score, c.error.as_deref().unwrap_or("")
             )?;

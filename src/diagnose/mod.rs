@@ -202,5 +202,5 @@ pub use speed::{
 };
 pub use validate::{
     roc_auc, validate, CaseReference, CaseResult, SignatureSummary, SnrBand, ValidationReport,
-    LABELS,
+    DETECTABLE_D, LABELS,
 };

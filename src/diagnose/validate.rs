@@ -108,7 +108,25 @@ pub struct SignatureSummary {
     /// Median share of the fault's change along the load change ([`Signature::load_share`])
     /// of the cracked and of the worn cases.
     pub median_load_share: [f64; 2],
+    /// Fault cases the ideal detector finds with probability ≥ 0.95 at a 5 % false-alarm
+    /// rate (deflection ≥ [`DETECTABLE_D`]), and of those, the ones labelled correctly.
+    pub detectable: (usize, usize),
 }
+
+/// Deflection at which the ideal detector finds a fault with probability 0.95 at a 5 %
+/// false-alarm rate: Q(Q⁻¹(0.05) − d) = 0.95 ⇔ d = 2·Φ⁻¹(0.95) = 3.290.
+///
+/// ```
+/// use gearscope::diagnose::{ideal_roc, DETECTABLE_D};
+/// use statrs::distribution::{ContinuousCDF, Normal};
+/// assert!((DETECTABLE_D - 2.0 * Normal::standard().inverse_cdf(0.95)).abs() < 1e-12);
+/// // On the ideal detector's ROC of one such case, P_D at α = 0.05 is 0.95.
+/// let roc = ideal_roc(&[DETECTABLE_D]);
+/// let i = roc.partition_point(|p| p.0 < 0.05);
+/// let ((a0, p0), (a1, p1)) = (roc[i - 1], roc[i]);
+/// assert!((p0 + (p1 - p0) * (0.05 - a0) / (a1 - a0) - 0.95).abs() < 2e-3);
+/// ```
+pub const DETECTABLE_D: f64 = 3.289_707_253_902_945;
 
 /// Accuracy in one SNR band.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -382,6 +400,7 @@ fn signature_summary(ok: &[&CaseResult]) -> SignatureSummary {
         .filter_map(|r| r.signature.map(|s| (*r, s)))
         .collect();
     let above = |s: &Signature| s.fault_db >= s.load_db;
+    let detectable = |r: &CaseResult, s: &Signature| s.deflection(r.truth.snr_db) >= DETECTABLE_D;
     let correct = |r: &CaseResult| r.label == r.truth.label;
     // [cracked, worn] medians of a per-case figure
     let medians = |f: &dyn Fn(&CaseResult, &Signature) -> f64| {
@@ -409,5 +428,11 @@ fn signature_summary(ok: &[&CaseResult]) -> SignatureSummary {
         ideal: run_bound(ok, false),
         ideal_load_unknown: run_bound(ok, true),
         median_load_share: medians(&|_, s| s.load_share),
+        detectable: (
+            with.iter().filter(|(r, s)| detectable(r, s)).count(),
+            with.iter()
+                .filter(|(r, s)| detectable(r, s) && correct(r))
+                .count(),
+        ),
     }
 }
