@@ -284,7 +284,9 @@ pub fn decide(features: &Features, reference: &Reference) -> Diagnosis {
 }
 
 /// Standard deviations of a Gaussian's sample kurtosis (√(24/M) over M samples) within
-/// which a Hann-weighted FM4 counts as a Gaussian's ([`seam_note`]).
+/// which a Hann-weighted FM4 counts as a Gaussian's: a `cracked` label led by a sun's or
+/// planet's FM4, NA4 or M6A whose Hann FM4 lies in that band carries a note that its impulse
+/// may be seam leakage ([`crate::tsa::RevolutionWeights`]).
 pub const SEAM_GAUSSIAN_SD: f64 = 4.0;
 
 /// A note when the strongest local-fault evidence (`ev` sorted, strongest first) is a TSA
