@@ -139,8 +139,8 @@ pub fn run(a: ValidateArgs, format: Format, out: &mut dyn Write) -> anyhow::Resu
         )?;
         writeln!(
             out,
-            "  found by the ideal detector with probability ≥ 0.95 at 5 % false alarms (d ≥ 3.29): {} ({} labelled right)",
-            s.detectable.0, s.detectable.1
+            "  found by the ideal detector with probability ≥ 0.95 at 5 % false alarms (d ≥ {:.2}): {} ({} labelled right)",
+            gearscope::diagnose::DETECTABLE_D, s.detectable.0, s.detectable.1
         )?;
         writeln!(
             out,

@@ -105,14 +105,10 @@ fn operating_point(d: f64, ln_lambda: f64) -> (f64, f64) {
 /// set gives the diagonal.
 ///
 /// ```
-/// use gearscope::diagnose::ideal_roc;
+/// use gearscope::diagnose::{ideal_roc, roc_at};
 /// // One case, d = 2: P_D at α = 0.05 is Q(1.6449 − 2) = Φ(0.3551) = 0.6387.
 /// let roc = ideal_roc(&[2.0]);
-/// let i = roc.partition_point(|p| p.0 < 0.05);
-/// let (a0, p0) = roc[i - 1];
-/// let (a1, p1) = roc[i];
-/// let pd = p0 + (p1 - p0) * (0.05 - a0) / (a1 - a0);
-/// assert!((pd - 0.6387).abs() < 2e-3);
+/// assert!((roc_at(&roc, 0.05) - 0.6387).abs() < 2e-3);
 /// ```
 pub fn ideal_roc(deflections: &[f64]) -> Vec<(f64, f64)> {
     let ds: Vec<f64> = deflections
@@ -155,8 +151,13 @@ pub fn ideal_roc(deflections: &[f64]) -> Vec<(f64, f64)> {
     roc
 }
 
-/// P_D* at false-alarm rate `alpha` on a curve from [`ideal_roc`] (linear between points).
-fn pd_at(roc: &[(f64, f64)], alpha: f64) -> f64 {
+/// P_D* at false-alarm rate `alpha` on a curve from [`ideal_roc`], linear between its
+/// points (the curve is concave, so the chord lies under it: the safe side of a bound);
+/// NaN for an empty curve. Example at [`ideal_roc`].
+pub fn roc_at(roc: &[(f64, f64)], alpha: f64) -> f64 {
+    if roc.is_empty() {
+        return f64::NAN;
+    }
     let i = roc.partition_point(|p| p.0 < alpha);
     if i == 0 {
         return roc[0].1;
@@ -209,7 +210,7 @@ pub fn ideal_bound(healthy: usize, cracked: &[f64], worn: &[f64]) -> IdealBound 
             .flat_map(|r| r.iter().map(|p| p.0))
             .collect();
         alphas.extend([0.0, 1.0]);
-        let pd = |r: &Option<Vec<(f64, f64)>>, a: f64| r.as_deref().map_or(0.0, |r| pd_at(r, a));
+        let pd = |r: &Option<Vec<(f64, f64)>>, a: f64| r.as_deref().map_or(0.0, |r| roc_at(r, a));
         alphas
             .iter()
             .map(|&a| (nh * (1.0 - a) + nc * pd(&rc, a) + nw * pd(&rw, a)) / total)
@@ -239,7 +240,7 @@ mod tests {
             let roc = ideal_roc(&[d]);
             for a in [0.001, 0.01, 0.05, 0.2, 0.5, 0.9] {
                 let want = q(z_of(a) - d);
-                assert!((pd_at(&roc, a) - want).abs() < 3e-3, "d {d} α {a}");
+                assert!((roc_at(&roc, a) - want).abs() < 3e-3, "d {d} α {a}");
             }
             assert!((area(&roc) - phi(d / 2f64.sqrt())).abs() < 1e-4, "d {d}");
         }
@@ -270,7 +271,7 @@ mod tests {
             .filter(|_| stat(&mut rng, true) > threshold)
             .count();
         let empirical = hits as f64 / trials as f64;
-        let want = pd_at(&ideal_roc(&[d]), 0.05);
+        let want = roc_at(&ideal_roc(&[d]), 0.05);
         // binomial sd ≈ 0.0035, plus the threshold's sampling error
         assert!((empirical - want).abs() < 0.015, "{empirical} vs {want}");
     }
@@ -298,7 +299,7 @@ mod tests {
                 .map(|a1| (pd(a1, d1) + pd(2.0 * abar - a1, d2)) / 2.0)
                 .fold(0.0, f64::max);
             let common = (pd(abar, d1) + pd(abar, d2)) / 2.0;
-            let env = pd_at(&roc, abar);
+            let env = roc_at(&roc, abar);
             assert!((env - best).abs() < 2e-3, "ᾱ {abar}: {env} vs {best}");
             assert!(env > common + 0.01, "ᾱ {abar}: {env} vs common {common}");
         }
@@ -332,5 +333,6 @@ mod tests {
         let b = ideal_bound(0, &[], &[]);
         assert!(b.accuracy.is_nan() && b.auc_crack.is_nan() && b.auc_wear.is_nan());
         assert_eq!(ideal_roc(&[f64::NAN]), vec![(0.0, 0.0), (1.0, 1.0)]);
+        assert!(roc_at(&[], 0.5).is_nan());
     }
 }

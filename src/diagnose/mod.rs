@@ -125,7 +125,7 @@
 //! | `baseline_case.rs` | [`diagnose_against_baseline`]: a validation case judged against a simulated baseline of its machine |
 //! | `validate.rs` | [`validate`], [`roc_auc`]: the validation harness |
 //! | `signature.rs` | [`fault_signature`]: a simulated fault's change of the record against a 5 % load change |
-//! | `ideal_detector.rs` | [`ideal_bound`], [`ideal_roc`], [`deflection`]: the best any detector could do on a run's cases (the matched filter that knows each healthy twin) |
+//! | `ideal_detector.rs` | [`ideal_bound`], [`ideal_roc`], [`roc_at`], [`deflection`]: the best any detector could do on a run's cases (the matched filter that knows each healthy twin) |
 //! | `parallel.rs` | [`parallel_map`]: the work queue of `validate` and batch `diagnose` |
 
 mod baseline_case;
@@ -176,7 +176,7 @@ pub use features::{
     BAND_TOP, SUB_FLOOR_BINS,
 };
 pub use gear_envelope::GearEnvelopeLattice;
-pub use ideal_detector::{deflection, ideal_bound, ideal_roc, IdealBound, D_CERTAIN};
+pub use ideal_detector::{deflection, ideal_bound, ideal_roc, roc_at, IdealBound, D_CERTAIN};
 pub use members::{bearing_orders, gear_members, GearMember};
 pub use nonsync::{nonsync_excess, NonSync};
 pub use parallel::parallel_map;

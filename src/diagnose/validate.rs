@@ -117,14 +117,11 @@ pub struct SignatureSummary {
 /// false-alarm rate: Q(Q⁻¹(0.05) − d) = 0.95 ⇔ d = 2·Φ⁻¹(0.95) = 3.290.
 ///
 /// ```
-/// use gearscope::diagnose::{ideal_roc, DETECTABLE_D};
+/// use gearscope::diagnose::{ideal_roc, roc_at, DETECTABLE_D};
 /// use statrs::distribution::{ContinuousCDF, Normal};
 /// assert!((DETECTABLE_D - 2.0 * Normal::standard().inverse_cdf(0.95)).abs() < 1e-12);
 /// // On the ideal detector's ROC of one such case, P_D at α = 0.05 is 0.95.
-/// let roc = ideal_roc(&[DETECTABLE_D]);
-/// let i = roc.partition_point(|p| p.0 < 0.05);
-/// let ((a0, p0), (a1, p1)) = (roc[i - 1], roc[i]);
-/// assert!((p0 + (p1 - p0) * (0.05 - a0) / (a1 - a0) - 0.95).abs() < 2e-3);
+/// assert!((roc_at(&ideal_roc(&[DETECTABLE_D]), 0.05) - 0.95).abs() < 2e-3);
 /// ```
 pub const DETECTABLE_D: f64 = 3.289_707_253_902_945;
 
